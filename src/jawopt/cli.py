@@ -1,0 +1,160 @@
+"""The ``jawopt`` command line: a thin layer over the library.
+
+User mistakes (bad files, bad arguments) print one clear message and exit with status 2;
+a check that finds a problem (``validate``) exits with status 1.  No traceback is shown
+for a user mistake.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+from collections.abc import Sequence
+from pathlib import Path
+
+from jawopt._version import __version__
+from jawopt.errors import JawoptError
+from jawopt.instance import Instance
+from jawopt.io import load_instance
+from jawopt.io.schema import instance_json_schema
+from jawopt.poses import stable_poses
+
+__all__ = ["main"]
+
+EXIT_OK, EXIT_FOUND_PROBLEM, EXIT_USAGE = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # argparse's own usage errors: status 2
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="jawopt",
+        description=(
+            "Design parallel-jaw gripper jaws that topple a part from its resting pose to a "
+            "desired orientation and then hold it in form closure."
+        ),
+        epilog="Run 'jawopt COMMAND --help' for the options of one command.",
+    )
+    parser.add_argument("--version", action="version", version=f"jawopt {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    p = sub.add_parser(
+        "validate",
+        help="check instance files",
+        description=(
+            "Check instance files against the schema and the part model; print one line per "
+            "file. Exit status 1 when any file is invalid."
+        ),
+    )
+    p.add_argument("files", nargs="+", metavar="FILE", type=Path)
+    p.set_defaults(run=_cmd_validate)
+
+    p = sub.add_parser(
+        "poses",
+        help="list the stable poses of a part",
+        description=(
+            "List every edge the part can rest on, in the order 'Next stable pose' cycles them "
+            "(the order in which the part meets them tipping counter-clockwise)."
+        ),
+    )
+    p.add_argument("file", metavar="FILE", type=Path)
+    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    p.set_defaults(run=_cmd_poses)
+
+    p = sub.add_parser(
+        "schema",
+        help="print the instance JSON Schema",
+        description=("Print the JSON Schema of the instance format."),
+    )
+    p.set_defaults(run=_cmd_schema)
+    return parser
+
+
+def _load(path: Path) -> Instance:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        inst = load_instance(path)
+    for w in caught:
+        print(f"{path}: warning: {w.message}", file=sys.stderr)
+    return inst
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    status = EXIT_OK
+    for path in args.files:
+        try:
+            inst = _load(path)
+        except JawoptError as exc:
+            print(f"invalid {exc}", file=sys.stdout)
+            status = EXIT_FOUND_PROBLEM
+            continue
+        print(
+            f"ok {path}: {inst.name or path.stem}, {inst.part.n} vertices, rests on edge "
+            f"{inst.initial_edge}, rotation {inst.rotation_value_deg:+.4g}°"
+        )
+    return status
+
+
+def _cmd_poses(args: argparse.Namespace) -> int:
+    inst = _load(args.file)
+    part = inst.part
+    poses = stable_poses(part, start=inst.support_edge)
+    rows = []
+    for pose in poses:
+        placed_com = pose.apply(part.com)
+        rows.append(
+            {
+                "edge": part.input_edge(pose.edge)[0],
+                "rotation_deg": round(pose.rotation_deg, 9),
+                "com_fraction": round(pose.com_fraction, 9),
+                "com_height": round(float(placed_com[1]), 9),
+                "margin": round(pose.margin, 9),
+                "initial": pose.edge == inst.support_edge,
+            }
+        )
+    if args.json:
+        print(json.dumps({"instance": inst.name, "stable_poses": rows}, indent=2))
+        return EXIT_OK
+    print(
+        f"{inst.name or args.file.stem}: {len(rows)} stable poses of {part.n} edges "
+        f"(order of 'Next stable pose')"
+    )
+    print(f"{'edge':>5} {'rotation °':>11} {'COM at':>8} {'COM height':>11} {'margin':>7}")
+    for r in rows:
+        mark = "  <- initial" if r["initial"] else ""
+        print(
+            f"{r['edge']:>5} {r['rotation_deg']:>11.3f} {r['com_fraction']:>8.3f} "
+            f"{r['com_height']:>11.4g} {r['margin']:>7.3f}{mark}"
+        )
+    return EXIT_OK
+
+
+def _cmd_schema(args: argparse.Namespace) -> int:
+    print(json.dumps(instance_json_schema(), indent=2))
+    return EXIT_OK
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    parser = _build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return EXIT_USAGE
+    try:
+        return int(args.run(args))
+    except JawoptError as exc:
+        print(f"jawopt {args.command}: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except BrokenPipeError:  # pragma: no cover - e.g. piping into head
+        return EXIT_OK
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,42 @@
+"""Rigid transforms of planar points (x, z) in the world frame of MODEL.md §2."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["mirror_x", "rotate", "rotation_matrix"]
+
+
+def rotation_matrix(theta: float) -> NDArray[np.float64]:
+    """Counter-clockwise rotation by ``theta`` radians, (2, 2) float.
+
+    Counter-clockwise as drawn with X to the right and Z up.
+    """
+    c, s = np.cos(theta), np.sin(theta)
+    return np.array([[c, -s], [s, c]])
+
+
+def rotate(points: ArrayLike, theta: float, about: ArrayLike = (0.0, 0.0)) -> NDArray[np.float64]:
+    """Rotate points counter-clockwise by ``theta`` radians about ``about``.
+
+    Parameters
+    ----------
+    points : (..., 2) float
+    theta : float, radians, counter-clockwise positive
+    about : (2,) float, the fixed point (the pivot P in the world frame)
+
+    Returns
+    -------
+    (..., 2) float
+    """
+    p = np.asarray(points, dtype=float)
+    c = np.asarray(about, dtype=float)
+    return (p - c) @ rotation_matrix(theta).T + c
+
+
+def mirror_x(points: ArrayLike) -> NDArray[np.float64]:
+    """Mirror points in the vertical axis, x -> -x.  Reverses the orientation of a polygon."""
+    p = np.array(points, dtype=float)
+    p[..., 0] = -p[..., 0]
+    return p

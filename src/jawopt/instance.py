@@ -1,0 +1,285 @@
+"""A design problem: part, initial pose, desired rotation, clearance and friction (MODEL.md §1)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from functools import cached_property
+from types import MappingProxyType
+from typing import Any, Literal
+
+import numpy as np
+
+from jawopt.errors import InvalidFrictionError, InvalidInstanceError, InvalidRotationError
+from jawopt.geometry.polygon import as_vertex_array
+from jawopt.part import Part
+from jawopt.poses import place_on_edge
+from jawopt.tolerances import DEFAULT_TOLERANCES, Tolerances
+
+__all__ = ["Friction", "Instance"]
+
+_MAX_HALF_ANGLE_DEG = 89.0
+
+
+@dataclass(frozen=True)
+class Friction:
+    """Friction ranges: part–table μ_s ∈ [0, table_max], part–jaw μ_t ∈ [jaw_min, jaw_max].
+
+    The values are kept in the unit they were given in (``unit``) so that nothing the user
+    wrote is changed; :attr:`mu_s_max`, :attr:`mu_t_min`, :attr:`mu_t_max` give
+    coefficients.  A cone half-angle φ gives μ = tan φ.
+
+    Examples
+    --------
+    >>> f = Friction.from_degrees(10, 10, 10)
+    >>> round(f.mu_t_max, 6)
+    0.176327
+    """
+
+    table_max: float = 10.0
+    jaw_min: float = 10.0
+    jaw_max: float = 10.0
+    unit: Literal["degrees", "coefficient"] = "degrees"
+
+    def __post_init__(self) -> None:
+        if self.unit not in ("degrees", "coefficient"):
+            raise InvalidFrictionError(
+                f"friction.unit: expected 'degrees' or 'coefficient', got {self.unit!r}"
+            )
+        suffix = "_deg" if self.unit == "degrees" else ""
+        for name in ("table_max", "jaw_min", "jaw_max"):
+            value = getattr(self, name)
+            if not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise InvalidFrictionError(
+                    f"friction.{name}{suffix}: expected a finite number, got {value!r}"
+                )
+            if value < 0:
+                raise InvalidFrictionError(
+                    f"friction.{name}{suffix}: must be ≥ 0, got {value}; "
+                    "friction cannot be negative"
+                )
+            if self.unit == "degrees" and value > _MAX_HALF_ANGLE_DEG:
+                raise InvalidFrictionError(
+                    f"friction.{name}{suffix}: a cone half-angle must be ≤ {_MAX_HALF_ANGLE_DEG}°, "
+                    f"got {value}"
+                )
+        if self.jaw_max < self.jaw_min:
+            raise InvalidFrictionError(
+                f"friction.jaw_max{suffix}: must be ≥ jaw_min{suffix}, got "
+                f"{self.jaw_max} < {self.jaw_min}; the jaw friction range is empty"
+            )
+
+    @classmethod
+    def from_degrees(cls, table_max: float, jaw_min: float, jaw_max: float) -> Friction:
+        """Friction ranges from cone half-angles in degrees."""
+        return cls(table_max, jaw_min, jaw_max, "degrees")
+
+    @classmethod
+    def from_coefficients(cls, table_max: float, jaw_min: float, jaw_max: float) -> Friction:
+        """Friction ranges from Coulomb coefficients."""
+        return cls(table_max, jaw_min, jaw_max, "coefficient")
+
+    def _mu(self, value: float) -> float:
+        return math.tan(math.radians(value)) if self.unit == "degrees" else float(value)
+
+    @property
+    def mu_s_max(self) -> float:
+        """Largest part–table coefficient."""
+        return self._mu(self.table_max)
+
+    @property
+    def mu_t_min(self) -> float:
+        """Smallest part–jaw coefficient."""
+        return self._mu(self.jaw_min)
+
+    @property
+    def mu_t_max(self) -> float:
+        """Largest part–jaw coefficient."""
+        return self._mu(self.jaw_max)
+
+
+@dataclass(frozen=True, eq=False)
+class Instance:
+    """One design problem, validated (MODEL.md §1).
+
+    Edge indices are in the numbering of the outline as the user gave it (edge k joins
+    vertices k and k + 1); :attr:`support_edge` is the same edge in the part's canonical
+    numbering.  The rotation is either ``rotation_deg`` (signed, counter-clockwise
+    positive) or ``target_edge`` (rest on that edge after tipping ``target_direction``).
+
+    Attributes
+    ----------
+    vertices : tuple of (x, z)
+        The outline exactly as given (either orientation; collinear vertices kept here,
+        dropped from :attr:`part`).
+    com : (x, z) or None
+        Centre of mass as given; None means the area centroid.
+    initial_edge : int
+    rotation_deg : float or None
+    target_edge : int or None
+    target_direction : "ccw" or "cw"
+    epsilon : float, vertex clearance radius (part units), ≥ 0
+    friction : Friction
+    name, description, units : str
+    expected : mapping, optional
+        Known results of a benchmark instance (free-form here; checked by the bench).
+    generator : mapping, optional
+        How a generated instance was made (kind, n, seed), for reproduction.
+    """
+
+    vertices: tuple[tuple[float, float], ...]
+    initial_edge: int
+    com: tuple[float, float] | None = None
+    rotation_deg: float | None = None
+    target_edge: int | None = None
+    target_direction: Literal["ccw", "cw"] = "ccw"
+    epsilon: float = 0.0
+    friction: Friction = field(default_factory=Friction)
+    name: str = ""
+    description: str = ""
+    units: str = "mm"
+    expected: Mapping[str, Any] | None = None
+    generator: Mapping[str, Any] | None = None
+    tol: Tolerances = field(default=DEFAULT_TOLERANCES, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "vertices", _as_tuple_points(self.vertices))
+        if self.com is not None:
+            object.__setattr__(self, "com", tuple(float(c) for c in np.ravel(self.com)))
+        _ = self.part  # validates the outline and the COM
+        for name in ("expected", "generator"):
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name, MappingProxyType(dict(value)))
+        if not (isinstance(self.epsilon, (int, float)) and math.isfinite(self.epsilon)):
+            raise InvalidInstanceError(f"epsilon: expected a finite number, got {self.epsilon!r}")
+        if self.epsilon < 0:
+            raise InvalidInstanceError(
+                f"epsilon: the vertex clearance radius must be ≥ 0, got {self.epsilon}"
+            )
+        if (self.rotation_deg is None) == (self.target_edge is None):
+            raise InvalidRotationError(
+                "rotation: give exactly one of rotation_deg (signed degrees, counter-clockwise "
+                "positive) or target_edge (the edge to rest on)"
+                f"; got rotation_deg={self.rotation_deg!r}, target_edge={self.target_edge!r}"
+            )
+        if self.target_direction not in ("ccw", "cw"):
+            raise InvalidRotationError(
+                f"target_direction: expected 'ccw' or 'cw', got {self.target_direction!r}"
+            )
+        _ = self.support_edge  # raises for a bad index or an unstable pose
+        _ = self.rotation  # raises for an impossible rotation
+
+    # -- derived -------------------------------------------------------------------------
+    @cached_property
+    def part(self) -> Part:
+        """The validated part in the frame the vertices were given in."""
+        return Part.from_vertices(self.vertices, self.com, tol=self.tol)
+
+    @cached_property
+    def support_edge(self) -> int:
+        """The initial support edge in the part's canonical numbering."""
+        try:
+            return self.part.edge_from_input(self.initial_edge)
+        except IndexError as exc:
+            raise InvalidRotationError(f"initial_edge: {exc}") from None
+
+    @cached_property
+    def placed(self) -> Part:
+        """The part in the world frame at θ = 0, support edge renumbered 0, pivot at the origin.
+
+        For a clockwise rotation this is the placed part *before* mirroring; see
+        :meth:`canonical`.
+        """
+        return place_on_edge(self.part, self.support_edge, tol=self.tol)
+
+    @cached_property
+    def rotation(self) -> float:
+        """Signed desired rotation θ_d in radians, counter-clockwise positive.
+
+        Raises
+        ------
+        InvalidRotationError
+            Zero, or beyond the angle at which the neighbouring edge reaches the table
+            (the part would have to pass through the table).
+        """
+        placed = self.placed
+        ccw_limit = placed.exterior_angle(0)  # e_n lands when θ reaches the turn at P
+        cw_limit = placed.exterior_angle(1)  # e_2 lands for clockwise tipping about v_2
+        if self.target_edge is not None:
+            try:
+                target = self.part.edge_from_input(self.target_edge)
+            except IndexError as exc:
+                raise InvalidRotationError(f"target_edge: {exc}") from None
+            rel = (target - self.support_edge) % self.part.n
+            want = self.part.n - 1 if self.target_direction == "ccw" else 1
+            if rel != want:
+                raise InvalidRotationError(
+                    f"target_edge: tipping {self.target_direction} about one pivot from edge "
+                    f"{self.initial_edge} can only bring the part to rest on the neighbouring "
+                    f"edge {self._neighbour_input(want)}, got {self.target_edge}"
+                )
+            return ccw_limit if self.target_direction == "ccw" else -cw_limit
+        value = self.rotation_deg
+        if not (isinstance(value, (int, float)) and math.isfinite(value)):
+            raise InvalidRotationError(f"rotation_deg: expected a finite number, got {value!r}")
+        theta = math.radians(value)
+        if abs(theta) <= 1e-12:
+            raise InvalidRotationError(
+                "rotation_deg: the desired rotation must be non-zero, got 0; the part already "
+                "rests in the initial orientation"
+            )
+        limit = ccw_limit if theta > 0 else cw_limit
+        if abs(theta) > limit + 1e-12:
+            side = "counter-clockwise about the left" if theta > 0 else "clockwise about the right"
+            raise InvalidRotationError(
+                f"rotation_deg: tipping {side} end of the support edge can turn the part at most "
+                f"{math.degrees(limit):.4f}° before the next edge lands on the table, got {value}°"
+            )
+        return theta
+
+    def _neighbour_input(self, rel: int) -> int:
+        m = (self.support_edge + rel) % self.part.n
+        return self.part.input_edge(m)[0]
+
+    @property
+    def rotation_value_deg(self) -> float:
+        """θ_d in degrees (signed)."""
+        return math.degrees(self.rotation)
+
+    @property
+    def clockwise(self) -> bool:
+        """True when the desired rotation is clockwise (solved by mirroring)."""
+        return self.rotation < 0
+
+    @cached_property
+    def canonical(self) -> Part:
+        """The placed part in the frame the engine solves in: counter-clockwise toppling.
+
+        For a clockwise rotation the instance is mirrored (x -> -x) and re-placed so that
+        the mirrored right end of the support edge is the pivot at the origin; the engine's
+        design is mirrored back afterwards (MODEL.md §1).
+        """
+        if not self.clockwise:
+            return self.placed
+        # mirroring reverses the vertex order: the support edge (v_0, v_1) becomes edge n - 2
+        mirrored = self.placed.mirrored()
+        on_table = self.placed.n - 2
+        return place_on_edge(mirrored, on_table, tol=self.tol)
+
+    def replace(self, **changes: Any) -> Instance:
+        """A copy with some fields changed (validated again)."""
+        import dataclasses
+
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def theta_d(self) -> float:
+        """|θ_d| in radians, the rotation in the canonical (counter-clockwise) frame."""
+        return abs(self.rotation)
+
+
+def _as_tuple_points(vertices: Any) -> tuple[tuple[float, float], ...]:
+    v = as_vertex_array(vertices)
+    return tuple((float(x), float(z)) for x, z in v)

@@ -1,0 +1,164 @@
+"""The instance file format, version 1 (JSON), as pydantic models.
+
+Lengths are in ``units`` (any consistent unit, millimetres by default); angles are in
+degrees and named ``*_deg``.  Edge k joins vertex k and vertex k + 1 (mod n) of
+``vertices`` exactly as listed.  See ``docs/instance-format.md``.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+__all__ = [
+    "ExpectedModel",
+    "FORMAT_NAME",
+    "FrictionModel",
+    "InstanceDocument",
+    "SCHEMA_VERSION",
+    "instance_json_schema",
+]
+
+FORMAT_NAME = "jawopt-instance"
+SCHEMA_VERSION = 1
+MAX_VERTICES = 1000
+
+Finite = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0)]
+Index = Annotated[int, Field(strict=True, ge=0)]
+Point = tuple[Finite, Finite]
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class FrictionModel(_Model):
+    """Friction ranges, each bound as a coefficient (``table_max``) or a cone half-angle in
+    degrees (``table_max_deg``); one unit for all three.  Default: 10° everywhere (the
+    applet's default).  ``jaw`` / ``jaw_deg`` sets both jaw bounds to one value."""
+
+    table_max: NonNegative | None = None
+    table_max_deg: Annotated[NonNegative, Field(le=89)] | None = None
+    jaw_min: NonNegative | None = None
+    jaw_min_deg: Annotated[NonNegative, Field(le=89)] | None = None
+    jaw_max: NonNegative | None = None
+    jaw_max_deg: Annotated[NonNegative, Field(le=89)] | None = None
+    jaw: NonNegative | None = None
+    jaw_deg: Annotated[NonNegative, Field(le=89)] | None = None
+
+    @model_validator(mode="after")
+    def _one_unit(self) -> FrictionModel:
+        coef = [
+            k for k in ("table_max", "jaw_min", "jaw_max", "jaw") if getattr(self, k) is not None
+        ]
+        deg = [
+            k + "_deg"
+            for k in ("table_max", "jaw_min", "jaw_max", "jaw")
+            if getattr(self, k + "_deg") is not None
+        ]
+        if coef and deg:
+            raise ValueError(
+                f"give every friction bound in one unit: got coefficients {coef} and "
+                f"half-angles {deg}; use either the plain names or the *_deg names"
+            )
+        suffix = "_deg" if deg else ""
+        jaw = getattr(self, "jaw" + suffix)
+        jmin, jmax = getattr(self, "jaw_min" + suffix), getattr(self, "jaw_max" + suffix)
+        if jaw is not None and (jmin is not None or jmax is not None):
+            raise ValueError(
+                f"give jaw{suffix} (both bounds) or jaw_min{suffix}/jaw_max{suffix}, not both"
+            )
+        if jmin is not None and jmax is not None and jmax < jmin:
+            raise ValueError(f"jaw_max{suffix}: must be ≥ jaw_min{suffix}, got {jmax} < {jmin}")
+        return self
+
+    def resolved(self) -> tuple[float, float, float, str]:
+        """(table_max, jaw_min, jaw_max, unit) with the defaults filled in."""
+        deg = any(
+            getattr(self, k) is not None
+            for k in ("table_max_deg", "jaw_min_deg", "jaw_max_deg", "jaw_deg")
+        )
+        coef = any(getattr(self, k) is not None for k in ("table_max", "jaw_min", "jaw_max", "jaw"))
+        if not coef:
+            deg = True
+        suffix = "_deg" if deg else ""
+        default = 10.0 if deg else 0.17632698070846498  # tan 10°
+        jaw = getattr(self, "jaw" + suffix)
+        table = getattr(self, "table_max" + suffix)
+        jmin = getattr(self, "jaw_min" + suffix)
+        jmax = getattr(self, "jaw_max" + suffix)
+        if jaw is not None:
+            jmin = jmax = jaw
+        jmin = default if jmin is None else jmin
+        jmax = max(default, jmin) if jmax is None else jmax
+        return (
+            default if table is None else table,
+            jmin,
+            jmax,
+            "degrees" if deg else "coefficient",
+        )
+
+
+class ExpectedModel(_Model):
+    """Known results of a benchmark instance, each checked by hand or by an independent method."""
+
+    stable_edges: list[Index] | None = Field(
+        None, description="input edge indices of the stable poses, in 'Next stable pose' order"
+    )
+    theta_t_deg: Finite | None = Field(None, description="rotation at which the COM is above P")
+    design_exists: bool | None = None
+    best_objective: NonNegative | None = None
+    no_design_reason: str | None = None
+    notes: str | None = None
+
+
+class InstanceDocument(_Model):
+    """One design problem (MODEL.md §1)."""
+
+    format: Literal["jawopt-instance"] = FORMAT_NAME
+    version: Literal[1] = SCHEMA_VERSION
+    name: str = Field("", max_length=200)
+    description: str = Field("", max_length=5000)
+    units: str = Field("mm", max_length=20)
+    vertices: list[Point] = Field(
+        ...,
+        min_length=3,
+        max_length=MAX_VERTICES,
+        description="outline corners (x, z) in order, either orientation",
+    )
+    com: Point | None = Field(None, description="centre of mass; default the area centroid")
+    initial_edge: Index = Field(..., description="edge the part rests on at the start")
+    rotation_deg: Finite | None = Field(
+        None, description="signed rotation to the desired orientation, counter-clockwise positive"
+    )
+    target_edge: Index | None = Field(None, description="alternatively: the edge to rest on")
+    target_direction: Literal["ccw", "cw"] = "ccw"
+    epsilon: NonNegative = Field(0.0, description="vertex clearance radius")
+    friction: FrictionModel = Field(default_factory=FrictionModel)
+    generator: dict[str, Any] | None = Field(
+        None, description="how a generated instance was made (kind, n, seed)"
+    )
+    expected: ExpectedModel | None = None
+
+    @model_validator(mode="after")
+    def _one_rotation(self) -> InstanceDocument:
+        if (self.rotation_deg is None) == (self.target_edge is None):
+            raise ValueError(
+                "give exactly one of rotation_deg (signed degrees, counter-clockwise positive) "
+                "or target_edge (the edge to rest on)"
+            )
+        n = len(self.vertices)
+        for name in ("initial_edge", "target_edge"):
+            k = getattr(self, name)
+            if k is not None and k >= n:
+                raise ValueError(f"{name}: must be < the number of vertices ({n}), got {k}")
+        return self
+
+
+def instance_json_schema() -> dict[str, Any]:
+    """The JSON Schema of the instance format."""
+    schema = InstanceDocument.model_json_schema()
+    schema["$id"] = f"https://jawopt.dev/schema/{FORMAT_NAME}-{SCHEMA_VERSION}.json"
+    return schema

@@ -1,0 +1,114 @@
+"""The command line, in-process and as a subprocess."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+import jawopt
+from jawopt.cli import main
+
+from .conftest import INSTANCES
+
+SQUARE = next(p for p in INSTANCES if p.stem == "square")
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out.strip() == f"jawopt {jawopt.__version__}"
+
+
+def test_help_lists_the_commands(capsys):
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    out = capsys.readouterr().out
+    for cmd in ("validate", "poses", "schema"):
+        assert cmd in out
+
+
+def test_no_command_prints_help_and_fails(capsys):
+    assert main([]) == 2
+    assert "usage: jawopt" in capsys.readouterr().out
+
+
+def test_validate_all_bundled(capsys):
+    assert main(["validate", *map(str, INSTANCES)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert len(out) == len(INSTANCES)
+    assert all(line.startswith("ok ") for line in out)
+
+
+def test_validate_reports_bad_files(tmp_path, capsys):
+    bad = tmp_path / "bad.json"
+    bad.write_text(
+        json.dumps(
+            {
+                "vertices": [[0, 0], [1, 0], [1, 1], [0, 1]],
+                "initial_edge": 0,
+                "rotation_deg": 30,
+                "friction": {"jaw_min": 0.2, "jaw_max": 0.1},
+            }
+        )
+    )
+    code = main(["validate", str(SQUARE), str(bad), str(tmp_path / "missing.json")])
+    out = capsys.readouterr().out
+    assert code == 1
+    assert "jaw_max: must be ≥ jaw_min, got 0.1 < 0.2" in out
+    assert "cannot read" in out
+    assert out.startswith("ok ")
+
+
+def test_poses_table_and_json(capsys):
+    assert main(["poses", str(SQUARE)]) == 0
+    out = capsys.readouterr().out
+    assert "4 stable poses" in out and "<- initial" in out
+    assert main(["poses", "--json", str(SQUARE)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert [r["edge"] for r in data["stable_poses"]] == [0, 3, 2, 1]
+    assert [r["rotation_deg"] for r in data["stable_poses"]] == pytest.approx([0, 90, 180, -90])
+
+
+def test_user_mistake_is_one_line_no_traceback(tmp_path, capsys):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    assert main(["poses", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "not valid JSON" in err and "Traceback" not in err
+
+
+def test_schema_command(capsys):
+    assert main(["schema"]) == 0
+    assert "vertices" in json.loads(capsys.readouterr().out)["properties"]
+
+
+def test_unknown_option_exits_2(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["poses", "--bogus", str(SQUARE)])
+    assert info.value.code == 2
+
+
+def test_console_script_as_subprocess(tmp_path):
+    ok = subprocess.run(
+        [sys.executable, "-m", "jawopt", "poses", str(SQUARE)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert ok.returncode == 0, ok.stderr
+    assert "4 stable poses" in ok.stdout
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"vertices": [[0,0],[1,1],[1,0],[0,1]], "initial_edge": 0, "rotation_deg": 10}')
+    fail = subprocess.run(
+        [sys.executable, "-m", "jawopt", "validate", str(bad)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert fail.returncode == 1
+    assert "intersects itself" in fail.stdout
+    assert "Traceback" not in fail.stdout + fail.stderr
