@@ -112,3 +112,19 @@ def test_console_script_as_subprocess(tmp_path):
     assert fail.returncode == 1
     assert "intersects itself" in fail.stdout
     assert "Traceback" not in fail.stdout + fail.stderr
+
+
+def test_closure_compare_prints_agreement_and_latency(capsys):
+    assert main(["closure-compare", "--n", "10", "--m", "6", "--degenerate", "--seed", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "70 contact sets" in out
+    assert "disagreements (status): 0" in out
+    for name in ("lp", "lp-cvxpy", "lp-inradius", "hull", "concurrent", "rank2", "median µs"):
+        assert name in out
+
+
+def test_closure_compare_rejects_bad_numbers(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["closure-compare", "--n", "0"])
+    assert info.value.code == 2
+    assert "expected a positive whole number, got 0" in capsys.readouterr().err

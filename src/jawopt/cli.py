@@ -68,12 +68,44 @@ def _build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_poses)
 
     p = sub.add_parser(
+        "closure-compare",
+        help="compare the form-closure backends",
+        description=(
+            "Generate random (and with --degenerate, degenerate) contact sets, run every "
+            "form-closure backend on each, and print their agreement, disagreements with "
+            "margins and per-check latency side by side."
+        ),
+    )
+    p.add_argument("--n", type=_positive_int, default=200, help="sets per class (default 200)")
+    p.add_argument("--m", type=_positive_int, default=8, help="contacts per set (default 8)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument(
+        "--degenerate",
+        action="store_true",
+        help="add degenerate classes: origin on a facet, parallel normals, concurrent "
+        "normal lines, duplicates, rank 1 and rank 2",
+    )
+    p.set_defaults(run=_cmd_closure_compare)
+
+    p = sub.add_parser(
         "schema",
         help="print the instance JSON Schema",
         description=("Print the JSON Schema of the instance format."),
     )
     p.set_defaults(run=_cmd_schema)
     return parser
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a positive whole number, got {text!r}"
+        ) from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive whole number, got {value}")
+    return value
 
 
 def _load(path: Path) -> Instance:
@@ -132,6 +164,47 @@ def _cmd_poses(args: argparse.Namespace) -> int:
             f"{r['edge']:>5} {r['rotation_deg']:>11.3f} {r['com_fraction']:>8.3f} "
             f"{r['com_height']:>11.4g} {r['margin']:>7.3f}{mark}"
         )
+    return EXIT_OK
+
+
+def _cmd_closure_compare(args: argparse.Namespace) -> int:
+    from jawopt.closure import ClosureStatus
+    from jawopt.closure.compare import compare_backends, make_contact_sets
+
+    sets = make_contact_sets(args.n, args.m, rng=args.seed, degenerate=args.degenerate)
+    report = compare_backends(sets)
+    methods = report.methods
+    print(
+        f"{len(sets)} contact sets (m = {args.m} for random sets, seed {args.seed}); "
+        f"backends: {', '.join(methods)}"
+    )
+    print()
+    print(
+        f"{'class':<12} {'sets':>5} {'verdicts agree':>15} {'statuses agree':>15}  "
+        + "  ".join(f"{m + ' closed':>18}" for m in methods)
+    )
+    for kind in [*report.kinds(), None]:
+        n = sum(1 for o in report.outcomes if kind is None or o.kind == kind)
+        closed = "  ".join(f"{report.count(m, ClosureStatus.CLOSED, kind):>18d}" for m in methods)
+        print(
+            f"{kind or 'all':<12} {n:>5} {report.agreement(kind):>14.1%} "
+            f"{report.agreement(kind, strict=True):>15.1%}  {closed}"
+        )
+    bad = report.disagreements()
+    print()
+    print(f"disagreements (status): {len(bad)}" + (" — first 10:" if len(bad) > 10 else ""))
+    for o in bad[:10]:
+        parts = [f"{m}={o.results[m].status.value} ({o.results[m].margin:.3g})" for m in methods]
+        print(f"  {o.kind:<10} m={o.m:<3} " + ", ".join(parts))
+    print()
+    kind = "random"
+    base = report.latency("hull", 0.5, kind) if "hull" in methods else None
+    print("latency per check on the random sets (flat sets are decided before any backend)")
+    print(f"{'backend':<12} {'median µs':>10} {'p90 µs':>10} {'× hull':>8}")
+    for m in methods:
+        med, p90 = report.latency(m, 0.5, kind) * 1e6, report.latency(m, 0.9, kind) * 1e6
+        ratio = f"{med / (base * 1e6):>8.2f}" if base else ""
+        print(f"{m:<12} {med:>10.1f} {p90:>10.1f} {ratio}")
     return EXIT_OK
 
 

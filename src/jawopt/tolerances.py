@@ -33,6 +33,10 @@ class Tolerances:
         Form-closure tolerance on scaled wrenches: the origin must lie inside the
         wrench hull by more than this (hull facet offset, LP margin).  Values 1e-12 to
         1e-9 gave no false "closed" on exact-boundary sets (MODEL.md §6).
+    closure_lp : float
+        Band around zero of the LP backend's balance margin (the least contact weight when
+        the balancing weights have mean 1) inside which the verdict is *marginal*; set by
+        the interior-point solver's accuracy (~1e-8).
     rank : float
         Relative singular-value threshold for the rank of a wrench matrix.
     """
@@ -42,10 +46,19 @@ class Tolerances:
     stability_margin: float = 1e-6
     com_inside: float = 1e-9
     closure: float = 1e-9
+    closure_lp: float = 1e-7
     rank: float = 1e-9
 
     def __post_init__(self) -> None:
-        for name in ("length", "collinear", "stability_margin", "com_inside", "closure", "rank"):
+        for name in (
+            "length",
+            "collinear",
+            "stability_margin",
+            "com_inside",
+            "closure",
+            "closure_lp",
+            "rank",
+        ):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and value >= 0 and value < 1):
                 raise ValueError(f"Tolerances.{name}: expected a number in [0, 1), got {value!r}")
