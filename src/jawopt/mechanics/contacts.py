@@ -1,0 +1,124 @@
+"""Where the tips touch the rotated part, and how the part moves (MODEL.md §2–3, K1, K2).
+
+All functions take the part *placed* in the world frame at θ = 0 (pivot P = vertex 0 at
+the origin, support edge = edge 0 along +x; see :meth:`jawopt.Instance.canonical`) and
+rotate it counter-clockwise by θ about P.  Heights z are world heights above the table.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from jawopt.geometry.transforms import rotation_matrix
+from jawopt.part import Part
+
+__all__ = [
+    "EdgeAtAngle",
+    "Twist",
+    "edge_at",
+    "left_chain",
+    "right_chain",
+    "theta_t",
+    "tip_slip",
+    "twist_two_tips",
+]
+
+
+@dataclass(frozen=True)
+class EdgeAtAngle:
+    """Edge k of the part rotated by θ about P.
+
+    Attributes
+    ----------
+    k : int
+    a, b : (2,) float, world endpoints (v_k, v_{k+1})
+    normal : (2,) float, unit inward normal
+    length : float
+    """
+
+    k: int
+    a: NDArray[np.float64]
+    b: NDArray[np.float64]
+    normal: NDArray[np.float64]
+    length: float
+
+    @property
+    def direction(self) -> NDArray[np.float64]:
+        return (self.b - self.a) / self.length
+
+    def heights(self, epsilon: float = 0.0) -> tuple[float, float]:
+        """(lowest, highest) height of the part of the edge at least ε from its vertices."""
+        if 2 * epsilon >= self.length:
+            return (math.inf, -math.inf)
+        u = self.direction
+        p0 = self.a + epsilon * u
+        p1 = self.b - epsilon * u
+        return (min(p0[1], p1[1]), max(p0[1], p1[1]))
+
+    def point_at_height(self, z: float | NDArray[np.float64]) -> NDArray[np.float64]:
+        """Point(s) of the edge's line at height z, (..., 2).  The edge must not be horizontal."""
+        z = np.asarray(z, dtype=float)
+        dz = self.b[1] - self.a[1]
+        t = (z - self.a[1]) / dz
+        return self.a + t[..., None] * (self.b - self.a)
+
+    def k_value(self, z: float | NDArray[np.float64]) -> NDArray[np.float64]:
+        """K2's k: the height at which the normal line through the point at z crosses x = 0."""
+        p = self.point_at_height(z)
+        return p[..., 1] - p[..., 0] * self.normal[1] / self.normal[0]
+
+
+def edge_at(part: Part, k: int, theta: float) -> EdgeAtAngle:
+    """Edge ``k`` of the placed part after rotating by ``theta`` about P."""
+    r = rotation_matrix(theta)
+    a = r @ part.vertices[k % part.n]
+    b = r @ part.vertices[(k + 1) % part.n]
+    return EdgeAtAngle(int(k % part.n), a, b, r @ part.inward_normals[k % part.n],
+                       float(part.edge_lengths[k % part.n]))
+
+
+def left_chain(part: Part, theta: float, margin: float = 1e-9) -> list[int]:
+    """Edges facing the left jaw at θ (inward normal pointing right, n_x > margin)."""
+    n = part.inward_normals @ rotation_matrix(theta).T
+    return [int(k) for k in np.flatnonzero(n[:, 0] > margin)]
+
+
+def right_chain(part: Part, theta: float, margin: float = 1e-9) -> list[int]:
+    """Edges facing the right jaw at θ (inward normal pointing left, n_x < −margin)."""
+    n = part.inward_normals @ rotation_matrix(theta).T
+    return [int(k) for k in np.flatnonzero(n[:, 0] < -margin)]
+
+
+def theta_t(part: Part) -> float:
+    """θ_t = π/2 − η: the rotation that puts the COM right above P (radians)."""
+    return float(math.pi / 2 - math.atan2(part.com[1], part.com[0]))
+
+
+@dataclass(frozen=True)
+class Twist:
+    """Part twist with P on the table: v_P = (v_px, 0), angular velocity ω (CCW > 0)."""
+
+    v_px: float
+    omega: float
+
+
+def twist_two_tips(k_a: float, k_ap: float, v_l: float = 1.0, v_r: float = 1.0) -> Twist:
+    """K2: ω = (v_L + v_R)/(k_A − k_A′), v_Px = (v_L k_A + v_R k_A′)/(k_A − k_A′)."""
+    den = k_a - k_ap
+    if den == 0:
+        return Twist(math.nan, math.inf)
+    return Twist((v_l * k_a + v_r * k_ap) / den, (v_l + v_r) / den)
+
+
+def tip_slip(x_tip: float | NDArray[np.float64], t_z: float, omega: float = 1.0):
+    """Sign of the part's velocity relative to a tip's jaw along the contact tangent t.
+
+    With the contact maintained, the relative velocity lies along t and its vertical
+    component is ω x_tip (the jaw moves horizontally, P stays on the table), so
+    σ = sign(ω x_tip / t_z) (K1).
+    """
+    return np.sign(omega * np.asarray(x_tip) / t_z)
