@@ -19,6 +19,7 @@ edge onto e_j is a root of one of these determinants).
 
 from __future__ import annotations
 
+import functools
 import itertools
 from collections.abc import Callable
 
@@ -71,8 +72,9 @@ def wrench(f: ArrayLike, r: ArrayLike, scale: float = 1.0) -> NDArray[np.float64
     return np.concatenate([f, m[..., None]], axis=-1)
 
 
-def _subsets(k: int, d: int) -> list[tuple[int, ...]]:
-    return list(itertools.combinations(range(k), min(d, k)))
+@functools.lru_cache(maxsize=None)
+def _subsets(k: int, size: int) -> NDArray[np.intp]:
+    return np.array(list(itertools.combinations(range(k), size)), dtype=np.intp).reshape(-1, size)
 
 
 def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDArray[np.bool_]:
@@ -89,6 +91,12 @@ def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDAr
     Returns
     -------
     (B,) bool
+
+    Notes
+    -----
+    All d-subsets are solved at once by Cramer's rule (one stacked determinant call).
+    Rows whose columns span fewer than d dimensions (every d-subset singular) fall back to
+    least squares on the lower-dimensional faces.
     """
     b = np.asarray(b, dtype=float)
     g = np.asarray(columns, dtype=float)
@@ -98,23 +106,26 @@ def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDAr
     g = g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-300)
     bsz, d, k = g.shape
     ok = zero_b.copy()
-    for size in range(min(d, k), 0, -1):
-        for idx in itertools.combinations(range(k), size):
-            sub = g[:, :, idx]
-            if size == d:
-                det = np.linalg.det(sub)
-                good = np.abs(det) > _DET_TOL
-                coef = np.empty((bsz, size))
-                for i in range(size):
-                    m = sub.copy()
-                    m[:, :, i] = b
-                    coef[:, i] = np.linalg.det(m) / np.where(good, det, 1.0)
-                ok |= good & np.all(coef >= -tol, axis=1)
-            else:  # lower-dimensional faces: least squares, then check the residual
-                x, res = _lstsq(sub, b)
-                ok |= (res <= 1e-9) & np.all(x >= -tol, axis=1)
-        if ok.all():
-            break
+    if k >= d:
+        idx = _subsets(k, d)  # (S, d)
+        sub = np.moveaxis(g[:, :, idx], 2, 1)  # (B, S, d, d): subset s, rows, its columns
+        det = np.linalg.det(sub)  # (B, S)
+        good = np.abs(det) > _DET_TOL
+        rep = np.repeat(sub[:, :, None], d, axis=2)  # (B, S, d, d, d)
+        for i in range(d):
+            rep[:, :, i, :, i] = b[:, None, :]
+        coef = np.linalg.det(rep) / np.where(good, det, 1.0)[:, :, None]
+        ok |= np.any(good & np.all(coef >= -tol, axis=2), axis=1)
+        solid = np.any(good, axis=1)
+    else:
+        solid = np.zeros(bsz, dtype=bool)
+    flat = ~ok & ~solid
+    if flat.any():  # lower-dimensional generator sets: try every smaller face
+        rows = np.flatnonzero(flat)
+        for size in range(min(d - 1, k), 0, -1):
+            for sel in _subsets(k, size):
+                x, res = _lstsq(g[rows][:, :, sel], b[rows])
+                ok[rows] |= (res <= 1e-9) & np.all(x >= -tol, axis=1)
     return ok
 
 
@@ -133,48 +144,64 @@ def subset_critical_values(
     degree: int,
 ) -> NDArray[np.float64]:
     """Every s in (lo, hi) where a Cramer determinant of the system [columns(s)] x = b
-    vanishes, for every d-subset of the columns.
+    vanishes, for every subset of the columns.
 
-    ``columns_at(s)`` gives (S, d, k) columns for (S,) parameter values; each column must
-    be a polynomial of degree <= ``degree`` in s, and ``b`` (d,) constant.  A d × d
-    determinant with c moving columns is then a polynomial of degree <= c·degree; it is
-    recovered exactly by sampling and its real roots are returned.
+    ``columns_at(s)`` gives (S, d, k) columns for (S,) parameter values; each d × d
+    determinant formed from them (and from b) must be a polynomial of degree <= ``degree``
+    in s (1 when one column moves affinely, 2 when two do).  It is recovered exactly from
+    degree + 1 samples and its real roots in (lo, hi) are returned.  Lower-dimensional
+    faces contribute the roots of the minors that decide whether b lies in their span.
     """
     b = np.asarray(b, dtype=float)
-    probe = columns_at(np.array([lo]))
-    d, k = probe.shape[1], probe.shape[2]
-    deg = degree * min(d, k)
-    ss = np.linspace(lo, hi, deg + 1) if hi > lo else np.array([lo])
-    cols = columns_at(ss)  # (S, d, k)
-    roots: list[float] = []
-    for size in range(min(d, k), 0, -1):
-        for idx in itertools.combinations(range(k), size):
-            sub = cols[:, :, idx]
-            mats = [sub]
-            if size == d:
-                for i in range(size):
-                    m = sub.copy()
-                    m[:, :, i] = b
-                    mats.append(m)
-                vals = [np.linalg.det(m) for m in mats]
-            else:  # a face of lower dimension: b in its span where a (size+1)-minor vanishes
-                aug = np.concatenate([sub, np.broadcast_to(b[None, :, None], (len(ss), d, 1))], 2)
-                vals = [np.linalg.det(aug[:, rows, :]) for rows in
-                        itertools.combinations(range(d), size + 1)]
-            for v in vals:
-                roots.extend(_poly_roots(ss, v, lo, hi))
-    return np.asarray(roots, dtype=float)
+    if not hi > lo:
+        return np.empty(0)
+    ss = np.linspace(lo, hi, degree + 1)
+    cols = columns_at(ss)  # (P, d, k)
+    npts, d, k = cols.shape
+    vals = []
+    if k >= d:
+        idx = _subsets(k, d)
+        sub = np.moveaxis(cols[:, :, idx], 2, 1)  # (P, S, d, d)
+        rep = np.repeat(sub[:, :, None], d + 1, axis=2)  # slot 0: the subset itself
+        for i in range(d):
+            rep[:, :, i + 1, :, i] = b[None, None, :]
+        vals.append(np.linalg.det(rep).reshape(npts, -1))
+    for size in range(min(d - 1, k), 0, -1):  # b in the span of a face: (size+1)-minors
+        idx = _subsets(k, size)
+        face = np.moveaxis(cols[:, :, idx], 2, 1)  # (P, S, d, size)
+        aug = np.concatenate([face, np.broadcast_to(b[None, None, :, None],
+                                                    (npts, len(idx), d, 1))], axis=3)
+        rows = _subsets(d, size + 1)
+        minors = aug[:, :, rows, :]  # (P, S, R, size+1, size+1)
+        vals.append(np.linalg.det(minors).reshape(npts, -1))
+    v = np.concatenate(vals, axis=1)  # (P, Q): each column a polynomial sampled at ss
+    return _poly_roots(ss, v, lo, hi)
 
 
-def _poly_roots(ss, vals, lo, hi) -> list[float]:
-    if ss.size < 2:
-        return []
-    coef = np.polyfit(ss - lo, vals, ss.size - 1)
-    scale = max(np.max(np.abs(vals)), 1e-300)
-    coef[np.abs(coef) < 1e-13 * scale] = 0.0
-    coef = np.trim_zeros(coef, "f")
-    if coef.size <= 1:
-        return []
-    r = np.roots(coef)
-    r = r[np.abs(r.imag) <= 1e-9 * (1 + np.abs(r.real))].real + lo
-    return [float(x) for x in r if lo < x < hi]
+def _poly_roots(ss: NDArray[np.float64], v: NDArray[np.float64], lo: float, hi: float):
+    """Real roots in (lo, hi) of the polynomials (degree <= 2) sampled as the columns of v."""
+    x = (ss - lo) / (hi - lo)  # well-conditioned variable on [0, 1]
+    vander = np.vander(x, len(x))  # highest power first
+    coef = np.linalg.solve(vander, v)  # (deg + 1, Q)
+    scale = np.maximum(np.max(np.abs(v), axis=0), 1e-300)
+    coef[np.abs(coef) < 1e-12 * scale] = 0.0
+    roots = []
+    if coef.shape[0] == 2:
+        a1, a0 = coef
+        nz = a1 != 0
+        roots.append(-a0[nz] / a1[nz])
+    elif coef.shape[0] == 3:
+        a2, a1, a0 = coef
+        lin = (a2 == 0) & (a1 != 0)
+        roots.append(-a0[lin] / a1[lin])
+        q = a2 != 0
+        disc = a1[q] ** 2 - 4 * a2[q] * a0[q]
+        real = disc >= 0
+        sq = np.sqrt(disc[real])
+        a2r, a1r = a2[q][real], a1[q][real]
+        roots += [(-a1r + sq) / (2 * a2r), (-a1r - sq) / (2 * a2r)]
+    else:  # pragma: no cover - only degrees 1 and 2 occur
+        raise ValueError(f"degree: expected 1 or 2, got {coef.shape[0] - 1}")
+    r = np.concatenate(roots) if roots else np.empty(0)
+    r = lo + r * (hi - lo)
+    return r[(r > lo) & (r < hi)]

@@ -222,7 +222,7 @@ def wedge_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
         marker[:, 0, -n_a:] = 1.0
         return np.concatenate([cols3, marker], axis=1)
 
-    cuts = subset_critical_values(columns, b4, f.lo, f.hi, 1)
+    cuts = subset_critical_values(columns, b4, f.lo, f.hi, 2 if n_a == 2 else 1)
     return cells_where(
         lambda z: in_cone(np.broadcast_to(b4, (len(z), 4)), columns(z)), f.lo, f.hi, cuts)
 
@@ -241,7 +241,7 @@ def pinch_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
     def columns(z):
         return _columns(pair, f, 0, 0, f.p0 + z[:, None] * f.u, full=True, table=False)
 
-    cuts = subset_critical_values(columns, b, f.lo, f.hi, 1)
+    cuts = subset_critical_values(columns, b, f.lo, f.hi, 2 if pair.mu_t > 0 else 1)
     return cells_where(
         lambda z: in_cone(np.broadcast_to(b, (len(z), 3)), columns(z)), f.lo, f.hi, cuts)
 
