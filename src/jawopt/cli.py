@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import warnings
 from collections.abc import Sequence
@@ -66,6 +67,39 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("file", metavar="FILE", type=Path)
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(run=_cmd_poses)
+
+    p = sub.add_parser(
+        "topple",
+        help="toppling analysis: feasible tip heights per edge pair",
+        description=(
+            "Print θ_t, the feasible pushing- and toppling-tip heights for every pair of tip "
+            "edges, and why the rest fails. Angles in degrees, lengths in the instance's units."
+        ),
+    )
+    p.add_argument("file", metavar="FILE", type=Path)
+    p.add_argument(
+        "--theta-deg",
+        type=float,
+        nargs="+",
+        metavar="DEG",
+        help="also print H_j and J_j at these rotations (at the chosen z_A′)",
+    )
+    p.add_argument(
+        "--plot",
+        type=Path,
+        metavar="OUT.png",
+        help="draw H_j(θ) and J_j(θ) of the best pair (PNG, SVG or PDF)",
+    )
+    p.add_argument(
+        "--theta-step-deg", type=float, default=2.0, help="θ sampling step in degrees (default 2)"
+    )
+    p.add_argument(
+        "--z-samples",
+        type=_positive_int,
+        default=5,
+        help="pushing-tip heights tried per pair (default 5)",
+    )
+    p.set_defaults(run=_cmd_topple)
 
     p = sub.add_parser(
         "closure-compare",
@@ -164,6 +198,82 @@ def _cmd_poses(args: argparse.Namespace) -> int:
             f"{r['edge']:>5} {r['rotation_deg']:>11.3f} {r['com_fraction']:>8.3f} "
             f"{r['com_height']:>11.4g} {r['margin']:>7.3f}{mark}"
         )
+    return EXIT_OK
+
+
+def _cmd_topple(args: argparse.Namespace) -> int:
+    from jawopt.errors import InvalidInstanceError
+    from jawopt.mechanics.analysis import analyse_toppling
+    from jawopt.mechanics.feasible import FeasibilityOptions
+    from jawopt.mechanics.functions import TipPair, jamming_height, rolling_height
+
+    if not (0 < args.theta_step_deg <= 15):
+        raise InvalidInstanceError(
+            f"--theta-step-deg: expected a step in (0, 15] degrees, got {args.theta_step_deg}"
+        )
+    if args.plot is not None and args.plot.suffix.lower() not in (".png", ".svg", ".pdf"):
+        raise InvalidInstanceError(
+            f"--plot: expected a .png, .svg or .pdf file name, got {str(args.plot)!r}"
+        )
+    inst = _load(args.file)
+    opts = FeasibilityOptions(
+        theta_step=math.radians(args.theta_step_deg), z_ap_samples=args.z_samples
+    )
+    report = analyse_toppling(inst, opts)
+    f = inst.friction
+    sense = "clockwise, solved mirrored" if report.mirrored else "counter-clockwise"
+    print(
+        f"{inst.name or args.file.stem}: θ_t = {math.degrees(report.theta_t):.3f}°, "
+        f"θ_d = {math.degrees(report.theta_d):.3f}° ({sense}), θ_max = "
+        f"{math.degrees(report.theta_max):.3f}°; μ_s ≤ {f.mu_s_max:.4g}, μ_t ∈ "
+        f"[{f.mu_t_min:.4g}, {f.mu_t_max:.4g}], ε = {inst.epsilon:g} {inst.units}"
+    )
+    for pair in report.pairs:
+        head = f"A′ on e_{report.label(pair.i)}, A on e_{report.label(pair.j)}"
+        if not pair.feasible:
+            print(f"\n{head}: no feasible heights — {pair.reason}")
+        else:
+            z_ap, z_a, tol = pair.best()
+            print(f"\n{head}: feasible; best z_A′ = {z_ap:.4g}, z_A = {z_a:.4g} ± {tol:.3g}")
+        print(
+            f"  z_A′ candidates (on the edge over the motion, pushing safe): {pair.z_ap_candidates}"
+        )
+        for s in pair.samples:
+            tail = f"z_A ∈ {s.z_a}" if not s.z_a.empty else f"none: {s.reason}"
+            print(f"  z_A′ = {s.z_ap:<10.4g} θ_f = {math.degrees(s.theta_f):7.3f}°  {tail}")
+        for line in pair.exclusions:
+            print(f"  excluded: {line}")
+        if args.theta_deg:
+            best = pair.best()
+            z_ap = best[0] if best else pair.z_ap_candidates.lo
+            if math.isfinite(z_ap):
+                for deg in args.theta_deg:
+                    th = math.radians(deg)
+                    tp = TipPair(report.part, pair.i, pair.j, f.mu_s_max, f.mu_t_max)
+                    print(
+                        f"  θ = {deg:g}°: H_j = {rolling_height(tp, th, z_ap):.6g}, "
+                        f"J_j = {jamming_height(tp, th, z_ap):.6g} (z_A′ = {z_ap:.4g}, μ_t,max)"
+                    )
+    diagnosis = report.diagnosis()
+    if diagnosis:
+        print(f"\nno toppling design: {diagnosis}")
+    if args.plot is not None:
+        from jawopt.plots import plot_geometric_functions
+
+        pairs = report.feasible_pairs or list(report.pairs)
+        if pairs:
+            best_pair = max(pairs, key=lambda p: (p.best() or (0, 0, -1))[2])
+            plot_geometric_functions(
+                report,
+                best_pair,
+                args.plot,
+                mu_s_max=f.mu_s_max,
+                mu_t_min=f.mu_t_min,
+                mu_t_max=f.mu_t_max,
+                epsilon=inst.epsilon,
+                title=inst.name,
+            )
+            print(f"\nplot written to {args.plot}")
     return EXIT_OK
 
 

@@ -39,6 +39,10 @@ class Tolerances:
         the interior-point solver's accuracy (~1e-8).
     rank : float
         Relative singular-value threshold for the rank of a wrench matrix.
+    mode_slack : float
+        Least slack τ (relative to the jaw speed) for a contact mode's kinematics LP to
+        count as strictly feasible; above Clarabel's accuracy (~1e-8) so that a twist that
+        is zero up to round-off is not taken for a motion.
     """
 
     length: float = 1e-9
@@ -48,6 +52,7 @@ class Tolerances:
     closure: float = 1e-9
     closure_lp: float = 1e-7
     rank: float = 1e-9
+    mode_slack: float = 1e-7
 
     def __post_init__(self) -> None:
         for name in (
@@ -58,6 +63,7 @@ class Tolerances:
             "closure",
             "closure_lp",
             "rank",
+            "mode_slack",
         ):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and value >= 0 and value < 1):

@@ -72,7 +72,7 @@ def wrench(f: ArrayLike, r: ArrayLike, scale: float = 1.0) -> NDArray[np.float64
     return np.concatenate([f, m[..., None]], axis=-1)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _subsets(k: int, size: int) -> NDArray[np.intp]:
     return np.array(list(itertools.combinations(range(k), size)), dtype=np.intp).reshape(-1, size)
 
@@ -169,8 +169,9 @@ def subset_critical_values(
     for size in range(min(d - 1, k), 0, -1):  # b in the span of a face: (size+1)-minors
         idx = _subsets(k, size)
         face = np.moveaxis(cols[:, :, idx], 2, 1)  # (P, S, d, size)
-        aug = np.concatenate([face, np.broadcast_to(b[None, None, :, None],
-                                                    (npts, len(idx), d, 1))], axis=3)
+        aug = np.concatenate(
+            [face, np.broadcast_to(b[None, None, :, None], (npts, len(idx), d, 1))], axis=3
+        )
         rows = _subsets(d, size + 1)
         minors = aug[:, :, rows, :]  # (P, S, R, size+1, size+1)
         vals.append(np.linalg.det(minors).reshape(npts, -1))

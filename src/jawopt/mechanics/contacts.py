@@ -77,8 +77,13 @@ def edge_at(part: Part, k: int, theta: float) -> EdgeAtAngle:
     r = rotation_matrix(theta)
     a = r @ part.vertices[k % part.n]
     b = r @ part.vertices[(k + 1) % part.n]
-    return EdgeAtAngle(int(k % part.n), a, b, r @ part.inward_normals[k % part.n],
-                       float(part.edge_lengths[k % part.n]))
+    return EdgeAtAngle(
+        int(k % part.n),
+        a,
+        b,
+        r @ part.inward_normals[k % part.n],
+        float(part.edge_lengths[k % part.n]),
+    )
 
 
 def left_chain(part: Part, theta: float, margin: float = 1e-9) -> list[int]:

@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jawopt.mechanics.cones import cone_generators, in_cone, subset_critical_values, tangent, wrench
-from jawopt.mechanics.contacts import EdgeAtAngle, edge_at, twist_two_tips
+from jawopt.mechanics.contacts import EdgeAtAngle, edge_at
 from jawopt.mechanics.intervals import Intervals, cells_where
 from jawopt.part import Part
 
@@ -128,19 +128,24 @@ def _gravity_b(pair: TipPair, f: _Frame) -> NDArray[np.float64]:
     return np.array([0.0, 1.0, f.com[0] / pair.scale])
 
 
-def _columns(pair: TipPair, f: _Frame, sig_p: int, sig_a: int, p_a, *, table: bool = True,
-             full: bool = False) -> NDArray[np.float64]:
+def _columns(
+    pair: TipPair, f: _Frame, sig_p: int, sig_a: int, p_a, *, table: bool = True, full: bool = False
+) -> NDArray[np.float64]:
     """(S, 3, k) wrench columns of the contact cone generators at heights with points p_a.
 
     P and A′ do not move with z_A; A's columns are affine in z_A.  A sliding contact
     contributes one cone edge, a sticking one (σ = 0) or ``full`` both.
     """
     ga = cone_generators(f.ej.normal, pair.mu_t, 0 if full else sig_a)
-    fixed = [wrench(g, f.p_ap, pair.scale) for g in
-             cone_generators(f.ei.normal, pair.mu_t, 0 if full else f.sigma_ap)]
+    fixed = [
+        wrench(g, f.p_ap, pair.scale)
+        for g in cone_generators(f.ei.normal, pair.mu_t, 0 if full else f.sigma_ap)
+    ]
     if table:
-        fixed = [wrench(g, (0.0, 0.0), pair.scale) for g in
-                 cone_generators(_NORMAL_UP, pair.mu_s, 0 if full else sig_p)] + fixed
+        fixed = [
+            wrench(g, (0.0, 0.0), pair.scale)
+            for g in cone_generators(_NORMAL_UP, pair.mu_s, 0 if full else sig_p)
+        ] + fixed
     s_count = len(p_a)
     cols = np.empty((s_count, 3, len(fixed) + len(ga)))
     for c, w in enumerate(fixed):
@@ -224,7 +229,8 @@ def wedge_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
 
     cuts = subset_critical_values(columns, b4, f.lo, f.hi, 2 if n_a == 2 else 1)
     return cells_where(
-        lambda z: in_cone(np.broadcast_to(b4, (len(z), 4)), columns(z)), f.lo, f.hi, cuts)
+        lambda z: in_cone(np.broadcast_to(b4, (len(z), 4)), columns(z)), f.lo, f.hi, cuts
+    )
 
 
 def pinch_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
@@ -243,7 +249,8 @@ def pinch_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
 
     cuts = subset_critical_values(columns, b, f.lo, f.hi, 2 if pair.mu_t > 0 else 1)
     return cells_where(
-        lambda z: in_cone(np.broadcast_to(b, (len(z), 3)), columns(z)), f.lo, f.hi, cuts)
+        lambda z: in_cone(np.broadcast_to(b, (len(z), 3)), columns(z)), f.lo, f.hi, cuts
+    )
 
 
 def rolling_height(pair: TipPair, theta: float, z_ap: float) -> float:

@@ -26,6 +26,7 @@ from jawopt.errors import SolverError
 from jawopt.mechanics.cones import tangent
 from jawopt.mechanics.contacts import edge_at
 from jawopt.mechanics.functions import TipPair
+from jawopt.tolerances import DEFAULT_TOLERANCES, Tolerances
 
 __all__ = [
     "Contact",
@@ -38,7 +39,6 @@ __all__ = [
     "rest_possible",
 ]
 
-_TAU_MIN = 1e-9
 _STATES = ("sticking", "sliding+", "sliding-")
 
 
@@ -112,9 +112,15 @@ def _solve(q, a_eq, b_eq, a_in, b_in, bounds_tau=None):
     # a second opinion from HiGHS before calling it a solver failure
     from scipy.optimize import linprog
 
-    res = linprog(q, A_ub=-a_in if len(a_in) else None, b_ub=-np.asarray(b_in) if len(a_in) else None,
-                  A_eq=a_eq if len(a_eq) else None, b_eq=b_eq if len(a_eq) else None,
-                  bounds=(None, None), method="highs")
+    res = linprog(
+        q,
+        A_ub=-a_in if len(a_in) else None,
+        b_ub=-np.asarray(b_in) if len(a_in) else None,
+        A_eq=a_eq if len(a_eq) else None,
+        b_eq=b_eq if len(a_eq) else None,
+        bounds=(None, None),
+        method="highs",
+    )
     if res.status == 0:
         return True, res.x
     if res.status == 2:
@@ -251,6 +257,7 @@ def mode_possible(
     omega_sign: int = 0,
     scale: float = 1.0,
     exclude: Sequence[tuple[str, ...]] = (),
+    tol: Tolerances = DEFAULT_TOLERANCES,
 ) -> ModeResult:
     """Try every assignment of states (one option list per contact); possible if any is."""
     last = ModeResult(name, False)
@@ -258,7 +265,7 @@ def mode_possible(
         if tuple(states) in exclude:
             continue
         tau, twist = kinematics_lp(contacts, states, omega_sign=omega_sign)
-        if tau <= _TAU_MIN:
+        if tau <= tol.mode_slack:
             last = ModeResult(name, False, tuple(states), tau, twist)
             continue
         forces = forces_lp(contacts, states, com=com, scale=scale)
@@ -298,17 +305,24 @@ def possible_modes(pair: TipPair, theta: float, z_ap: float, z_a: float) -> dict
     com = _com(pair, theta)
     scale = pair.scale
     out = {
-        "rolling": mode_possible("rolling", contacts, [_STATES] * 3, com=com, omega_sign=1,
-                                 scale=scale),
-        "liftoff": mode_possible("liftoff", contacts, [("separating",), _STATES, _STATES],
-                                 com=com, scale=scale,
-                                 exclude=[("separating", "sticking", "sticking")]),
+        "rolling": mode_possible(
+            "rolling", contacts, [_STATES] * 3, com=com, omega_sign=1, scale=scale
+        ),
+        "liftoff": mode_possible(
+            "liftoff",
+            contacts,
+            [("separating",), _STATES, _STATES],
+            com=com,
+            scale=scale,
+            exclude=[("separating", "sticking", "sticking")],
+        ),
     }
     wedge = forces_lp(contacts, ["full"] * 3, com=None, normal_at_least={"A": 1.0}, scale=scale)
     out["wedge"] = ModeResult("wedge", wedge is not None, ("full",) * 3, forces=wedge)
     pinch = forces_lp(contacts, ["separating", "full", "full"], com=com, scale=scale)
-    out["pinch"] = ModeResult("pinch", pinch is not None, ("separating", "full", "full"),
-                              forces=pinch)
+    out["pinch"] = ModeResult(
+        "pinch", pinch is not None, ("separating", "full", "full"), forces=pinch
+    )
     return out
 
 
@@ -316,8 +330,10 @@ def rest_possible(pair: TipPair, theta: float, z_ap: float) -> ModeResult:
     """Fall phase: can the part rest on P and A′ alone (full cones, gravity)?"""
     ei = edge_at(pair.part, pair.i, theta)
     p_ap = ei.point_at_height(z_ap)
-    contacts = [Contact("P", (0.0, 0.0), (0.0, 1.0), pair.mu_s),
-                Contact("A'", tuple(p_ap), tuple(ei.normal), pair.mu_t, (pair.v_l, 0.0))]
+    contacts = [
+        Contact("P", (0.0, 0.0), (0.0, 1.0), pair.mu_s),
+        Contact("A'", tuple(p_ap), tuple(ei.normal), pair.mu_t, (pair.v_l, 0.0)),
+    ]
     f = forces_lp(contacts, ["full", "full"], com=_com(pair, theta), scale=pair.scale)
     return ModeResult("rest", f is not None, ("full", "full"), forces=f)
 
@@ -341,10 +357,12 @@ def pushing_modes(pair: TipPair, z_ap: float) -> dict[str, ModeResult]:
     com = _com(pair, 0.0)
     scale = pair.scale
     # sliding right along the table: t = (-1, 0), so the part moves along -t: "sliding-"
-    slide = mode_possible("sliding", contacts, [("sliding-",), ("sliding-",), ("sticking",)],
-                          com=com, scale=scale)
-    rolling = mode_possible("premature rolling", contacts, [("separating",), _STATES, _STATES],
-                            com=com, scale=scale)
+    slide = mode_possible(
+        "sliding", contacts, [("sliding-",), ("sliding-",), ("sticking",)], com=com, scale=scale
+    )
+    rolling = mode_possible(
+        "premature rolling", contacts, [("separating",), _STATES, _STATES], com=com, scale=scale
+    )
     jam = forces_lp(contacts, ["full"] * 3, com=None, normal_at_least={"A'": 1.0}, scale=scale)
     return {
         "sliding": slide,

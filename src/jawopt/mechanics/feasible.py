@@ -1,0 +1,390 @@
+"""Feasible tip heights of a tip-edge pair over the whole motion (MODEL.md §4.2–4.4).
+
+For the pushing tip A′ on left edge e_i and the toppling tip A on right edge e_j, and a
+desired rotation θ_d, find the heights (z_A′, z_A) at which closing the gripper pushes the
+part, topples it about P to θ_end = min(θ_f, θ_d), lets it fall on to θ_d, for every
+friction value in the ranges.
+
+The conditions, in order (the first that fails is the diagnosis):
+
+1. e_i faces the left jaw at 0 and at θ_d, e_j faces the right jaw at 0;
+2. A′ stays on e_i, at least ε from its vertices, for θ in [0, θ_d] (a fixed height on the
+   jaw: the intersection of the edge's height ranges);
+3. pushing at θ = 0 is safe (sliding, no premature rolling, no jamming) for every sampled
+   jaw friction at μ_s,max;
+4. for each sampled z_A′: the fall from θ_f to θ_d does not stop early (no rest on
+   {P, A′} in (θ_f, θ_d) at any friction corner);
+5. for each θ in the sampled [0, θ_end]: z_A on e_j with ε clearance, in the rolling set
+   for every sampled μ_t (at μ_s,max), outside the wedge set and outside the pinch set (at
+   μ_s,max, μ_t,max).
+
+Friction (MODEL.md §4.3): H is non-decreasing in μ_s (so μ_s,max), but not monotone in
+μ_t, so the rolling set is intersected over ``mu_t_samples`` values spread over
+[μ_t,min, μ_t,max]; the wedge and pinch sets only grow with the cones, so their worst case
+is (μ_s,max, μ_t,max); premature rolling is worst at μ_t,min and jamming at μ_t,max, both
+covered by the samples; θ_f is taken at the friction corner that maximises it and the next
+rest window at the corner that minimises it.
+
+Sampling (MODEL.md §4.4): θ on a grid of ``theta_step`` plus 0, θ_t and θ_end, with a
+golden-section refinement around the angle that binds each end of the feasible set; z_A′
+on ``z_ap_samples`` heights spread over its candidate range.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from jawopt.mechanics.contacts import edge_at, theta_t
+from jawopt.mechanics.functions import TipPair, pinch_set, rolling_set, wedge_set
+from jawopt.mechanics.intervals import Intervals
+from jawopt.mechanics.phases import pushing_safe_set, rest_windows
+from jawopt.part import Part
+
+__all__ = [
+    "DEFAULT_OPTIONS",
+    "FeasibilityOptions",
+    "HeightSample",
+    "PairFeasibility",
+    "feasible_tip_heights",
+    "mu_t_values",
+    "tip_heights_at",
+]
+
+
+@dataclass(frozen=True)
+class FeasibilityOptions:
+    """Sampling choices (documented in docs/mechanics.md).
+
+    Attributes
+    ----------
+    theta_step : float, radians (default 2°)
+    mu_t_step : float, spacing of the fixed grid of jaw-friction values (multiples of the
+        step inside [μ_t,min, μ_t,max], plus both ends) at which the rolling set is
+        intersected; a fixed grid makes widening the range add samples, never move them
+    z_ap_samples : int, pushing-tip heights tried
+    rest_step : float, radians, scan step for the rest windows (default 0.25°)
+    refine : bool, golden-section refinement of the binding angles
+    """
+
+    theta_step: float = math.radians(2.0)
+    mu_t_step: float = 0.1
+    z_ap_samples: int = 5
+    rest_step: float = math.radians(0.25)
+    refine: bool = True
+
+    def __post_init__(self) -> None:
+        if not (0 < self.theta_step <= math.radians(15)):
+            raise ValueError(f"theta_step: expected (0, 15°] in radians, got {self.theta_step}")
+        if not self.mu_t_step > 0 or self.z_ap_samples < 1:
+            raise ValueError(
+                f"mu_t_step must be > 0 and z_ap_samples >= 1, got {self.mu_t_step}, "
+                f"{self.z_ap_samples}"
+            )
+
+
+DEFAULT_OPTIONS = FeasibilityOptions()
+
+
+@dataclass(frozen=True)
+class HeightSample:
+    """Feasible toppling-tip heights for one pushing-tip height.
+
+    Attributes
+    ----------
+    z_ap : float
+    z_a : Intervals, feasible heights of A
+    theta_f : float, end of the driven phase (max over the friction corners)
+    theta_end : float, min(θ_f, θ_d)
+    reason : str, why ``z_a`` is empty ("" when it is not)
+    """
+
+    z_ap: float
+    z_a: Intervals
+    theta_f: float
+    theta_end: float
+    reason: str = ""
+
+
+@dataclass(frozen=True)
+class PairFeasibility:
+    """The feasible tip heights of one tip-edge pair (e_i, e_j).
+
+    Attributes
+    ----------
+    i, j : int, canonical edge indices of the placed part
+    z_ap_candidates : Intervals, z_A′ heights that pass conditions 1–3
+    samples : tuple of HeightSample
+    reason : str, the first condition that fails for every height ("" when feasible)
+    exclusions : tuple of str, what removed each excluded height range, in words
+    """
+
+    i: int
+    j: int
+    z_ap_candidates: Intervals
+    samples: tuple[HeightSample, ...] = ()
+    reason: str = ""
+    exclusions: tuple[str, ...] = field(default=())
+
+    @property
+    def feasible(self) -> bool:
+        return any(not s.z_a.empty for s in self.samples)
+
+    @property
+    def feasible_z_ap(self) -> Intervals:
+        """The sampled z_A′ values with a non-empty z_A set (as degenerate intervals)."""
+        return Intervals.from_spans((s.z_ap, s.z_ap) for s in self.samples if not s.z_a.empty)
+
+    def best(self) -> tuple[float, float, float] | None:
+        """(z_A′, z_A, tolerance): the sample and height with the widest z_A margin.
+
+        The tolerance is the half-width of the widest feasible z_A span (its centre is the
+        chosen z_A); ties go to the lower z_A′ (a longer pushing module).
+        """
+        best = None
+        for s in self.samples:
+            span = s.z_a.widest()
+            if span is None:
+                continue
+            tolerance = 0.5 * (span[1] - span[0])
+            key = (round(tolerance, 12), -s.z_ap)
+            if best is None or key > best[0]:
+                best = (key, (s.z_ap, 0.5 * (span[0] + span[1]), tolerance))
+        return None if best is None else best[1]
+
+
+def _facing(part: Part, k: int, theta: float, side: int) -> bool:
+    n = edge_at(part, k, theta).normal
+    return bool(side * n[0] > 1e-9)
+
+
+def _edge_height_range(part: Part, k: int, thetas: np.ndarray, epsilon: float) -> Intervals:
+    lo, hi = -math.inf, math.inf
+    for th in thetas:
+        a, b = edge_at(part, k, float(th)).heights(epsilon)
+        lo, hi = max(lo, a), min(hi, b)
+    return Intervals.of((max(lo, 0.0), hi)) if hi >= max(lo, 0.0) else Intervals()
+
+
+def mu_t_values(mu_t_min: float, mu_t_max: float, step: float) -> list[float]:
+    """The jaw-friction samples: both ends and the multiples of ``step`` between them."""
+    inner = np.arange(math.floor(mu_t_min / step) + 1, math.ceil(mu_t_max / step)) * step
+    inner = inner[(inner > mu_t_min + 1e-12) & (inner < mu_t_max - 1e-12)]
+    return sorted({float(mu_t_min), float(mu_t_max), *map(float, inner)})
+
+
+def feasible_tip_heights(
+    part: Part,
+    i: int,
+    j: int,
+    theta_d: float,
+    *,
+    epsilon: float = 0.0,
+    mu_s_max: float,
+    mu_t_min: float,
+    mu_t_max: float,
+    options: FeasibilityOptions = DEFAULT_OPTIONS,
+) -> PairFeasibility:
+    """Feasible (z_A′, z_A) for A′ on e_i and A on e_j (placed part, counter-clockwise θ_d).
+
+    See the module docstring for the conditions and the sampling.
+    """
+    tt = theta_t(part)
+    mus = mu_t_values(mu_t_min, mu_t_max, options.mu_t_step)
+    if not _facing(part, i, 0.0, +1):
+        return PairFeasibility(
+            i, j, Intervals(), reason=f"e_{i} does not face the left jaw at θ = 0"
+        )
+    if not _facing(part, i, theta_d, +1):
+        return PairFeasibility(
+            i,
+            j,
+            Intervals(),
+            reason=f"e_{i} no longer faces the left jaw at θ_d = {math.degrees(theta_d):.2f}° "
+            "(θ_d ≥ θ_max of the pushing edge)",
+        )
+    if not _facing(part, j, 0.0, -1):
+        return PairFeasibility(
+            i, j, Intervals(), reason=f"e_{j} does not face the right jaw at θ = 0"
+        )
+    n_theta = max(2, math.ceil(theta_d / (options.theta_step / 4)) + 1)
+    on_edge = _edge_height_range(part, i, np.linspace(0.0, theta_d, n_theta), epsilon)
+    if on_edge.empty:
+        return PairFeasibility(
+            i,
+            j,
+            Intervals(),
+            reason=f"no height of e_{i} stays on the edge (ε = {epsilon:g} from its vertices) "
+            f"while the part turns to θ_d = {math.degrees(theta_d):.2f}°",
+        )
+    safe = on_edge
+    exclusions = []
+    for mu_t in mus:
+        s, fails = pushing_safe_set(TipPair(part, i, j, mu_s_max, mu_t))
+        for name, where in fails.items():
+            cut = safe.intersect(where)
+            if not cut.empty:
+                exclusions.append(f"pushing: {name} at μ_t = {mu_t:.4g} for z_A′ in {cut}")
+        safe = safe.intersect(s)
+    if safe.empty:
+        return PairFeasibility(
+            i,
+            j,
+            on_edge,
+            reason="pushing fails at every height of e_"
+            f"{i} that stays on the edge: " + "; ".join(exclusions),
+            exclusions=tuple(exclusions),
+        )
+    samples = tuple(
+        _height_sample(part, i, j, theta_d, float(z), epsilon, mu_s_max, mus, tt, options)
+        for z in _spread(safe, options.z_ap_samples)
+    )
+    reason = ""
+    if not any(not s.z_a.empty for s in samples):
+        reason = samples[0].reason
+    return PairFeasibility(i, j, safe, samples, reason, tuple(exclusions))
+
+
+def _spread(safe: Intervals, count: int) -> list[float]:
+    """``count`` heights spread evenly (by length) over the candidate set, lowest first."""
+    total = safe.length
+    if count == 1 or total == 0:
+        return [safe.lo]
+    out = []
+    for t in np.linspace(0.0, total, count):
+        for a, b in safe:
+            if t <= (b - a) + 1e-15:
+                out.append(min(a + t, b))
+                break
+            t -= b - a
+    return sorted(set(out))
+
+
+def tip_heights_at(
+    part: Part,
+    i: int,
+    j: int,
+    theta_d: float,
+    z_ap: float,
+    *,
+    epsilon: float = 0.0,
+    mu_s_max: float,
+    mu_t_min: float,
+    mu_t_max: float,
+    options: FeasibilityOptions = DEFAULT_OPTIONS,
+) -> HeightSample:
+    """Feasible toppling-tip heights for one given pushing-tip height (conditions 4–5)."""
+    mus = mu_t_values(mu_t_min, mu_t_max, options.mu_t_step)
+    return _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, theta_t(part), options)
+
+
+def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, options) -> HeightSample:
+    corners = [(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])]
+    limit = max(theta_d, tt) + math.radians(1)
+    windows = [
+        rest_windows(TipPair(part, i, j, ms, mt), z_ap, min(limit, math.pi), options.rest_step)
+        for ms, mt in corners
+    ]
+    th_f = max(w.theta_f for w in windows)
+    th_end = min(th_f, theta_d)
+    if theta_d > th_f:
+        early = min(w.next_rest for w in windows)
+        if early < theta_d:
+            return HeightSample(
+                z_ap,
+                Intervals(),
+                th_f,
+                th_end,
+                f"the fall from θ_f = {math.degrees(th_f):.2f}° stops early: the part can rest on "
+                f"P and A′ at θ = {math.degrees(early):.2f}° < θ_d",
+            )
+    grid = np.unique(
+        np.concatenate(
+            [
+                np.linspace(0.0, th_end, max(2, math.ceil(th_end / options.theta_step) + 1)),
+                [th for th in (tt,) if 0 < th < th_end],
+            ]
+        )
+    )
+    worst = TipPair(part, i, j, mu_s_max, mus[-1])
+    rolls = [TipPair(part, i, j, mu_s_max, mt) for mt in mus]
+
+    def feasible_at(th: float) -> tuple[Intervals, str]:
+        if not _facing(part, j, th, -1):
+            return Intervals(), f"e_{j} stops facing the right jaw at θ = {math.degrees(th):.2f}°"
+        lo, hi = edge_at(part, j, th).heights(epsilon)
+        f = Intervals.of((max(lo, 0.0), hi)) if hi >= max(lo, 0.0) else Intervals()
+        if f.empty:
+            return f, f"e_{j} has no height ε from its vertices at θ = {math.degrees(th):.2f}°"
+        for pair in rolls:
+            f = f.intersect(rolling_set(pair, th, z_ap))
+        if f.empty:
+            return f, (
+                f"rolling is impossible on e_{j} at θ = {math.degrees(th):.2f}° "
+                f"(z_A′ = {z_ap:.4g}): H is above the edge"
+            )
+        f = f.subtract(wedge_set(worst, th, z_ap))
+        if f.empty:
+            return (
+                f,
+                f"the tips wedge the part at every rolling height at θ = {math.degrees(th):.2f}°",
+            )
+        f = f.subtract(pinch_set(worst, th, z_ap))
+        if f.empty:
+            return f, f"the part could lift off the table at θ = {math.degrees(th):.2f}°"
+        return f, ""
+
+    running = Intervals.of((-math.inf, math.inf))
+    per_theta = []
+    for th in grid:
+        f, why = feasible_at(float(th))
+        per_theta.append(f)
+        running = running.intersect(f)
+        if running.empty:
+            return HeightSample(
+                z_ap,
+                running,
+                th_f,
+                th_end,
+                why
+                or (f"no height of e_{j} works at all angles up to θ = {math.degrees(th):.2f}°"),
+            )
+    if options.refine and len(grid) > 2:
+        running = _refine(grid, per_theta, running, feasible_at)
+    reason = "" if not running.empty else "refinement between samples closed the gap"
+    return HeightSample(z_ap, running, th_f, th_end, reason)
+
+
+def _refine(grid, per_theta, running, feasible_at):
+    """Golden-section search around the angles that bind the ends of the running set."""
+    los = np.array([f.lo for f in per_theta])
+    his = np.array([f.hi for f in per_theta])
+    for values, sign in ((los, 1.0), (his, -1.0)):
+        k = int(np.argmax(sign * values))
+        if not (0 < k < len(grid) - 1):
+            continue
+        a, b = float(grid[k - 1]), float(grid[k + 1])
+        g = (math.sqrt(5) - 1) / 2
+        c, d = b - g * (b - a), a + g * (b - a)
+
+        def score(th, sign=sign):
+            f, _ = feasible_at(th)
+            nonlocal running
+            running = running.intersect(f)
+            return sign * (f.lo if sign > 0 else f.hi) if not f.empty else math.inf
+
+        fc, fd = score(c), score(d)
+        for _ in range(8):
+            if running.empty:
+                return running
+            if fc > fd:
+                b, d, fd = d, c, fc
+                c = b - g * (b - a)
+                fc = score(c)
+            else:
+                a, c, fc = c, d, fd
+                d = a + g * (b - a)
+                fd = score(d)
+    return running

@@ -1,0 +1,251 @@
+"""Pushing (θ = 0), the end of the driven phase θ_f, and the fall (MODEL.md §3, §4.1).
+
+Fast, closed-form counterparts of the LPs in :mod:`jawopt.mechanics.modes`:
+
+* :func:`pushing_safe_set` — pushing-tip heights z_A′ on e_i at which the part slides
+  (v_1, v_2 sliding right, A′ sticking), without premature rolling about v_2 and
+  without jamming.
+* :func:`rest_windows` — angles at which the part could rest on P and A′ alone (full
+  cones, gravity).  θ_f is the end of the window that starts at θ_t; a second window
+  opening below θ_d would stop the fall early.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from jawopt.mechanics.cones import cone_generators, in_cone, subset_critical_values, tangent, wrench
+from jawopt.mechanics.contacts import edge_at, theta_t
+from jawopt.mechanics.functions import TipPair
+from jawopt.mechanics.intervals import Intervals, cells_where
+
+__all__ = ["RestWindows", "pushing_safe_set", "rest_possible_fast", "rest_windows", "theta_f"]
+
+_UP = np.array([0.0, 1.0])
+
+
+def _push_frame(pair: TipPair):
+    part = pair.part
+    ei = edge_at(part, pair.i, 0.0)
+    if abs(ei.b[1] - ei.a[1]) <= 1e-12 * ei.length:
+        return None
+    lo, hi = sorted((ei.a[1], ei.b[1]))
+    u = (ei.b - ei.a) / (ei.b[1] - ei.a[1])
+    p0 = ei.a - ei.a[1] * u
+    length = float(part.vertices[1][0])
+    com = part.com
+    return ei, max(lo, 0.0), hi, u, p0, length, com
+
+
+def pushing_safe_set(pair: TipPair) -> tuple[Intervals, dict[str, Intervals]]:
+    """Heights z_A′ on e_i (at θ = 0) at which pushing is safe, and where each check fails.
+
+    Returns
+    -------
+    safe : Intervals
+    failures : dict with the sets of heights where ``"no sliding"``,
+        ``"premature rolling"`` and ``"jamming"`` occur.
+
+    Notes
+    -----
+    Premature rolling (v_1 lifts, rotation ω < 0 about the table line): with v_2 and A′
+    maintained the twist is v_z = −ωL, v_x = v_L + ω k₂ with
+    k₂ = z_A′ + (n_z/n_x)(L − x_A′), so v_2 can stick or slide either way when k₂ > 0 and
+    only slides right when k₂ <= 0; A′ slides with the part moving up the jaw
+    (σ = sign((L − x_A′)/t_z)).  Each allowed state is a force test with gravity.
+    """
+    fr = _push_frame(pair)
+    if fr is None:
+        return Intervals(), {}
+    ei, lo, hi, u, p0, length, com = fr
+    scale = pair.scale
+    b = np.array([0.0, 1.0, com[0] / scale])
+    v2 = np.array([length, 0.0])
+    slide_right = cone_generators(_UP, pair.mu_s, -1)[0]  # part moves along −t = +x
+    w_v1 = wrench(slide_right, (0.0, 0.0), scale)
+    w_v2 = wrench(slide_right, v2, scale)
+    full_v1 = [wrench(g, (0.0, 0.0), scale) for g in cone_generators(_UP, pair.mu_s, 0)]
+    full_v2 = [wrench(g, v2, scale) for g in cone_generators(_UP, pair.mu_s, 0)]
+    ap_full = cone_generators(ei.normal, pair.mu_t, 0)
+    t_i = tangent(ei.normal)
+
+    def pts(z):
+        return p0 + z[:, None] * u
+
+    def cols(fixed, moving, z):
+        p = pts(z)
+        out = np.empty((len(z), 3, len(fixed) + len(moving)))
+        for c, w in enumerate(fixed):
+            out[:, :, c] = w
+        for c, g in enumerate(moving):
+            out[:, :, len(fixed) + c] = wrench(np.broadcast_to(g, p.shape), p, scale)
+        return out
+
+    def k2(z):
+        p = pts(z)
+        return z + ei.normal[1] / ei.normal[0] * (length - p[:, 0])
+
+    def ap_slip(z):
+        return np.sign((length - pts(z)[:, 0]) / t_i[1])
+
+    sliding_cols = lambda z: cols([w_v1, w_v2], ap_full, z)  # noqa: E731
+    cuts = list(subset_critical_values(sliding_cols, b, lo, hi, 2 if pair.mu_t > 0 else 1))
+    sliding = cells_where(
+        lambda z: in_cone(np.broadcast_to(b, (len(z), 3)), sliding_cols(z)), lo, hi, cuts
+    )
+
+    # premature rolling: breakpoints where k2 = 0 or A′'s slip flips (x_A′ = L)
+    c_n = ei.normal[1] / ei.normal[0]
+    slope = 1 - c_n * u[0]
+    pcuts = []
+    if slope != 0:
+        pcuts.append(-(c_n * (length - p0[0])) / slope)
+    if u[0] != 0:
+        pcuts.append((length - p0[0]) / u[0])
+    for sig in (-1, 1):
+        d = cone_generators(ei.normal, pair.mu_t, sig)
+        for fixed in ([w_v2], full_v2):
+            pcuts += list(
+                subset_critical_values(lambda z, f=fixed, d=d: cols(f, d, z), b, lo, hi, 1)
+            )
+
+    def premature(z):
+        ok = np.zeros(len(z), dtype=bool)
+        kk = k2(z)
+        sg = ap_slip(z)
+        for sig in (-1.0, 0.0, 1.0):
+            for free in (False, True):
+                sel = (sg == sig) & ((kk > 0) == free)
+                if not sel.any():
+                    continue
+                d = cone_generators(ei.normal, pair.mu_t, int(sig))
+                fixed = full_v2 if free else [w_v2]
+                ok[sel] = in_cone(np.broadcast_to(b, (int(sel.sum()), 3)), cols(fixed, d, z[sel]))
+        return ok
+
+    rolling = cells_where(premature, lo, hi, pcuts)
+
+    b4 = np.array([0.0, 0.0, 0.0, 1.0])
+
+    def jam_cols(z):
+        c3 = cols(full_v1 + full_v2, ap_full, z)
+        marker = np.zeros((len(z), 1, c3.shape[2]))
+        marker[:, 0, -len(ap_full) :] = 1.0
+        return np.concatenate([c3, marker], axis=1)
+
+    jcuts = subset_critical_values(jam_cols, b4, lo, hi, 2 if pair.mu_t > 0 else 1)
+    jamming = cells_where(
+        lambda z: in_cone(np.broadcast_to(b4, (len(z), 4)), jam_cols(z)), lo, hi, jcuts
+    )
+    safe = sliding.subtract(rolling).subtract(jamming)
+    return safe, {
+        "no sliding": Intervals.of((lo, hi)).subtract(sliding),
+        "premature rolling": rolling,
+        "jamming": jamming,
+    }
+
+
+def rest_possible_fast(
+    pair: TipPair, thetas: NDArray[np.float64], z_ap: float
+) -> NDArray[np.bool_]:
+    """Whether the part can rest on P and A′ (full cones, gravity) at each θ, vectorised."""
+    thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
+    part, scale = pair.part, pair.scale
+    out = np.zeros(thetas.shape, dtype=bool)
+    cols = np.empty((len(thetas), 3, 4))
+    b = np.empty((len(thetas), 3))
+    valid = np.zeros(len(thetas), dtype=bool)
+    for idx, th in enumerate(thetas):
+        ei = edge_at(part, pair.i, float(th))
+        lo, hi = sorted((ei.a[1], ei.b[1]))
+        if not (lo - 1e-12 <= z_ap <= hi + 1e-12) or abs(ei.b[1] - ei.a[1]) < 1e-12:
+            continue
+        p = ei.point_at_height(z_ap)
+        gens = [wrench(g, (0.0, 0.0), scale) for g in cone_generators(_UP, pair.mu_s, 0)]
+        gens = (gens * 2)[:2]
+        gens += [wrench(g, p, scale) for g in cone_generators(ei.normal, pair.mu_t, 0)]
+        gens = gens + [gens[-1]] * (4 - len(gens))
+        cols[idx] = np.stack(gens, axis=-1)
+        c, s = math.cos(th), math.sin(th)
+        b[idx] = (0.0, 1.0, (c * part.com[0] - s * part.com[1]) / scale)
+        valid[idx] = True
+    if valid.any():
+        out[valid] = in_cone(b[valid], cols[valid])
+    return out
+
+
+@dataclass(frozen=True)
+class RestWindows:
+    """Where the part could rest on {P, A′} between θ_t and an upper angle.
+
+    Attributes
+    ----------
+    theta_t : float
+    theta_f : float, end of the rest window starting at θ_t (θ_f = θ_t when there is none)
+    next_rest : float, start of the next rest window above θ_f (inf if none below the limit)
+    """
+
+    theta_t: float
+    theta_f: float
+    next_rest: float
+
+
+def _bisect(pred, a: float, b: float, fa: bool, iters: int = 50) -> float:
+    """Transition point of a boolean function between a (value fa) and b (value not fa)."""
+    for _ in range(iters):
+        m = 0.5 * (a + b)
+        if bool(pred(np.array([m]))[0]) == fa:
+            a = m
+        else:
+            b = m
+        if b - a < 1e-13:
+            break
+    return 0.5 * (a + b)
+
+
+def rest_windows(
+    pair: TipPair, z_ap: float, theta_hi: float, step: float = math.radians(0.25)
+) -> RestWindows:
+    """θ_f and the start of the next rest window on {P, A′}, scanning θ_t .. theta_hi.
+
+    Sampled every ``step`` with bisection at each transition to 1e-13 rad; a rest window
+    narrower than ``step`` can be missed (tests check that halving the step changes nothing
+    on the benchmark instances).
+    """
+    tt = theta_t(pair.part)
+
+    def pred(th):
+        return rest_possible_fast(pair, th, z_ap)
+
+    if theta_hi <= tt:
+        return RestWindows(tt, tt, math.inf)
+    n = max(2, math.ceil((theta_hi - tt) / step) + 1)
+    grid = np.linspace(tt, theta_hi, n)
+    grid[0] = tt + 1e-12
+    ok = pred(grid)
+    if not ok[0]:
+        theta_f = tt
+        k = 0
+    else:
+        off = np.flatnonzero(~ok)
+        if off.size == 0:
+            return RestWindows(tt, theta_hi, math.inf)
+        k = int(off[0])
+        theta_f = _bisect(pred, grid[k - 1], grid[k], True)
+    on = np.flatnonzero(ok[k:]) + k
+    on = on[on > k] if ok[0] else on
+    if on.size == 0:
+        return RestWindows(tt, theta_f, math.inf)
+    j = int(on[0])
+    nxt = _bisect(pred, grid[j - 1], grid[j], False) if j > 0 else grid[j]
+    return RestWindows(tt, theta_f, nxt)
+
+
+def theta_f(pair: TipPair, z_ap: float, theta_hi: float | None = None) -> float:
+    """θ_f for one friction value: where the driven phase really ends (MODEL.md §3)."""
+    hi = theta_hi if theta_hi is not None else pair.part.exterior_angle(0)
+    return rest_windows(pair, z_ap, hi).theta_f
