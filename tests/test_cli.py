@@ -128,3 +128,41 @@ def test_closure_compare_rejects_bad_numbers(capsys):
         main(["closure-compare", "--n", "0"])
     assert info.value.code == 2
     assert "expected a positive whole number, got 0" in capsys.readouterr().err
+
+
+def test_topple_prints_pairs_and_plots(tmp_path, capsys):
+    out_png = tmp_path / "h.png"
+    assert (
+        main(
+            [
+                "topple",
+                str(SQUARE),
+                "--theta-deg",
+                "0",
+                "20",
+                "--plot",
+                str(out_png),
+                "--theta-step-deg",
+                "3",
+                "--z-samples",
+                "5",
+            ]
+        )
+        == 0
+    )
+    out = capsys.readouterr().out
+    assert "θ_t = 45.000°" in out and "A′ on e_3, A on e_1: feasible" in out
+    assert "θ = 20°: H_j =" in out
+    assert out_png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_topple_explains_no_design(capsys):
+    obtuse = next(p for p in INSTANCES if p.stem == "triangle-obtuse")
+    assert main(["topple", str(obtuse), "--theta-step-deg", "4", "--z-samples", "2"]) == 0
+    assert "Thales circle" in capsys.readouterr().out
+
+
+def test_topple_rejects_bad_options(capsys):
+    assert main(["topple", str(SQUARE), "--plot", "out.gif"]) == 2
+    assert "--plot: expected a .png, .svg or .pdf" in capsys.readouterr().err
+    assert main(["topple", str(SQUARE), "--theta-step-deg", "0"]) == 2

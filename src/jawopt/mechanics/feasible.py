@@ -64,14 +64,14 @@ class FeasibilityOptions:
     mu_t_step : float, spacing of the fixed grid of jaw-friction values (multiples of the
         step inside [μ_t,min, μ_t,max], plus both ends) at which the rolling set is
         intersected; a fixed grid makes widening the range add samples, never move them
-    z_ap_samples : int, pushing-tip heights tried
+    z_ap_samples : int, pushing-tip heights tried (spaced geometrically up from the bottom)
     rest_step : float, radians, scan step for the rest windows (default 0.25°)
     refine : bool, golden-section refinement of the binding angles
     """
 
     theta_step: float = math.radians(2.0)
     mu_t_step: float = 0.1
-    z_ap_samples: int = 5
+    z_ap_samples: int = 6
     rest_step: float = math.radians(0.25)
     refine: bool = True
 
@@ -248,12 +248,20 @@ def feasible_tip_heights(
 
 
 def _spread(safe: Intervals, count: int) -> list[float]:
-    """``count`` heights spread evenly (by length) over the candidate set, lowest first."""
+    """``count`` pushing-tip heights over the candidate set, denser near its bottom.
+
+    Lower pushing tips give a lower rolling function and a longer pushing module, but the
+    lowest height is a degenerate limit (H = J at z_A′ = 0), so the useful heights tend to
+    sit just above the bottom: the samples are the bottom and the heights a fraction
+    1/2^m of the way up (m = count − 2 … 0), mapped along the set's length.
+    """
     total = safe.length
     if count == 1 or total == 0:
         return [safe.lo]
+    fractions = [0.0] + [2.0**-m for m in range(count - 2, -1, -1)]
     out = []
-    for t in np.linspace(0.0, total, count):
+    for f in fractions:
+        t = f * total
         for a, b in safe:
             if t <= (b - a) + 1e-15:
                 out.append(min(a + t, b))

@@ -194,16 +194,21 @@ class RestWindows:
     next_rest: float
 
 
-def _bisect(pred, a: float, b: float, fa: bool, iters: int = 50) -> float:
-    """Transition point of a boolean function between a (value fa) and b (value not fa)."""
-    for _ in range(iters):
-        m = 0.5 * (a + b)
-        if bool(pred(np.array([m]))[0]) == fa:
-            a = m
+def _bisect(pred, a: float, b: float, fa: bool, points: int = 31, tol: float = 1e-13) -> float:
+    """Transition of a vectorised boolean function between a (value fa) and b (not fa).
+
+    Each round tests ``points`` interior values at once and keeps the sub-bracket where
+    the value first changes, shrinking the bracket 32-fold per call of the predicate.
+    """
+    while b - a > tol:
+        xs = np.linspace(a, b, points + 2)[1:-1]
+        vals = np.asarray(pred(xs), dtype=bool)
+        change = np.flatnonzero(vals != fa)
+        if change.size == 0:
+            a = xs[-1]
         else:
-            b = m
-        if b - a < 1e-13:
-            break
+            k = int(change[0])
+            a, b = (xs[k - 1] if k > 0 else a), xs[k]
     return 0.5 * (a + b)
 
 

@@ -1,0 +1,153 @@
+"""Feasible tip heights over the motion: verdicts, monotonicity, sampling invariance."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from jawopt import Instance, Part, load_instance
+from jawopt.mechanics import (
+    FeasibilityOptions,
+    analyse_toppling,
+    feasible_tip_heights,
+    tip_heights_at,
+)
+from jawopt.mechanics.feasible import mu_t_values
+
+from ..conftest import ROOT
+
+MU = math.tan(math.radians(10))
+SQUARE = Part.from_vertices([(0, 0), (1, 0), (1, 1), (0, 1)])
+COARSE = FeasibilityOptions(theta_step=math.radians(3), z_ap_samples=5)
+
+
+def _inst(name):
+    return load_instance(ROOT / "instances" / f"{name}.json")
+
+
+def test_square_is_feasible_with_tolerance():
+    r = feasible_tip_heights(
+        SQUARE,
+        3,
+        1,
+        math.radians(60),
+        epsilon=0.01,
+        mu_s_max=MU,
+        mu_t_min=MU,
+        mu_t_max=MU,
+        options=COARSE,
+    )
+    assert r.feasible
+    z_ap, z_a, tol = r.best()
+    assert 0.01 <= z_ap < 0.5 and 0.8 < z_a <= 0.99 and tol > 0
+    # the chosen heights satisfy the rolling function at θ_end: H = z_A′ + sin θ + μ cos θ
+    sample = next(s for s in r.samples if s.z_ap == z_ap)
+    th = sample.theta_end
+    assert sample.z_a.lo >= z_ap + math.sin(th) + MU * math.cos(th) - 1e-6
+
+
+@pytest.mark.parametrize(
+    ("name", "feasible", "words"),
+    [
+        ("square", True, ""),
+        ("triangle-isosceles", True, ""),
+        ("triangle-obtuse", False, "Thales circle"),
+        ("rectangle-2x1", False, "no height of e_1 works"),
+    ],
+)
+def test_bundled_verdicts(name, feasible, words):
+    report = analyse_toppling(_inst(name), COARSE)
+    assert bool(report.feasible_pairs) == feasible
+    assert words in report.diagnosis()
+
+
+@pytest.mark.parametrize(
+    "name", ["square", "triangle-isosceles", "triangle-obtuse", "rectangle-1x2"]
+)
+def test_halving_the_theta_step_keeps_the_verdicts(name):
+    inst = _inst(name)
+    a = analyse_toppling(inst, FeasibilityOptions(theta_step=math.radians(4), z_ap_samples=5))
+    b = analyse_toppling(inst, FeasibilityOptions(theta_step=math.radians(2), z_ap_samples=5))
+    assert [p.feasible for p in a.pairs] == [p.feasible for p in b.pairs]
+    for pa, pb in zip(a.pairs, b.pairs, strict=True):
+        for sa, sb in zip(pa.samples, pb.samples, strict=True):
+            assert sa.z_a.empty == sb.z_a.empty
+            if not sa.z_a.empty:  # refinement catches the binding angle: ends agree closely
+                assert sa.z_a.lo == pytest.approx(sb.z_a.lo, abs=1e-3 * SQUARE.scale * 40)
+
+
+def _f(**kw):
+    args = dict(epsilon=0.01, mu_s_max=MU, mu_t_min=MU, mu_t_max=MU, options=COARSE)
+    args.update(kw)
+    return tip_heights_at(SQUARE, 3, 1, math.radians(60), 0.02, **args).z_a
+
+
+def _subset(small, big):
+    return small.subtract(big).length <= 1e-9
+
+
+def test_raising_epsilon_never_enlarges_the_heights():
+    assert _subset(_f(epsilon=0.05), _f(epsilon=0.01))
+    assert _subset(_f(epsilon=0.15), _f(epsilon=0.05))
+    a = feasible_tip_heights(
+        SQUARE,
+        3,
+        1,
+        math.radians(60),
+        epsilon=0.0,
+        mu_s_max=MU,
+        mu_t_min=MU,
+        mu_t_max=MU,
+        options=COARSE,
+    )
+    b = feasible_tip_heights(
+        SQUARE,
+        3,
+        1,
+        math.radians(60),
+        epsilon=0.1,
+        mu_s_max=MU,
+        mu_t_min=MU,
+        mu_t_max=MU,
+        options=COARSE,
+    )
+    assert _subset(b.z_ap_candidates, a.z_ap_candidates)
+
+
+def test_widening_friction_ranges_never_enlarges_the_heights():
+    base = _f()
+    assert _subset(_f(mu_s_max=0.3), base)
+    assert _subset(_f(mu_t_max=0.3), base)
+    assert _subset(_f(mu_t_min=0.05), base)
+    assert _subset(_f(mu_t_min=0.0, mu_t_max=0.35), _f(mu_t_min=0.05, mu_t_max=0.3))
+
+
+def test_friction_samples_nest_when_the_range_widens():
+    narrow = set(mu_t_values(0.1, 0.3, 0.1))
+    wide = set(mu_t_values(0.05, 0.35, 0.1))
+    assert narrow - {0.1, 0.3} <= wide
+    assert mu_t_values(MU, MU, 0.1) == [MU]
+
+
+def test_pushing_edge_must_face_left_at_theta_d():
+    r = feasible_tip_heights(
+        SQUARE, 3, 1, math.radians(90), mu_s_max=MU, mu_t_min=MU, mu_t_max=MU, options=COARSE
+    )
+    assert not r.feasible and "no longer faces the left jaw" in r.reason
+
+
+def test_options_are_validated():
+    with pytest.raises(ValueError, match="theta_step"):
+        FeasibilityOptions(theta_step=0)
+    with pytest.raises(ValueError, match="mu_t_step"):
+        FeasibilityOptions(mu_t_step=0)
+
+
+def test_clockwise_instance_is_solved_mirrored():
+    ccw = Instance(vertices=[(0, 0), (1, 0), (1.0, 1.0)], initial_edge=0, rotation_deg=100)
+    cw = Instance(vertices=[(0, 0), (1, 0), (0.0, 1.0)], initial_edge=0, rotation_deg=-100)
+    a, b = analyse_toppling(ccw, COARSE), analyse_toppling(cw, COARSE)
+    assert b.mirrored and not a.mirrored
+    assert [p.feasible for p in a.pairs] == [p.feasible for p in b.pairs]
+    assert a.pairs[0].best() == pytest.approx(b.pairs[0].best())

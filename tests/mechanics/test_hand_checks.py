@@ -1,0 +1,131 @@
+"""Hand-checkable cases, with their derivation, against the fast path and the LPs."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from jawopt import Part
+from jawopt.mechanics import (
+    TipPair,
+    edge_at,
+    jamming_height,
+    possible_modes,
+    rolling_height,
+    rolling_set,
+    theta_t,
+    twist_two_tips,
+)
+
+MU = math.tan(math.radians(10))
+
+
+@pytest.mark.parametrize("w", [0.5, 1.0, 2.0])
+@pytest.mark.parametrize("theta_deg", [12, 25])
+@pytest.mark.parametrize("mu_t", [0.0, MU, 0.4])
+def test_rectangle_closed_form(w, theta_deg, mu_t):
+    """A w-wide rectangle with vertical sides, A′ on the left face at z_A′, A on the right.
+
+    Rotated by θ, the right face is the line through v_2 = w(cos θ, sin θ) with unit
+    direction u = (−sin θ, cos θ).  With the pushing tip low on the left face the part
+    rolls once the toppling force's line passes above P's friction-cone vertex; the
+    binding vertex is P0 = f_sl ∩ f_pl, which for vertical faces sits at height z_A′ on
+    the left face's normal line through A′, so the toppling cone edge (inward normal −u⊥
+    tilted by φ_t) must pass above it: projecting P0 along d_t onto the right face gives
+    H = z_A′ + w sin θ + μ_t w cos θ — independent of μ_s and of the COM (VECTORS.md).
+    Valid while θ < θ_t (then P slides right) and θ >= φ_s for J = H.
+    """
+    part = Part.from_vertices([(0, 0), (w, 0), (w, 2 * w), (0, 2 * w)])
+    th = math.radians(theta_deg)
+    if th >= theta_t(part):
+        pytest.skip("beyond θ_t")
+    for z_ap in (0.0, 0.03 * w):
+        for mu_s in (0.0, MU, 0.5):
+            h = rolling_height(TipPair(part, 3, 1, mu_s, mu_t), th, z_ap)
+            assert h == pytest.approx(z_ap + w * math.sin(th) + mu_t * w * math.cos(th), abs=1e-9)
+
+
+def test_square_theta_t_and_g_point():
+    """Unit square, COM (½, ½): η = 45°, so θ_t = 90° − η = 45°.  With z_A′ = 0 and μ = 0,
+    H = J = the height of the foot of the perpendicular from P on the right face, sin θ."""
+    sq = Part.from_vertices([(0, 0), (1, 0), (1, 1), (0, 1)])
+    assert math.degrees(theta_t(sq)) == pytest.approx(45)
+    for theta in (5, 20, 35):
+        th = math.radians(theta)
+        pair = TipPair(sq, 3, 1, 0.0, 0.0)
+        assert rolling_height(pair, th, 0.0) == pytest.approx(math.sin(th), abs=1e-12)
+        assert jamming_height(pair, th, 0.0) == pytest.approx(math.sin(th), abs=1e-12)
+
+
+def _k2_check(part, i, j, theta, z_ap, z_a, mu):
+    pair = TipPair(part, i, j, mu, mu)
+    res = possible_modes(pair, theta, z_ap, z_a)["rolling"]
+    ei, ej = edge_at(part, i, theta), edge_at(part, j, theta)
+    tw = twist_two_tips(float(ej.k_value(z_a)), float(ei.k_value(z_ap)))
+    return pair, res, tw, ei.point_at_height(z_ap)[0]
+
+
+def test_pushing_edge_overhangs_the_pivot():
+    """Left edge from (−0.5, 1) to P: A′ at height z sits at x = −z/2 < 0.  By K1 the part
+    moves *down* relative to A′ (its tangent t = (−½, 1)/|·| points up), so A′ slides in
+    state "sliding-" and friction on the part acts up the edge.  The LP finds the same
+    state and the K2 twist; the closed form agrees on the heights."""
+    part = Part.from_vertices([(0, 0), (1, 0), (1, 1), (-0.5, 1)])
+    th, z_ap, z_a = math.radians(10), 0.2, 1.0  # rolling set [0.857103, 1.15846]
+    pair, res, tw, x_ap = _k2_check(part, 3, 1, th, z_ap, z_a, MU)
+    assert x_ap < 0
+    assert res.possible and res.states[1] == "sliding-"
+    assert res.twist[2] == pytest.approx(tw.omega, rel=1e-6)
+    assert res.twist[0] == pytest.approx(tw.v_px, rel=1e-6)
+    assert rolling_set(pair, th, z_ap).contains(z_a)
+
+
+def test_pushing_edge_leans_in_over_the_pivot():
+    """Left edge from (0.4, 1.5) to P: A′ at height z sits at x = 0.4 z/1.5 > 0, so the part
+    moves *up* relative to A′ (state "sliding+", friction on the part down the edge) — the
+    case the literal critical-polygon construction gets wrong."""
+    part = Part.from_vertices([(0, 0), (2, 0), (1.6, 1.5), (0.4, 1.5)])
+    th, z_ap = math.radians(8), 0.3
+    pair = TipPair(part, 3, 1, MU, MU)
+    s = rolling_set(pair, th, z_ap)
+    assert not s.empty
+    z_a = 0.5 * (s.lo + s.hi)
+    pair, res, tw, x_ap = _k2_check(part, 3, 1, th, z_ap, z_a, MU)
+    assert x_ap > 0
+    assert res.possible and res.states[1] == "sliding+"
+    assert res.twist[2] == pytest.approx(tw.omega, rel=1e-6)
+    # just below H the LP finds no rolling mode either
+    below = s.lo - 1e-4
+    if below > min(edge_at(part, 1, th).a[1], edge_at(part, 1, th).b[1]):
+        assert not possible_modes(pair, th, z_ap, below)["rolling"].possible
+
+
+def test_pivot_slides_left_when_k_sum_is_negative():
+    """K2: under symmetric closing P slides left iff k_A + k_A′ < 0 (possible when A′ is on
+    an edge not incident to P).  Among random configurations, every rolling height with
+    k_A + k_A′ < 0 has the LP put P in state "sliding+" (the part moves along +t = −x)."""
+    from jawopt.mechanics.agreement import random_configuration
+
+    rng = np.random.default_rng(1)
+    found = 0
+    for _ in range(1500):
+        cfg = random_configuration(rng)
+        pair = cfg.pair
+        s = rolling_set(pair, cfg.theta, cfg.z_ap)
+        if s.empty or s.length == 0:
+            continue
+        z_a = 0.5 * (s.lo + s.hi)
+        ei, ej = edge_at(pair.part, pair.i, cfg.theta), edge_at(pair.part, pair.j, cfg.theta)
+        k_a, k_ap = float(ej.k_value(z_a)), float(ei.k_value(cfg.z_ap))
+        if k_a + k_ap >= -1e-6:
+            continue
+        res = possible_modes(pair, cfg.theta, cfg.z_ap, z_a)["rolling"]
+        assert res.possible
+        assert res.states[0] == "sliding+" and res.twist[0] < 0
+        assert res.twist[0] == pytest.approx(twist_two_tips(k_a, k_ap).v_px, rel=1e-6)
+        found += 1
+        if found >= 8:
+            break
+    assert found >= 8
