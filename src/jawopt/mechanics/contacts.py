@@ -23,6 +23,7 @@ __all__ = [
     "left_chain",
     "right_chain",
     "theta_t",
+    "tip_angle_range",
     "tip_slip",
     "twist_two_tips",
 ]
@@ -127,3 +128,34 @@ def tip_slip(x_tip: float | NDArray[np.float64], t_z: float, omega: float = 1.0)
     σ = sign(ω x_tip / t_z) (K1).
     """
     return np.sign(omega * np.asarray(x_tip) / t_z)
+
+
+def tip_angle_range(
+    part: Part, k: int, z: float, epsilon: float, theta_hi: float, step: float = math.radians(0.5)
+) -> tuple[float, float] | None:
+    """The angles θ in [0, theta_hi] from 0 on during which a tip at fixed height z stays on
+    edge k at least ε from its vertices: (0, θ_leave), or None when it is not on the edge
+    at θ = 0.
+
+    The edge's ε-shrunk height range moves continuously with θ; the first angle at which z
+    leaves it is found on a grid of ``step`` and refined by bisection to 1e-12 rad.
+    """
+
+    def on(th: float) -> bool:
+        lo, hi = edge_at(part, k, th).heights(epsilon)
+        return lo <= z <= hi
+
+    if not on(0.0):
+        return None
+    grid = np.arange(0.0, theta_hi + step, step)
+    grid[-1] = theta_hi
+    prev = 0.0
+    for th in grid[1:]:
+        if not on(float(th)):
+            a, b = prev, float(th)
+            while b - a > 1e-12:
+                m = 0.5 * (a + b)
+                a, b = (m, b) if on(m) else (a, m)
+            return (0.0, a)
+        prev = float(th)
+    return (0.0, float(theta_hi))

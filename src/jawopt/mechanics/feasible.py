@@ -14,7 +14,8 @@ The conditions, in order (the first that fails is the diagnosis):
    jaw friction at μ_s,max;
 4. for each sampled z_A′: the fall from θ_f to θ_d does not stop early (no rest on
    {P, A′} in (θ_f, θ_d) at any friction corner);
-5. for each θ in the sampled [0, θ_end]: z_A on e_j with ε clearance, in the rolling set
+5. for each θ in the sampled [0, θ_end) (up to θ_f − 1e-6 rad, where N_A reaches 0, or to
+   θ_d itself when θ_d < θ_f): z_A on e_j with ε clearance, in the rolling set
    for every sampled μ_t (at μ_s,max), outside the wedge set and outside the pinch set (at
    μ_s,max, μ_t,max).
 
@@ -40,7 +41,14 @@ import numpy as np
 from jawopt.mechanics.contacts import edge_at, theta_t
 from jawopt.mechanics.functions import TipPair, pinch_set, rolling_set, wedge_set
 from jawopt.mechanics.intervals import Intervals
-from jawopt.mechanics.phases import pushing_safe_set, rest_windows
+from jawopt.mechanics.lp_sets import (
+    lp_pinch_set,
+    lp_pushing_safe_set,
+    lp_rest_possible,
+    lp_rolling_set,
+    lp_wedge_set,
+)
+from jawopt.mechanics.phases import pushing_safe_set, rest_possible_fast, rest_windows
 from jawopt.part import Part
 
 __all__ = [
@@ -52,6 +60,12 @@ __all__ = [
     "mu_t_values",
     "tip_heights_at",
 ]
+
+
+_BACKENDS = {
+    "closed-form": (rolling_set, wedge_set, pinch_set, pushing_safe_set, rest_possible_fast),
+    "lp": (lp_rolling_set, lp_wedge_set, lp_pinch_set, lp_pushing_safe_set, lp_rest_possible),
+}
 
 
 @dataclass(frozen=True)
@@ -67,6 +81,10 @@ class FeasibilityOptions:
     z_ap_samples : int, pushing-tip heights tried (spaced geometrically up from the bottom)
     rest_step : float, radians, scan step for the rest windows (default 0.25°)
     refine : bool, golden-section refinement of the binding angles
+    backend : "closed-form" (default) or "lp"
+        How each height set is computed: the closed forms of
+        :mod:`jawopt.mechanics.functions` or the contact-mode LPs
+        (:mod:`jawopt.mechanics.lp_sets`, the slow reference).
     """
 
     theta_step: float = math.radians(2.0)
@@ -74,8 +92,11 @@ class FeasibilityOptions:
     z_ap_samples: int = 6
     rest_step: float = math.radians(0.25)
     refine: bool = True
+    backend: str = "closed-form"
 
     def __post_init__(self) -> None:
+        if self.backend not in _BACKENDS:
+            raise ValueError(f"backend: expected one of {sorted(_BACKENDS)}, got {self.backend!r}")
         if not (0 < self.theta_step <= math.radians(15)):
             raise ValueError(f"theta_step: expected (0, 15°] in radians, got {self.theta_step}")
         if not self.mu_t_step > 0 or self.z_ap_samples < 1:
@@ -86,6 +107,7 @@ class FeasibilityOptions:
 
 
 DEFAULT_OPTIONS = FeasibilityOptions()
+_THETA_F_GAP = 1e-6  # radians
 
 
 @dataclass(frozen=True)
@@ -222,7 +244,7 @@ def feasible_tip_heights(
     safe = on_edge
     exclusions = []
     for mu_t in mus:
-        s, fails = pushing_safe_set(TipPair(part, i, j, mu_s_max, mu_t))
+        s, fails = _BACKENDS[options.backend][3](TipPair(part, i, j, mu_s_max, mu_t))
         for name, where in fails.items():
             cut = safe.intersect(where)
             if not cut.empty:
@@ -291,8 +313,15 @@ def tip_heights_at(
 def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, options) -> HeightSample:
     corners = [(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])]
     limit = max(theta_d, tt) + math.radians(1)
+    roll_fn, wedge_fn, pinch_fn, _, rest_fn = _BACKENDS[options.backend]
     windows = [
-        rest_windows(TipPair(part, i, j, ms, mt), z_ap, min(limit, math.pi), options.rest_step)
+        rest_windows(
+            TipPair(part, i, j, ms, mt),
+            z_ap,
+            min(limit, math.pi),
+            options.rest_step,
+            predicate=rest_fn,
+        )
         for ms, mt in corners
     ]
     th_f = max(w.theta_f for w in windows)
@@ -308,11 +337,14 @@ def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, option
                 f"the fall from θ_f = {math.degrees(th_f):.2f}° stops early: the part can rest on "
                 f"P and A′ at θ = {math.degrees(early):.2f}° < θ_d",
             )
+    # the driven phase is [0, θ_f): at θ_f itself N_A reaches 0 and the mode changes, so
+    # the last sample sits just short of it (θ_d itself when θ_d < θ_f)
+    top = th_end - _THETA_F_GAP if th_f <= theta_d else th_end
     grid = np.unique(
         np.concatenate(
             [
-                np.linspace(0.0, th_end, max(2, math.ceil(th_end / options.theta_step) + 1)),
-                [th for th in (tt,) if 0 < th < th_end],
+                np.linspace(0.0, top, max(2, math.ceil(top / options.theta_step) + 1)),
+                [th for th in (tt,) if 0 < th < top],
             ]
         )
     )
@@ -327,19 +359,19 @@ def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, option
         if f.empty:
             return f, f"e_{j} has no height ε from its vertices at θ = {math.degrees(th):.2f}°"
         for pair in rolls:
-            f = f.intersect(rolling_set(pair, th, z_ap))
+            f = f.intersect(roll_fn(pair, th, z_ap))
         if f.empty:
             return f, (
                 f"rolling is impossible on e_{j} at θ = {math.degrees(th):.2f}° "
                 f"(z_A′ = {z_ap:.4g}): H is above the edge"
             )
-        f = f.subtract(wedge_set(worst, th, z_ap))
+        f = f.subtract(wedge_fn(worst, th, z_ap))
         if f.empty:
             return (
                 f,
                 f"the tips wedge the part at every rolling height at θ = {math.degrees(th):.2f}°",
             )
-        f = f.subtract(pinch_set(worst, th, z_ap))
+        f = f.subtract(pinch_fn(worst, th, z_ap))
         if f.empty:
             return f, f"the part could lift off the table at θ = {math.degrees(th):.2f}°"
         return f, ""

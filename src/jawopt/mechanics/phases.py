@@ -213,18 +213,25 @@ def _bisect(pred, a: float, b: float, fa: bool, points: int = 31, tol: float = 1
 
 
 def rest_windows(
-    pair: TipPair, z_ap: float, theta_hi: float, step: float = math.radians(0.25)
+    pair: TipPair,
+    z_ap: float,
+    theta_hi: float,
+    step: float = math.radians(0.25),
+    predicate=None,
 ) -> RestWindows:
     """θ_f and the start of the next rest window on {P, A′}, scanning θ_t .. theta_hi.
 
     Sampled every ``step`` with bisection at each transition to 1e-13 rad; a rest window
     narrower than ``step`` can be missed (tests check that halving the step changes nothing
-    on the benchmark instances).
+    on the benchmark instances).  ``predicate(pair, thetas, z_ap)`` defaults to the closed
+    form :func:`rest_possible_fast`.
     """
     tt = theta_t(pair.part)
 
+    test = rest_possible_fast if predicate is None else predicate
+
     def pred(th):
-        return rest_possible_fast(pair, th, z_ap)
+        return test(pair, th, z_ap)
 
     if theta_hi <= tt:
         return RestWindows(tt, tt, math.inf)

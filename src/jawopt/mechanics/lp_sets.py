@@ -1,0 +1,167 @@
+"""The height sets of :mod:`jawopt.mechanics.functions`, computed from the LPs instead.
+
+The reference path: each set is found by testing the contact-mode LP of
+:mod:`jawopt.mechanics.modes` at ``samples`` heights along the edge and bisecting every
+change between neighbours.  It resolves set ends to ``resolution`` (relative to the part's
+scale) and misses features narrower than one sample step — adequate as a reference and
+far slower than the closed forms, which is what ``benchmarks/bench_mechanics.py``
+measures.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from jawopt.mechanics.contacts import edge_at
+from jawopt.mechanics.functions import TipPair
+from jawopt.mechanics.intervals import Intervals
+from jawopt.mechanics.modes import forces_lp, possible_modes, pushing_modes, rest_possible
+
+__all__ = [
+    "lp_pinch_set",
+    "lp_pushing_safe_set",
+    "lp_rest_possible",
+    "lp_rolling_set",
+    "lp_wedge_set",
+]
+
+
+def _scan(
+    test: Callable[[float], bool], lo: float, hi: float, samples: int, resolution: float
+) -> Intervals:
+    if hi <= lo:
+        return Intervals()
+    zs = np.linspace(lo, hi, samples)
+    ok = [test(float(z)) for z in zs]
+    ends = []
+    start = zs[0] if ok[0] else None
+    for k in range(1, samples):
+        if ok[k] == ok[k - 1]:
+            continue
+        a, b = float(zs[k - 1]), float(zs[k])
+        fa = ok[k - 1]
+        while b - a > resolution:
+            m = 0.5 * (a + b)
+            if test(m) == fa:
+                a = m
+            else:
+                b = m
+        edge = 0.5 * (a + b)
+        if ok[k]:
+            start = edge
+        else:
+            ends.append((start, edge))
+            start = None
+    if start is not None:
+        ends.append((start, float(zs[-1])))
+    return Intervals.from_spans(ends)
+
+
+def _edge_range(pair: TipPair, theta: float) -> tuple[float, float]:
+    ej = edge_at(pair.part, pair.j, theta)
+    return tuple(sorted((float(ej.a[1]), float(ej.b[1]))))  # type: ignore[return-value]
+
+
+def _ap_on_edge(pair: TipPair, theta: float, z_ap: float) -> bool:
+    ei = edge_at(pair.part, pair.i, theta)
+    lo, hi = sorted((ei.a[1], ei.b[1]))
+    return lo - 1e-12 <= z_ap <= hi + 1e-12
+
+
+def lp_rolling_set(
+    pair: TipPair, theta: float, z_ap: float, samples: int = 24, resolution: float = 1e-7
+) -> Intervals:
+    """Heights at which the rolling-mode LP (slip states enumerated) is feasible."""
+    if not _ap_on_edge(pair, theta, z_ap):
+        return Intervals()
+    lo, hi = _edge_range(pair, theta)
+    return _scan(
+        lambda z: possible_modes(pair, theta, z_ap, z)["rolling"].possible,
+        lo,
+        hi,
+        samples,
+        resolution * pair.scale,
+    )
+
+
+def _force_only(pair: TipPair, theta: float, z_ap: float, z: float, mode: str) -> bool:
+    from jawopt.mechanics.modes import _com, _tip_contacts  # the same contacts as the LPs
+
+    contacts = _tip_contacts(pair, theta, z_ap, z)
+    if mode == "wedge":
+        return (
+            forces_lp(
+                contacts, ["full"] * 3, com=None, normal_at_least={"A": 1.0}, scale=pair.scale
+            )
+            is not None
+        )
+    return (
+        forces_lp(contacts, ["separating", "full", "full"], com=_com(pair, theta), scale=pair.scale)
+        is not None
+    )
+
+
+def lp_wedge_set(
+    pair: TipPair, theta: float, z_ap: float, samples: int = 24, resolution: float = 1e-7
+) -> Intervals:
+    """Heights at which the wedge LP is feasible."""
+    if not _ap_on_edge(pair, theta, z_ap):
+        return Intervals()
+    lo, hi = _edge_range(pair, theta)
+    return _scan(
+        lambda z: _force_only(pair, theta, z_ap, z, "wedge"),
+        lo,
+        hi,
+        samples,
+        resolution * pair.scale,
+    )
+
+
+def lp_pinch_set(
+    pair: TipPair, theta: float, z_ap: float, samples: int = 24, resolution: float = 1e-7
+) -> Intervals:
+    """Heights at which the pinch LP (tips alone hold the part) is feasible."""
+    if not _ap_on_edge(pair, theta, z_ap):
+        return Intervals()
+    lo, hi = _edge_range(pair, theta)
+    return _scan(
+        lambda z: _force_only(pair, theta, z_ap, z, "pinch"),
+        lo,
+        hi,
+        samples,
+        resolution * pair.scale,
+    )
+
+
+def lp_pushing_safe_set(
+    pair: TipPair, samples: int = 24, resolution: float = 1e-7
+) -> tuple[Intervals, dict[str, Intervals]]:
+    """Pushing-safe heights of A′ on e_i from the pushing-phase LPs."""
+    ei = edge_at(pair.part, pair.i, 0.0)
+    lo, hi = sorted((float(ei.a[1]), float(ei.b[1])))
+    lo = max(lo, 0.0)
+    res = resolution * pair.scale
+
+    def safe(z: float) -> bool:
+        m = pushing_modes(pair, z)
+        return (
+            m["sliding"].possible
+            and not m["premature rolling"].possible
+            and not (m["jamming"].possible)
+        )
+
+    s = _scan(safe, lo, hi, samples, res)
+    return s, {"unsafe": Intervals.of((lo, hi)).subtract(s)}
+
+
+def lp_rest_possible(pair: TipPair, thetas, z_ap: float) -> np.ndarray:
+    """The rest LP at each θ (vectorised signature of rest_possible_fast)."""
+    return np.array(
+        [
+            _ap_on_edge(pair, float(t), z_ap) and rest_possible(pair, float(t), z_ap).possible
+            for t in np.atleast_1d(thetas)
+        ],
+        dtype=bool,
+    )
