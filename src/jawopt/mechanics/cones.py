@@ -28,6 +28,8 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "cone_generators",
+    "critical_values",
+    "det",
     "in_cone",
     "subset_critical_values",
     "tangent",
@@ -72,6 +74,35 @@ def wrench(f: ArrayLike, r: ArrayLike, scale: float = 1.0) -> NDArray[np.float64
     return np.concatenate([f, m[..., None]], axis=-1)
 
 
+def det(m: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Determinants of stacked small matrices (..., d, d), closed form for d <= 4.
+
+    LAPACK's per-matrix LU dominates for many thousands of 3 × 3 systems; the cofactor
+    formula is plain vectorised arithmetic.
+    """
+    d = m.shape[-1]
+    if d == 1:
+        return m[..., 0, 0]
+    if d == 2:
+        return m[..., 0, 0] * m[..., 1, 1] - m[..., 0, 1] * m[..., 1, 0]
+    if d == 3:
+        a, b, c = m[..., 0, 0], m[..., 0, 1], m[..., 0, 2]
+        return (
+            a * (m[..., 1, 1] * m[..., 2, 2] - m[..., 1, 2] * m[..., 2, 1])
+            - b * (m[..., 1, 0] * m[..., 2, 2] - m[..., 1, 2] * m[..., 2, 0])
+            + c * (m[..., 1, 0] * m[..., 2, 1] - m[..., 1, 1] * m[..., 2, 0])
+        )
+    if d == 4:
+        out = np.zeros(m.shape[:-2])
+        rest = m[..., 1:, :]
+        for col in range(4):
+            keep = [c for c in range(4) if c != col]
+            sign = 1.0 if col % 2 == 0 else -1.0
+            out = out + sign * m[..., 0, col] * det(rest[..., keep])
+        return out
+    return np.linalg.det(m)
+
+
 @functools.cache
 def _subsets(k: int, size: int) -> NDArray[np.intp]:
     return np.array(list(itertools.combinations(range(k), size)), dtype=np.intp).reshape(-1, size)
@@ -109,12 +140,12 @@ def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDAr
     if k >= d:
         idx = _subsets(k, d)  # (S, d)
         sub = np.moveaxis(g[:, :, idx], 2, 1)  # (B, S, d, d): subset s, rows, its columns
-        det = np.linalg.det(sub)  # (B, S)
-        good = np.abs(det) > _DET_TOL
+        dets = det(sub)  # (B, S)
+        good = np.abs(dets) > _DET_TOL
         rep = np.repeat(sub[:, :, None], d, axis=2)  # (B, S, d, d, d)
         for i in range(d):
             rep[:, :, i, :, i] = b[:, None, :]
-        coef = np.linalg.det(rep) / np.where(good, det, 1.0)[:, :, None]
+        coef = det(rep) / np.where(good, dets, 1.0)[:, :, None]
         ok |= np.any(good & np.all(coef >= -tol, axis=2), axis=1)
         solid = np.any(good, axis=1)
     else:
@@ -144,65 +175,75 @@ def subset_critical_values(
     degree: int,
 ) -> NDArray[np.float64]:
     """Every s in (lo, hi) where a Cramer determinant of the system [columns(s)] x = b
-    vanishes, for every subset of the columns.
-
-    ``columns_at(s)`` gives (S, d, k) columns for (S,) parameter values; each d × d
-    determinant formed from them (and from b) must be a polynomial of degree <= ``degree``
-    in s (1 when one column moves affinely, 2 when two do).  It is recovered exactly from
-    degree + 1 samples and its real roots in (lo, hi) are returned.  Lower-dimensional
-    faces contribute the roots of the minors that decide whether b lies in their span.
-    """
-    b = np.asarray(b, dtype=float)
+    vanishes, for every subset of the columns (one system; see :func:`critical_values`)."""
     if not hi > lo:
         return np.empty(0)
     ss = np.linspace(lo, hi, degree + 1)
-    cols = columns_at(ss)  # (P, d, k)
-    npts, d, k = cols.shape
+    roots = critical_values(
+        columns_at(ss)[None], np.asarray(b, dtype=float)[None], np.array([lo]), np.array([hi])
+    )
+    r = roots[0]
+    return r[np.isfinite(r)]
+
+
+def critical_values(
+    cols: NDArray[np.float64],
+    b: NDArray[np.float64],
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Batched roots of every Cramer determinant, for V systems at once.
+
+    Parameters
+    ----------
+    cols : (V, P, d, k) float
+        The columns of each system sampled at P = degree + 1 equally spaced parameter values
+        from lo to hi; each d × d determinant formed from them and b must be a polynomial of
+        degree <= P − 1 (1 when one column moves affinely, 2 when two do).
+    b : (V, d) float
+    lo, hi : (V,) float
+
+    Returns
+    -------
+    (V, R) float: the real roots in (lo, hi), NaN where a slot has none.  Lower-dimensional
+    faces contribute the roots of the minors that decide whether b lies in their span.
+    """
+    nv, npts, d, k = cols.shape
     vals = []
     if k >= d:
         idx = _subsets(k, d)
-        sub = np.moveaxis(cols[:, :, idx], 2, 1)  # (P, S, d, d)
-        rep = np.repeat(sub[:, :, None], d + 1, axis=2)  # slot 0: the subset itself
+        sub = np.moveaxis(cols[:, :, :, idx], 3, 2)  # (V, P, S, d, d)
+        rep = np.repeat(sub[:, :, :, None], d + 1, axis=3)  # slot 0: the subset itself
         for i in range(d):
-            rep[:, :, i + 1, :, i] = b[None, None, :]
-        vals.append(np.linalg.det(rep).reshape(npts, -1))
+            rep[:, :, :, i + 1, :, i] = b[:, None, None, :]
+        vals.append(det(rep).reshape(nv, npts, -1))
     for size in range(min(d - 1, k), 0, -1):  # b in the span of a face: (size+1)-minors
         idx = _subsets(k, size)
-        face = np.moveaxis(cols[:, :, idx], 2, 1)  # (P, S, d, size)
-        aug = np.concatenate(
-            [face, np.broadcast_to(b[None, None, :, None], (npts, len(idx), d, 1))], axis=3
-        )
+        face = np.moveaxis(cols[:, :, :, idx], 3, 2)  # (V, P, S, d, size)
+        bb = np.broadcast_to(b[:, None, None, :, None], (nv, npts, len(idx), d, 1))
+        aug = np.concatenate([face, bb], axis=4)
         rows = _subsets(d, size + 1)
-        minors = aug[:, :, rows, :]  # (P, S, R, size+1, size+1)
-        vals.append(np.linalg.det(minors).reshape(npts, -1))
-    v = np.concatenate(vals, axis=1)  # (P, Q): each column a polynomial sampled at ss
-    return _poly_roots(ss, v, lo, hi)
-
-
-def _poly_roots(ss: NDArray[np.float64], v: NDArray[np.float64], lo: float, hi: float):
-    """Real roots in (lo, hi) of the polynomials (degree <= 2) sampled as the columns of v."""
-    x = (ss - lo) / (hi - lo)  # well-conditioned variable on [0, 1]
-    vander = np.vander(x, len(x))  # highest power first
-    coef = np.linalg.solve(vander, v)  # (deg + 1, Q)
-    scale = np.maximum(np.max(np.abs(v), axis=0), 1e-300)
-    coef[np.abs(coef) < 1e-12 * scale] = 0.0
-    roots = []
-    if coef.shape[0] == 2:
-        a1, a0 = coef
-        nz = a1 != 0
-        roots.append(-a0[nz] / a1[nz])
-    elif coef.shape[0] == 3:
-        a2, a1, a0 = coef
-        lin = (a2 == 0) & (a1 != 0)
-        roots.append(-a0[lin] / a1[lin])
-        q = a2 != 0
-        disc = a1[q] ** 2 - 4 * a2[q] * a0[q]
-        real = disc >= 0
-        sq = np.sqrt(disc[real])
-        a2r, a1r = a2[q][real], a1[q][real]
-        roots += [(-a1r + sq) / (2 * a2r), (-a1r - sq) / (2 * a2r)]
-    else:  # pragma: no cover - only degrees 1 and 2 occur
-        raise ValueError(f"degree: expected 1 or 2, got {coef.shape[0] - 1}")
-    r = np.concatenate(roots) if roots else np.empty(0)
-    r = lo + r * (hi - lo)
-    return r[(r > lo) & (r < hi)]
+        minors = aug[:, :, :, rows, :]  # (V, P, S, R, size+1, size+1)
+        vals.append(det(minors).reshape(nv, npts, -1))
+    v = np.concatenate(vals, axis=2)  # (V, P, Q)
+    x = np.linspace(0.0, 1.0, npts)
+    coef = np.einsum("ij,vjq->viq", np.linalg.inv(np.vander(x, npts)), v)  # highest power first
+    scale = np.maximum(np.max(np.abs(v), axis=1, keepdims=True), 1e-300)
+    coef = np.where(np.abs(coef) < 1e-12 * scale, 0.0, coef)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if npts == 2:
+            a1, a0 = coef[:, 0], coef[:, 1]
+            roots = np.where(a1 != 0, -a0 / a1, np.nan)[..., None]
+        elif npts == 3:
+            a2, a1, a0 = coef[:, 0], coef[:, 1], coef[:, 2]
+            lin = np.where((a2 == 0) & (a1 != 0), -a0 / a1, np.nan)
+            disc = a1**2 - 4 * a2 * a0
+            sq = np.sqrt(np.where(disc >= 0, disc, np.nan))
+            q1 = np.where(a2 != 0, (-a1 + sq) / (2 * a2), np.nan)
+            q2 = np.where(a2 != 0, (-a1 - sq) / (2 * a2), np.nan)
+            roots = np.stack([lin, q1, q2], axis=-1)
+        else:  # pragma: no cover - only degrees 1 and 2 occur
+            raise ValueError(f"degree: expected 1 or 2, got {npts - 1}")
+    roots = roots.reshape(nv, -1)
+    z = lo[:, None] + roots * (hi - lo)[:, None]
+    return np.where((z > lo[:, None]) & (z < hi[:, None]), z, np.nan)

@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from jawopt.mechanics.contacts import edge_at, theta_t
-from jawopt.mechanics.functions import TipPair, pinch_set, rolling_set, wedge_set
+from jawopt.mechanics.functions import TipPair, pinch_sets, rolling_sets, wedge_sets
 from jawopt.mechanics.intervals import Intervals
 from jawopt.mechanics.lp_sets import (
     lp_pinch_set,
@@ -62,9 +62,21 @@ __all__ = [
 ]
 
 
+def _each(fn):
+    """A per-angle set function applied over many angles (the LP reference has no batch)."""
+    return lambda pair, thetas, z_ap: [fn(pair, float(t), z_ap) for t in thetas]
+
+
+# per backend: batched rolling, wedge and pinch sets over angles, pushing-safe set, rest test
 _BACKENDS = {
-    "closed-form": (rolling_set, wedge_set, pinch_set, pushing_safe_set, rest_possible_fast),
-    "lp": (lp_rolling_set, lp_wedge_set, lp_pinch_set, lp_pushing_safe_set, lp_rest_possible),
+    "closed-form": (rolling_sets, wedge_sets, pinch_sets, pushing_safe_set, rest_possible_fast),
+    "lp": (
+        _each(lp_rolling_set),
+        _each(lp_wedge_set),
+        _each(lp_pinch_set),
+        lp_pushing_safe_set,
+        lp_rest_possible,
+    ),
 }
 
 
@@ -351,35 +363,51 @@ def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, option
     worst = TipPair(part, i, j, mu_s_max, mus[-1])
     rolls = [TipPair(part, i, j, mu_s_max, mt) for mt in mus]
 
+    def feasible_many(thetas) -> list[tuple[Intervals, str]]:
+        """The feasible z_A set at each angle, and the reason when it is empty."""
+        thetas = np.asarray(thetas, dtype=float)
+        rolling = [roll_fn(pair, thetas, z_ap) for pair in rolls]
+        wedges = wedge_fn(worst, thetas, z_ap)
+        pinches = pinch_fn(worst, thetas, z_ap)
+        out = []
+        for k, th in enumerate(thetas):
+            deg = math.degrees(float(th))
+            if not _facing(part, j, float(th), -1):
+                out.append((Intervals(), f"e_{j} stops facing the right jaw at θ = {deg:.2f}°"))
+                continue
+            lo, hi = edge_at(part, j, float(th)).heights(epsilon)
+            f = Intervals.of((max(lo, 0.0), hi)) if hi >= max(lo, 0.0) else Intervals()
+            if f.empty:
+                out.append((f, f"e_{j} has no height ε from its vertices at θ = {deg:.2f}°"))
+                continue
+            for sets in rolling:
+                f = f.intersect(sets[k])
+            if f.empty:
+                out.append(
+                    (
+                        f,
+                        f"rolling is impossible on e_{j} at θ = {deg:.2f}° "
+                        f"(z_A′ = {z_ap:.4g}): H is above the edge",
+                    )
+                )
+                continue
+            f = f.subtract(wedges[k])
+            if f.empty:
+                out.append(
+                    (f, f"the tips wedge the part at every rolling height at θ = {deg:.2f}°")
+                )
+                continue
+            f = f.subtract(pinches[k])
+            why = f"the part could lift off the table at θ = {deg:.2f}°" if f.empty else ""
+            out.append((f, why))
+        return out
+
     def feasible_at(th: float) -> tuple[Intervals, str]:
-        if not _facing(part, j, th, -1):
-            return Intervals(), f"e_{j} stops facing the right jaw at θ = {math.degrees(th):.2f}°"
-        lo, hi = edge_at(part, j, th).heights(epsilon)
-        f = Intervals.of((max(lo, 0.0), hi)) if hi >= max(lo, 0.0) else Intervals()
-        if f.empty:
-            return f, f"e_{j} has no height ε from its vertices at θ = {math.degrees(th):.2f}°"
-        for pair in rolls:
-            f = f.intersect(roll_fn(pair, th, z_ap))
-        if f.empty:
-            return f, (
-                f"rolling is impossible on e_{j} at θ = {math.degrees(th):.2f}° "
-                f"(z_A′ = {z_ap:.4g}): H is above the edge"
-            )
-        f = f.subtract(wedge_fn(worst, th, z_ap))
-        if f.empty:
-            return (
-                f,
-                f"the tips wedge the part at every rolling height at θ = {math.degrees(th):.2f}°",
-            )
-        f = f.subtract(pinch_fn(worst, th, z_ap))
-        if f.empty:
-            return f, f"the part could lift off the table at θ = {math.degrees(th):.2f}°"
-        return f, ""
+        return feasible_many([th])[0]
 
     running = Intervals.of((-math.inf, math.inf))
     per_theta = []
-    for th in grid:
-        f, why = feasible_at(float(th))
+    for th, (f, why) in zip(grid, feasible_many(grid), strict=True):
         per_theta.append(f)
         running = running.intersect(f)
         if running.empty:

@@ -28,18 +28,21 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from jawopt.mechanics.cones import cone_generators, in_cone, subset_critical_values, tangent, wrench
-from jawopt.mechanics.contacts import EdgeAtAngle, edge_at
-from jawopt.mechanics.intervals import Intervals, cells_where
+from jawopt.mechanics.cones import critical_values, in_cone, tangent, wrench
+from jawopt.mechanics.contacts import edge_at
+from jawopt.mechanics.intervals import Intervals
 from jawopt.part import Part
 
 __all__ = [
     "TipPair",
     "jamming_height",
     "pinch_set",
+    "pinch_sets",
     "rolling_height",
     "rolling_set",
+    "rolling_sets",
     "wedge_set",
+    "wedge_sets",
 ]
 
 _STICK_TOL = 1e-12
@@ -73,101 +76,235 @@ class TipPair:
 
 
 @dataclass(frozen=True)
-class _Frame:
-    """Everything about one (θ, z_A′) that does not depend on z_A."""
+class _Frames:
+    """Everything about (θ, z_A′) that does not depend on z_A, for the valid angles.
 
-    ei: EdgeAtAngle
-    ej: EdgeAtAngle
-    p_ap: NDArray[np.float64]
-    k_ap: float
-    sigma_ap: int  # slip of A′ for ω > 0
-    com: NDArray[np.float64]
-    lo: float
-    hi: float
-    u: NDArray[np.float64]  # d(point)/dz along e_j
-    p0: NDArray[np.float64]  # point of e_j's line at z = 0
-
-
-def _frame(pair: TipPair, theta: float, z_ap: float) -> _Frame | None:
-    part = pair.part
-    ei = edge_at(part, pair.i, theta)
-    ej = edge_at(part, pair.j, theta)
-    if abs(ei.b[1] - ei.a[1]) <= 1e-12 * ei.length or abs(ej.b[1] - ej.a[1]) <= 1e-12 * ej.length:
-        return None  # a horizontal tip edge cannot carry a tip at a fixed height
-    lo_i, hi_i = sorted((ei.a[1], ei.b[1]))
-    if not (lo_i - 1e-12 <= z_ap <= hi_i + 1e-12):
-        return None
-    p_ap = ei.point_at_height(z_ap)
-    k_ap = float(p_ap[1] - p_ap[0] * ei.normal[1] / ei.normal[0])
-    t_i = tangent(ei.normal)
-    x_ap = float(p_ap[0])
-    sigma_ap = 0 if abs(x_ap) <= _STICK_TOL * pair.scale else int(np.sign(x_ap / t_i[1]))
-    r = np.array([[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]])
-    com = r @ part.com
-    lo, hi = sorted((ej.a[1], ej.b[1]))
-    u = (ej.b - ej.a) / (ej.b[1] - ej.a[1])
-    p0 = ej.a - ej.a[1] * u
-    return _Frame(ei, ej, p_ap, k_ap, sigma_ap, com, lo, hi, u, p0)
-
-
-def _rolling_signs(pair: TipPair, f: _Frame, z: NDArray[np.float64]):
-    """(ω > 0 mask, σ_P, σ_A) at heights z (vectorised)."""
-    p = f.p0 + z[:, None] * f.u
-    k_a = p[:, 1] - p[:, 0] * f.ej.normal[1] / f.ej.normal[0]
-    omega_pos = k_a > f.k_ap
-    v_px = pair.v_l * k_a + pair.v_r * f.k_ap  # sign of v_Px when ω > 0
-    sig_p = -np.sign(np.where(np.abs(v_px) <= _STICK_TOL * pair.scale, 0.0, v_px))
-    t_j = tangent(f.ej.normal)
-    x = np.where(np.abs(p[:, 0]) <= _STICK_TOL * pair.scale, 0.0, p[:, 0])
-    sig_a = np.sign(x / t_j[1])
-    return omega_pos, sig_p.astype(int), sig_a.astype(int), p, k_a
-
-
-def _gravity_b(pair: TipPair, f: _Frame) -> NDArray[np.float64]:
-    # minus the gravity wrench: gravity (0, -1) at the COM has wrench (0, -1, -c_x / L)
-    return np.array([0.0, 1.0, f.com[0] / pair.scale])
-
-
-def _columns(
-    pair: TipPair, f: _Frame, sig_p: int, sig_a: int, p_a, *, table: bool = True, full: bool = False
-) -> NDArray[np.float64]:
-    """(S, 3, k) wrench columns of the contact cone generators at heights with points p_a.
-
-    P and A′ do not move with z_A; A's columns are affine in z_A.  A sliding contact
-    contributes one cone edge, a sticking one (σ = 0) or ``full`` both.
+    Attributes (V = number of valid angles)
+    ----------
+    where : (V,) int, index of each valid angle in the input
+    p_ap : (V, 2) A′'s point; n_i, n_j : (V, 2) the tip edges' inward normals
+    sigma_ap : (V,) A′'s slip sign for ω > 0 (0 = sticking)
+    k_ap : (V,) K2's k of A′; com_x : (V,) the COM's x
+    lo, hi : (V,) e_j's height range; u, p0 : (V, 2) e_j's line as p0 + z u
     """
-    ga = cone_generators(f.ej.normal, pair.mu_t, 0 if full else sig_a)
-    fixed = [
-        wrench(g, f.p_ap, pair.scale)
-        for g in cone_generators(f.ei.normal, pair.mu_t, 0 if full else f.sigma_ap)
-    ]
+
+    count: int
+    where: NDArray[np.intp]
+    p_ap: NDArray[np.float64]
+    n_i: NDArray[np.float64]
+    n_j: NDArray[np.float64]
+    sigma_ap: NDArray[np.float64]
+    k_ap: NDArray[np.float64]
+    com_x: NDArray[np.float64]
+    lo: NDArray[np.float64]
+    hi: NDArray[np.float64]
+    u: NDArray[np.float64]
+    p0: NDArray[np.float64]
+
+
+def _frames(pair: TipPair, thetas: NDArray[np.float64], z_ap: float) -> _Frames:
+    part = pair.part
+    rows = []
+    for k, theta in enumerate(thetas):
+        ei = edge_at(part, pair.i, float(theta))
+        ej = edge_at(part, pair.j, float(theta))
+        if (
+            abs(ei.b[1] - ei.a[1]) <= 1e-12 * ei.length
+            or abs(ej.b[1] - ej.a[1]) <= 1e-12 * ej.length
+        ):
+            continue  # a horizontal tip edge cannot carry a tip at a fixed height
+        lo_i, hi_i = sorted((ei.a[1], ei.b[1]))
+        if not (lo_i - 1e-12 <= z_ap <= hi_i + 1e-12):
+            continue
+        p_ap = ei.point_at_height(z_ap)
+        k_ap = float(p_ap[1] - p_ap[0] * ei.normal[1] / ei.normal[0])
+        x_ap = float(p_ap[0])
+        t_z = ei.normal[0]  # t = n turned +90°: t_z = n_x
+        sigma = 0.0 if abs(x_ap) <= _STICK_TOL * pair.scale else float(np.sign(x_ap / t_z))
+        c, s = math.cos(theta), math.sin(theta)
+        com_x = c * part.com[0] - s * part.com[1]
+        lo, hi = sorted((ej.a[1], ej.b[1]))
+        u = (ej.b - ej.a) / (ej.b[1] - ej.a[1])
+        rows.append(
+            (k, p_ap, ei.normal, ej.normal, sigma, k_ap, com_x, lo, hi, u, ej.a - ej.a[1] * u)
+        )
+    if not rows:
+        e = np.empty((0, 2))
+        return _Frames(
+            0,
+            np.empty(0, np.intp),
+            e,
+            e,
+            e,
+            np.empty(0),
+            np.empty(0),
+            np.empty(0),
+            np.empty(0),
+            np.empty(0),
+            e,
+            e,
+        )
+    cols = list(zip(*rows, strict=True))
+    return _Frames(
+        len(rows), np.array(cols[0], dtype=np.intp), *(np.array(c, dtype=float) for c in cols[1:])
+    )
+
+
+def _gens(n: NDArray[np.float64], mu: float, sigma: NDArray[np.float64]):
+    """Two cone generators per row: both the sliding edge n − σμt when σ = ±1, the two cone
+    edges n ∓ μt when sticking (σ = 0).  (N, 2) each."""
+    t = tangent(n)
+    s1 = np.where(sigma == 0, 1.0, sigma)[:, None]
+    s2 = np.where(sigma == 0, -1.0, sigma)[:, None]
+    return n - mu * s1 * t, n - mu * s2 * t
+
+
+def _columns(pair: TipPair, f: _Frames, v, z, sig_p, sig_a, sig_ap, *, table: bool = True):
+    """(N, 3, 6) wrench columns (P, A′, A, two each) at frames v and heights z; without the
+    table, (N, 3, 4)."""
+    sc = pair.scale
+    p_a = f.p0[v] + z[:, None] * f.u[v]
+    n_up = np.broadcast_to(_NORMAL_UP, (len(v), 2))
+    blocks = []
     if table:
-        fixed = [
-            wrench(g, (0.0, 0.0), pair.scale)
-            for g in cone_generators(_NORMAL_UP, pair.mu_s, 0 if full else sig_p)
-        ] + fixed
-    s_count = len(p_a)
-    cols = np.empty((s_count, 3, len(fixed) + len(ga)))
-    for c, w in enumerate(fixed):
-        cols[:, :, c] = w
-    for c, g in enumerate(ga):
-        cols[:, :, len(fixed) + c] = wrench(np.broadcast_to(g, p_a.shape), p_a, pair.scale)
-    return cols
+        blocks += [wrench(g, np.zeros_like(g), sc) for g in _gens(n_up, pair.mu_s, sig_p)]
+    blocks += [wrench(g, f.p_ap[v], sc) for g in _gens(f.n_i[v], pair.mu_t, sig_ap)]
+    blocks += [wrench(g, p_a, sc) for g in _gens(f.n_j[v], pair.mu_t, sig_a)]
+    return np.stack(blocks, axis=-1)
 
 
-def _breakpoints(pair: TipPair, f: _Frame) -> list[float]:
-    """Heights on e_j's line where a slip state changes: x_A = 0, k_A = k_A′, v_Px = 0."""
-    out = []
-    # x_A(z) = p0_x + z u_x ; k_A(z) = z - x_A(z) n_z / n_x  (affine)
-    if f.u[0] != 0:
-        out.append(-f.p0[0] / f.u[0])
-    c = f.ej.normal[1] / f.ej.normal[0]
-    slope = 1 - f.u[0] * c
-    if slope != 0:
-        k0 = -f.p0[0] * c
-        out.append((f.k_ap - k0) / slope)
-        out.append((-pair.v_r * f.k_ap / pair.v_l - k0) / slope)
+def _rolling_signs(pair: TipPair, f: _Frames, v, z):
+    """(ω > 0, σ_P, σ_A) at frames v and heights z (K1, K2)."""
+    p = f.p0[v] + z[:, None] * f.u[v]
+    n = f.n_j[v]
+    k_a = p[:, 1] - p[:, 0] * n[:, 1] / n[:, 0]
+    omega_pos = k_a > f.k_ap[v]
+    v_px = pair.v_l * k_a + pair.v_r * f.k_ap[v]  # the sign of v_Px when ω > 0
+    sig_p = -np.sign(np.where(np.abs(v_px) <= _STICK_TOL * pair.scale, 0.0, v_px))
+    x = np.where(np.abs(p[:, 0]) <= _STICK_TOL * pair.scale, 0.0, p[:, 0])
+    sig_a = np.sign(x / n[:, 0])  # t_z = n_x
+    return omega_pos, sig_p, sig_a
+
+
+def _gravity_b(pair: TipPair, f: _Frames, v) -> NDArray[np.float64]:
+    # minus the gravity wrench: gravity (0, -1) at the COM has wrench (0, -1, -c_x / L)
+    b = np.zeros((len(v), 3))
+    b[:, 1] = 1.0
+    b[:, 2] = f.com_x[v] / pair.scale
+    return b
+
+
+def _breakpoints(pair: TipPair, f: _Frames) -> NDArray[np.float64]:
+    """(V, 3) heights where a slip state changes: x_A = 0, k_A = k_A′, v_Px = 0 (NaN: none)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x0 = np.where(f.u[:, 0] != 0, -f.p0[:, 0] / f.u[:, 0], np.nan)
+        c = f.n_j[:, 1] / f.n_j[:, 0]
+        slope = 1 - f.u[:, 0] * c
+        k0 = -f.p0[:, 0] * c
+        k1 = np.where(slope != 0, (f.k_ap - k0) / slope, np.nan)
+        k2 = np.where(slope != 0, (-pair.v_r * f.k_ap / pair.v_l - k0) / slope, np.nan)
+    return np.column_stack([x0, k1, k2])
+
+
+def _sample_columns(f: _Frames, degree: int, build) -> tuple[NDArray[np.float64], NDArray]:
+    """Columns of every frame at degree + 1 heights from lo to hi: (V, P, d, k)."""
+    x = np.linspace(0.0, 1.0, degree + 1)
+    v = np.repeat(np.arange(f.count), degree + 1)
+    z = (f.lo[:, None] + x[None, :] * (f.hi - f.lo)[:, None]).ravel()
+    cols = build(v, z)
+    return cols.reshape(f.count, degree + 1, *cols.shape[1:])
+
+
+def _assemble(
+    count_total: int, f: _Frames, cuts: NDArray[np.float64], predicate
+) -> list[Intervals]:
+    """Per angle, the set {z in [lo, hi] : predicate}, testing each cell between cuts once."""
+    out = [Intervals() for _ in range(count_total)]
+    if f.count == 0:
+        return out
+    per, vs, zs = [], [], []
+    for k in range(f.count):
+        c = cuts[k][np.isfinite(cuts[k])]
+        c = np.unique(np.concatenate([[f.lo[k]], c[(c > f.lo[k]) & (c < f.hi[k])], [f.hi[k]]]))
+        pts = np.concatenate([0.5 * (c[:-1] + c[1:]), c]) if c.size > 1 else c
+        per.append(c)
+        vs.append(np.full(pts.size, k))
+        zs.append(pts)
+    ok = np.asarray(predicate(np.concatenate(vs), np.concatenate(zs)), dtype=bool)
+    pos = 0
+    for k, c in enumerate(per):
+        m = c.size - 1 if c.size > 1 else 0
+        ok_mid, ok_pt = ok[pos : pos + m], ok[pos + m : pos + m + c.size]
+        pos += m + c.size
+        spans = [(c[i], c[i + 1]) for i in np.flatnonzero(ok_mid)]
+        spans += [(x, x) for x, flag in zip(c, ok_pt, strict=True) if flag]
+        out[int(f.where[k])] = Intervals.from_spans(spans)
     return out
+
+
+def rolling_sets(pair: TipPair, thetas, z_ap: float) -> list[Intervals]:
+    """:func:`rolling_set` at many angles at once (one batched evaluation)."""
+    thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
+    f = _frames(pair, thetas, z_ap)
+    if f.count == 0:
+        return [Intervals() for _ in thetas]
+    cuts = [_breakpoints(pair, f)]
+    every = np.arange(f.count)
+    b_all = _gravity_b(pair, f, every)
+    for sp in (-1.0, 1.0):
+        for sa in (-1.0, 1.0):
+
+            def build(v, z, sp=sp, sa=sa):
+                return _columns(
+                    pair, f, v, z, np.full(len(v), sp), np.full(len(v), sa), f.sigma_ap[v]
+                )
+
+            cuts.append(critical_values(_sample_columns(f, 1, build), b_all, f.lo, f.hi))
+
+    def predicate(v, z):
+        omega_pos, sig_p, sig_a = _rolling_signs(pair, f, v, z)
+        cols = _columns(pair, f, v, z, sig_p, sig_a, f.sigma_ap[v])
+        return omega_pos & in_cone(_gravity_b(pair, f, v), cols)
+
+    return _assemble(len(thetas), f, np.concatenate(cuts, axis=1), predicate)
+
+
+def _full_cone_sets(pair: TipPair, thetas, z_ap: float, *, wedge: bool) -> list[Intervals]:
+    thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
+    f = _frames(pair, thetas, z_ap)
+    if f.count == 0:
+        return [Intervals() for _ in thetas]
+
+    def build(v, z):
+        zero = np.zeros(len(v))
+        cols = _columns(pair, f, v, z, zero, zero, zero, table=wedge)
+        if not wedge:
+            return cols
+        marker = np.zeros((len(v), 1, cols.shape[2]))
+        marker[:, 0, -2:] = 1.0  # A's normal weight (each cone edge has n-component 1)
+        return np.concatenate([cols, marker], axis=1)
+
+    every = np.arange(f.count)
+
+    def rhs(v):
+        if wedge:
+            b4 = np.zeros((len(v), 4))
+            b4[:, 3] = 1.0
+            return b4
+        return _gravity_b(pair, f, v)
+
+    cuts = critical_values(_sample_columns(f, 2, build), rhs(every), f.lo, f.hi)
+    return _assemble(len(thetas), f, cuts, lambda v, z: in_cone(rhs(v), build(v, z)))
+
+
+def wedge_sets(pair: TipPair, thetas, z_ap: float) -> list[Intervals]:
+    """:func:`wedge_set` at many angles at once."""
+    return _full_cone_sets(pair, thetas, z_ap, wedge=True)
+
+
+def pinch_sets(pair: TipPair, thetas, z_ap: float) -> list[Intervals]:
+    """:func:`pinch_set` at many angles at once."""
+    return _full_cone_sets(pair, thetas, z_ap, wedge=False)
 
 
 def rolling_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
@@ -175,35 +312,7 @@ def rolling_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
 
     The whole edge is considered (no ε clearance); empty when A′ is not on e_i at z_A′.
     """
-    f = _frame(pair, theta, z_ap)
-    if f is None:
-        return Intervals()
-    b = _gravity_b(pair, f)
-    cuts = _breakpoints(pair, f)
-
-    def combo_columns(combo):
-        return lambda z: _columns(pair, f, combo[0], combo[1], f.p0 + z[:, None] * f.u)
-
-    # critical values of every slip-state combination that occurs on the edge
-    edges = np.sort(np.r_[[c for c in cuts if f.lo < c < f.hi], f.lo, f.hi])
-    probe = np.r_[0.5 * (edges[:-1] + edges[1:]), edges]
-    _, sp, sa, _, _ = _rolling_signs(pair, f, probe)
-    combos = {(int(a), int(c)) for a, c in zip(sp, sa, strict=True)}
-    for combo in combos:
-        if combo[0] != 0 and combo[1] != 0:  # sticking states occur at isolated heights only
-            cuts.extend(subset_critical_values(combo_columns(combo), b, f.lo, f.hi, 1).tolist())
-
-    def predicate(z):
-        omega_pos, sp, sa, p, _ = _rolling_signs(pair, f, z)
-        ok = np.zeros(len(z), dtype=bool)
-        for combo in {(int(a), int(c)) for a, c in zip(sp, sa, strict=True)}:
-            sel = (sp == combo[0]) & (sa == combo[1]) & omega_pos
-            if sel.any():
-                cols = _columns(pair, f, combo[0], combo[1], p[sel])
-                ok[sel] = in_cone(np.broadcast_to(b, (int(sel.sum()), 3)), cols)
-        return ok
-
-    return cells_where(predicate, f.lo, f.hi, cuts)
+    return rolling_sets(pair, [theta], z_ap)[0]
 
 
 def wedge_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
@@ -214,23 +323,7 @@ def wedge_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
     of the columns (w, 0) for P and A′ and (w, 1) for A (each cone edge n ± μt has unit
     normal component).
     """
-    f = _frame(pair, theta, z_ap)
-    if f is None:
-        return Intervals()
-    b4 = np.array([0.0, 0.0, 0.0, 1.0])
-
-    n_a = len(cone_generators(f.ej.normal, pair.mu_t, 0))
-
-    def columns(z):
-        cols3 = _columns(pair, f, 0, 0, f.p0 + z[:, None] * f.u, full=True)
-        marker = np.zeros((len(z), 1, cols3.shape[2]))
-        marker[:, 0, -n_a:] = 1.0
-        return np.concatenate([cols3, marker], axis=1)
-
-    cuts = subset_critical_values(columns, b4, f.lo, f.hi, 2 if n_a == 2 else 1)
-    return cells_where(
-        lambda z: in_cone(np.broadcast_to(b4, (len(z), 4)), columns(z)), f.lo, f.hi, cuts
-    )
+    return wedge_sets(pair, [theta], z_ap)[0]
 
 
 def pinch_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
@@ -239,18 +332,7 @@ def pinch_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
     The conservative liftoff screen of MODEL.md §4.1: where it is empty, P cannot leave
     the table in any tip slip state.
     """
-    f = _frame(pair, theta, z_ap)
-    if f is None:
-        return Intervals()
-    b = _gravity_b(pair, f)
-
-    def columns(z):
-        return _columns(pair, f, 0, 0, f.p0 + z[:, None] * f.u, full=True, table=False)
-
-    cuts = subset_critical_values(columns, b, f.lo, f.hi, 2 if pair.mu_t > 0 else 1)
-    return cells_where(
-        lambda z: in_cone(np.broadcast_to(b, (len(z), 3)), columns(z)), f.lo, f.hi, cuts
-    )
+    return pinch_sets(pair, [theta], z_ap)[0]
 
 
 def rolling_height(pair: TipPair, theta: float, z_ap: float) -> float:

@@ -153,28 +153,44 @@ def rest_possible_fast(
     pair: TipPair, thetas: NDArray[np.float64], z_ap: float
 ) -> NDArray[np.bool_]:
     """Whether the part can rest on P and A′ (full cones, gravity) at each θ, vectorised."""
-    thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
+    th = np.atleast_1d(np.asarray(thetas, dtype=float))
     part, scale = pair.part, pair.scale
-    out = np.zeros(thetas.shape, dtype=bool)
-    cols = np.empty((len(thetas), 3, 4))
-    b = np.empty((len(thetas), 3))
-    valid = np.zeros(len(thetas), dtype=bool)
-    for idx, th in enumerate(thetas):
-        ei = edge_at(part, pair.i, float(th))
-        lo, hi = sorted((ei.a[1], ei.b[1]))
-        if not (lo - 1e-12 <= z_ap <= hi + 1e-12) or abs(ei.b[1] - ei.a[1]) < 1e-12:
-            continue
-        p = ei.point_at_height(z_ap)
-        gens = [wrench(g, (0.0, 0.0), scale) for g in cone_generators(_UP, pair.mu_s, 0)]
-        gens = (gens * 2)[:2]
-        gens += [wrench(g, p, scale) for g in cone_generators(ei.normal, pair.mu_t, 0)]
-        gens = gens + [gens[-1]] * (4 - len(gens))
-        cols[idx] = np.stack(gens, axis=-1)
-        c, s = math.cos(th), math.sin(th)
-        b[idx] = (0.0, 1.0, (c * part.com[0] - s * part.com[1]) / scale)
-        valid[idx] = True
-    if valid.any():
-        out[valid] = in_cone(b[valid], cols[valid])
+    c, s = np.cos(th), np.sin(th)
+
+    def rot(p):
+        return np.column_stack([c * p[0] - s * p[1], s * p[0] + c * p[1]])
+
+    a = rot(part.vertices[pair.i])
+    b = rot(part.vertices[(pair.i + 1) % part.n])
+    n = rot(part.inward_normals[pair.i])
+    dz = b[:, 1] - a[:, 1]
+    valid = (
+        (np.minimum(a[:, 1], b[:, 1]) - 1e-12 <= z_ap)
+        & (z_ap <= np.maximum(a[:, 1], b[:, 1]) + 1e-12)
+        & (np.abs(dz) >= 1e-12)
+    )
+    out = np.zeros(th.shape, dtype=bool)
+    if not valid.any():
+        return out
+    a, b, n, dz = a[valid], b[valid], n[valid], dz[valid]
+    p = a + ((z_ap - a[:, 1]) / dz)[:, None] * (b - a)
+    t = tangent(n)
+    up = np.array([0.0, 1.0])
+    t_up = tangent(up)
+    zeros = np.zeros_like(p)
+    cols = np.stack(
+        [
+            wrench(np.broadcast_to(up - pair.mu_s * t_up, p.shape), zeros, scale),
+            wrench(np.broadcast_to(up + pair.mu_s * t_up, p.shape), zeros, scale),
+            wrench(n - pair.mu_t * t, p, scale),
+            wrench(n + pair.mu_t * t, p, scale),
+        ],
+        axis=-1,
+    )
+    rhs = np.zeros((len(p), 3))
+    rhs[:, 1] = 1.0
+    rhs[:, 2] = (c[valid] * part.com[0] - s[valid] * part.com[1]) / scale
+    out[valid] = in_cone(rhs, cols)
     return out
 
 
