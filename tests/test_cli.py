@@ -58,7 +58,7 @@ def test_validate_reports_bad_files(tmp_path, capsys):
     code = main(["validate", str(SQUARE), str(bad), str(tmp_path / "missing.json")])
     out = capsys.readouterr().out
     assert code == 1
-    assert "jaw_max: must be ≥ jaw_min, got 0.1 < 0.2" in out
+    assert "friction.jaw_max: must be ≥ jaw_min, got 0.1 < 0.2" in out
     assert "cannot read" in out
     assert out.startswith("ok ")
 

@@ -55,7 +55,7 @@ def test_minimal_document_gets_defaults():
     [
         (
             {"friction": {"jaw_min": 0.2, "jaw_max": 0.1}},
-            r"friction: .*jaw_max: must be ≥ jaw_min, got 0.1 < 0.2",
+            r"friction.jaw_max: must be ≥ jaw_min, got 0.1 < 0.2",
         ),
         (
             {"friction": {"table_max": -0.1}},

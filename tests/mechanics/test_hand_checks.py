@@ -129,3 +129,26 @@ def test_pivot_slides_left_when_k_sum_is_negative():
         if found >= 8:
             break
     assert found >= 8
+
+
+def test_rolling_kinematics_matches_the_lp_states():
+    """K2's twist and the K1 slip signs agree with the LP's chosen states (VECTORS case)."""
+    from jawopt.mechanics.contacts import rolling_kinematics
+
+    sq = Part.from_vertices([(0, 0), (1, 0), (1, 1), (0, 1)])
+    tw, signs = rolling_kinematics(sq, 3, 1, math.radians(20), 0.05, 0.95)
+    assert (tw.v_px, tw.omega) == pytest.approx((1.179218, 3.165068), abs=1e-6)
+    res = possible_modes(TipPair(sq, 3, 1, MU, MU), math.radians(20), 0.05, 0.95)["rolling"]
+    names = {1: "sliding+", -1: "sliding-", 0: "sticking"}
+    assert tuple(names[signs[k]] for k in ("P", "A'", "A")) == res.states
+
+
+def test_chain_contact_picks_the_outermost_point():
+    from jawopt.mechanics.contacts import chain_contact
+
+    hexagon = Part.from_vertices([(0, 0), (2, 0), (3, 1), (2, 2), (0, 2), (-1, 1)])
+    k, p = chain_contact(hexagon, 0.0, 0.5, -1)
+    assert k == 5 and p == pytest.approx([-0.5, 0.5])
+    k, p = chain_contact(hexagon, 0.0, 1.5, +1)
+    assert k == 2 and p == pytest.approx([2.5, 1.5])
+    assert chain_contact(hexagon, 0.0, 2.5, +1) is None

@@ -33,7 +33,11 @@ def _describe(errors: list[dict[str, Any]]) -> tuple[str, ...]:
         got_text = "" if e["type"] in ("missing", "value_error") else f", got {got!r}"
         if len(got_text) > 120:
             got_text = got_text[:117] + "..."
-        lines.append(f"{loc or '(document)'}: {msg}{got_text}")
+        inner = re.match(r"^([A-Za-z_]\w*): ", msg)
+        if loc and inner:  # a model-level check naming its field: friction.jaw_max: ...
+            lines.append(f"{loc}.{msg}{got_text}")
+        else:
+            lines.append(f"{loc or '(document)'}: {msg}{got_text}")
     return tuple(lines)
 
 

@@ -18,10 +18,12 @@ from jawopt.part import Part
 
 __all__ = [
     "EdgeAtAngle",
+    "chain_contact",
     "Twist",
     "edge_at",
     "left_chain",
     "right_chain",
+    "rolling_kinematics",
     "theta_t",
     "tip_angle_range",
     "tip_slip",
@@ -159,3 +161,49 @@ def tip_angle_range(
             return (0.0, a)
         prev = float(th)
     return (0.0, float(theta_hi))
+
+
+def chain_contact(
+    part: Part, theta: float, z: float, side: int
+) -> tuple[int, NDArray[np.float64]] | None:
+    """Where a jaw tip at height z touches the rotated part: (edge, point) or None.
+
+    ``side`` = −1 for the left jaw (the leftmost boundary point at height z, on the left
+    chain), +1 for the right jaw (the rightmost point, on the right chain).  None when z is
+    outside the part's height range at θ or the slice there is a horizontal edge.
+    """
+    best = None
+    for k in range(part.n):
+        e = edge_at(part, k, theta)
+        lo, hi = sorted((e.a[1], e.b[1]))
+        if hi - lo <= 1e-12 * e.length or not (lo <= z <= hi):
+            continue
+        if side * e.normal[0] >= 0:  # the jaw on this side needs n_x of the other sign
+            continue
+        p = e.point_at_height(z)
+        if best is None or side * p[0] > side * best[1][0]:
+            best = (k, p)
+    return best
+
+
+def rolling_kinematics(
+    part: Part, i: int, j: int, theta: float, z_ap: float, z_a: float,
+    v_l: float = 1.0, v_r: float = 1.0,
+) -> tuple[Twist, dict[str, int]]:
+    """The rolling mode's twist (K2) and the slip sign it implies at every contact.
+
+    Signs are those of the part's velocity relative to the other body along each contact's
+    tangent t = n turned +90° (+1, −1, or 0 for sticking): P's from v_Px (t = (−1, 0)), the
+    tips' from K1 (σ = sign(ω x/t_z)).
+    """
+    ei, ej = edge_at(part, i, theta), edge_at(part, j, theta)
+    p_ap, p_a = ei.point_at_height(z_ap), ej.point_at_height(z_a)
+    k_ap = float(p_ap[1] - p_ap[0] * ei.normal[1] / ei.normal[0])
+    k_a = float(p_a[1] - p_a[0] * ej.normal[1] / ej.normal[0])
+    tw = twist_two_tips(k_a, k_ap, v_l, v_r)
+    signs = {
+        "P": int(-np.sign(tw.v_px)),
+        "A'": int(tip_slip(float(p_ap[0]), float(ei.normal[0]), tw.omega)),
+        "A": int(tip_slip(float(p_a[0]), float(ej.normal[0]), tw.omega)),
+    }
+    return tw, signs
