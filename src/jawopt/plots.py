@@ -57,8 +57,7 @@ def plot_geometric_functions(
         mu_t_min=mu_t_min,
         mu_t_max=mu_t_max,
     )
-    lo = np.array([edge_at(report.part, pair.j, float(t)).heights(epsilon)[0] for t in thetas])
-    hi = np.array([edge_at(report.part, pair.j, float(t)).heights(epsilon)[1] for t in thetas])
+    lo, hi = np.array([edge_at(report.part, pair.j, float(t)).heights(epsilon) for t in thetas]).T
     deg = np.degrees(thetas)
     fig, ax = plt.subplots(figsize=(7.5, 4.6), dpi=120)
     ax.fill_between(

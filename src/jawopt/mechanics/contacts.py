@@ -187,8 +187,14 @@ def chain_contact(
 
 
 def rolling_kinematics(
-    part: Part, i: int, j: int, theta: float, z_ap: float, z_a: float,
-    v_l: float = 1.0, v_r: float = 1.0,
+    part: Part,
+    i: int,
+    j: int,
+    theta: float,
+    z_ap: float,
+    z_a: float,
+    v_l: float = 1.0,
+    v_r: float = 1.0,
 ) -> tuple[Twist, dict[str, int]]:
     """The rolling mode's twist (K2) and the slip sign it implies at every contact.
 

@@ -17,7 +17,14 @@ import numpy as np
 from jawopt.mechanics.contacts import edge_at
 from jawopt.mechanics.functions import TipPair
 from jawopt.mechanics.intervals import Intervals
-from jawopt.mechanics.modes import forces_lp, possible_modes, pushing_modes, rest_possible
+from jawopt.mechanics.modes import (
+    com_at,
+    forces_lp,
+    possible_modes,
+    pushing_modes,
+    rest_possible,
+    tip_contacts,
+)
 
 __all__ = [
     "lp_pinch_set",
@@ -59,80 +66,61 @@ def _scan(
     return Intervals.from_spans(ends)
 
 
-def _edge_range(pair: TipPair, theta: float) -> tuple[float, float]:
+def _lp_set(pair: TipPair, theta: float, z_ap: float, test, samples: int, resolution: float):
+    """The heights of e_j (at θ) where ``test(z)`` holds, by scanning and bisection."""
+    if not _on_edge_i(pair, theta, z_ap):
+        return Intervals()
     ej = edge_at(pair.part, pair.j, theta)
-    return tuple(sorted((float(ej.a[1]), float(ej.b[1]))))  # type: ignore[return-value]
-
-
-def _ap_on_edge(pair: TipPair, theta: float, z_ap: float) -> bool:
-    ei = edge_at(pair.part, pair.i, theta)
-    lo, hi = sorted((ei.a[1], ei.b[1]))
-    return lo - 1e-12 <= z_ap <= hi + 1e-12
+    lo, hi = sorted((float(ej.a[1]), float(ej.b[1])))
+    return _scan(test, lo, hi, samples, resolution * pair.scale)
 
 
 def lp_rolling_set(
     pair: TipPair, theta: float, z_ap: float, samples: int = 24, resolution: float = 1e-7
 ) -> Intervals:
     """Heights at which the rolling-mode LP (slip states enumerated) is feasible."""
-    if not _ap_on_edge(pair, theta, z_ap):
-        return Intervals()
-    lo, hi = _edge_range(pair, theta)
-    return _scan(
+    return _lp_set(
+        pair,
+        theta,
+        z_ap,
         lambda z: possible_modes(pair, theta, z_ap, z)["rolling"].possible,
-        lo,
-        hi,
         samples,
-        resolution * pair.scale,
-    )
-
-
-def _force_only(pair: TipPair, theta: float, z_ap: float, z: float, mode: str) -> bool:
-    from jawopt.mechanics.modes import _com, _tip_contacts  # the same contacts as the LPs
-
-    contacts = _tip_contacts(pair, theta, z_ap, z)
-    if mode == "wedge":
-        return (
-            forces_lp(
-                contacts, ["full"] * 3, com=None, normal_at_least={"A": 1.0}, scale=pair.scale
-            )
-            is not None
-        )
-    return (
-        forces_lp(contacts, ["separating", "full", "full"], com=_com(pair, theta), scale=pair.scale)
-        is not None
+        resolution,
     )
 
 
 def lp_wedge_set(
     pair: TipPair, theta: float, z_ap: float, samples: int = 24, resolution: float = 1e-7
 ) -> Intervals:
-    """Heights at which the wedge LP is feasible."""
-    if not _ap_on_edge(pair, theta, z_ap):
-        return Intervals()
-    lo, hi = _edge_range(pair, theta)
-    return _scan(
-        lambda z: _force_only(pair, theta, z_ap, z, "wedge"),
-        lo,
-        hi,
-        samples,
-        resolution * pair.scale,
-    )
+    """Heights at which the wedge LP (full cones, no gravity, N_A >= 1) is feasible."""
+
+    def test(z: float) -> bool:
+        contacts = tip_contacts(pair, theta, z_ap, z)
+        return (
+            forces_lp(
+                contacts, ["full"] * 3, com=None, normal_at_least={"A": 1.0}, scale=pair.scale
+            )
+            is not None
+        )
+
+    return _lp_set(pair, theta, z_ap, test, samples, resolution)
 
 
 def lp_pinch_set(
     pair: TipPair, theta: float, z_ap: float, samples: int = 24, resolution: float = 1e-7
 ) -> Intervals:
     """Heights at which the pinch LP (tips alone hold the part) is feasible."""
-    if not _ap_on_edge(pair, theta, z_ap):
-        return Intervals()
-    lo, hi = _edge_range(pair, theta)
-    return _scan(
-        lambda z: _force_only(pair, theta, z_ap, z, "pinch"),
-        lo,
-        hi,
-        samples,
-        resolution * pair.scale,
-    )
+
+    def test(z: float) -> bool:
+        contacts = tip_contacts(pair, theta, z_ap, z)
+        return (
+            forces_lp(
+                contacts, ["separating", "full", "full"], com=com_at(pair, theta), scale=pair.scale
+            )
+            is not None
+        )
+
+    return _lp_set(pair, theta, z_ap, test, samples, resolution)
 
 
 def lp_pushing_safe_set(
@@ -160,8 +148,14 @@ def lp_rest_possible(pair: TipPair, thetas, z_ap: float) -> np.ndarray:
     """The rest LP at each θ (vectorised signature of rest_possible_fast)."""
     return np.array(
         [
-            _ap_on_edge(pair, float(t), z_ap) and rest_possible(pair, float(t), z_ap).possible
+            _on_edge_i(pair, float(t), z_ap) and rest_possible(pair, float(t), z_ap).possible
             for t in np.atleast_1d(thetas)
         ],
         dtype=bool,
     )
+
+
+def _on_edge_i(pair: TipPair, theta: float, z_ap: float) -> bool:
+    ei = edge_at(pair.part, pair.i, theta)
+    lo, hi = sorted((ei.a[1], ei.b[1]))
+    return lo - 1e-12 <= z_ap <= hi + 1e-12

@@ -31,12 +31,14 @@ from jawopt.tolerances import DEFAULT_TOLERANCES, Tolerances
 __all__ = [
     "Contact",
     "ModeResult",
+    "com_at",
     "forces_lp",
     "kinematics_lp",
     "mode_possible",
     "possible_modes",
     "pushing_modes",
     "rest_possible",
+    "tip_contacts",
 ]
 
 _STATES = ("sticking", "sliding+", "sliding-")
@@ -275,7 +277,8 @@ def mode_possible(
     return last
 
 
-def _tip_contacts(pair: TipPair, theta: float, z_ap: float, z_a: float) -> list[Contact]:
+def tip_contacts(pair: TipPair, theta: float, z_ap: float, z_a: float) -> list[Contact]:
+    """The toppling-phase contacts P, A′ (on e_i at z_A′) and A (on e_j at z_A) at θ."""
     ei = edge_at(pair.part, pair.i, theta)
     ej = edge_at(pair.part, pair.j, theta)
     p_ap = ei.point_at_height(z_ap)
@@ -287,7 +290,8 @@ def _tip_contacts(pair: TipPair, theta: float, z_ap: float, z_a: float) -> list[
     ]
 
 
-def _com(pair: TipPair, theta: float) -> tuple[float, float]:
+def com_at(pair: TipPair, theta: float) -> tuple[float, float]:
+    """The COM of the part rotated by θ about P."""
     c, s = np.cos(theta), np.sin(theta)
     x, z = pair.part.com
     return (float(c * x - s * z), float(s * x + c * z))
@@ -301,8 +305,8 @@ def possible_modes(pair: TipPair, theta: float, z_ap: float, z_a: float) -> dict
     separating, tips maintained, not both sticking, gravity) and ``"pinch"`` (the
     conservative liftoff screen: full tip cones, no table, gravity).
     """
-    contacts = _tip_contacts(pair, theta, z_ap, z_a)
-    com = _com(pair, theta)
+    contacts = tip_contacts(pair, theta, z_ap, z_a)
+    com = com_at(pair, theta)
     scale = pair.scale
     out = {
         "rolling": mode_possible(
@@ -334,7 +338,7 @@ def rest_possible(pair: TipPair, theta: float, z_ap: float) -> ModeResult:
         Contact("P", (0.0, 0.0), (0.0, 1.0), pair.mu_s),
         Contact("A'", tuple(p_ap), tuple(ei.normal), pair.mu_t, (pair.v_l, 0.0)),
     ]
-    f = forces_lp(contacts, ["full", "full"], com=_com(pair, theta), scale=pair.scale)
+    f = forces_lp(contacts, ["full", "full"], com=com_at(pair, theta), scale=pair.scale)
     return ModeResult("rest", f is not None, ("full", "full"), forces=f)
 
 
@@ -354,7 +358,7 @@ def pushing_modes(pair: TipPair, z_ap: float) -> dict[str, ModeResult]:
         Contact("v2", (float(v2[0]), 0.0), (0.0, 1.0), pair.mu_s),
         Contact("A'", tuple(p_ap), tuple(ei.normal), pair.mu_t, (pair.v_l, 0.0)),
     ]
-    com = _com(pair, 0.0)
+    com = com_at(pair, 0.0)
     scale = pair.scale
     # sliding right along the table: t = (-1, 0), so the part moves along -t: "sliding-"
     slide = mode_possible(
