@@ -18,8 +18,8 @@ from jawopt.part import Part
 
 __all__ = [
     "EdgeAtAngle",
-    "chain_contact",
     "Twist",
+    "chain_contact",
     "edge_at",
     "left_chain",
     "right_chain",
