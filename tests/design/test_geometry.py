@@ -1,0 +1,105 @@
+"""Design groundwork: part slices, jaw motion, usable heights (checked with shapely)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from jawopt import Part, place_on_edge, stable_poses
+from jawopt.design.motion import jaw_motion
+from jawopt.design.segments import facing_edges, usable_heights
+from jawopt.design.slices import part_slices, rotated_vertices
+from jawopt.generate import random_convex_polygon
+from jawopt.mechanics.contacts import edge_at
+
+SQUARE = Part.from_vertices([(0, 0), (1, 0), (1, 1), (0, 1)])
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 2**32 - 1), theta=st.floats(0, 1.2), frac=st.floats(0.01, 0.99))
+def test_slices_match_shapely(seed, theta, frac):
+    part = Part.from_vertices(random_convex_polygon(7, rng=seed))
+    placed = place_on_edge(part, max(stable_poses(part), key=lambda p: p.margin).edge)
+    poly = shapely.Polygon(rotated_vertices(placed, [theta])[0])
+    z_lo, z_hi = poly.bounds[1], poly.bounds[3]
+    z = z_lo + frac * (z_hi - z_lo)
+    x_min, x_max = part_slices(placed, [theta], [z])
+    line = shapely.LineString([(-10, z), (10, z)])
+    cut = poly.intersection(line)
+    assert x_min[0, 0] == pytest.approx(cut.bounds[0], abs=1e-9)
+    assert x_max[0, 0] == pytest.approx(cut.bounds[2], abs=1e-9)
+    above = part_slices(placed, [theta], [z_hi + 1.0])
+    assert np.isinf(above[0][0, 0]) and np.isinf(above[1][0, 0])
+
+
+def test_left_jaw_is_world_fixed_during_the_fall():
+    """During the fall both jaws dwell: L stays on A′ while P slides by ∫ k_A′ dθ, so the
+    left jaw's world position x_left + Δx_P is constant (a check of K2 with the jaws at
+    rest and of the integration)."""
+    m = jaw_motion(SQUARE, 3, 1, 0.05, 0.9, math.radians(46.46), math.radians(60))
+    k = int(np.searchsorted(m.thetas, m.theta_end))
+    world = (m.x_left + m.slide)[k:]
+    assert np.ptp(world) < 1e-5
+    assert np.all(np.diff(m.slide[k:]) >= 0)  # P slides right
+    # while driving, each tip sits on its edge
+    for t, xl, xr in zip(m.thetas[:k], m.x_left[:k], m.x_right[:k], strict=True):
+        assert xl == pytest.approx(edge_at(SQUARE, 3, float(t)).point_at_height(0.05)[0])
+        assert xr == pytest.approx(edge_at(SQUARE, 1, float(t)).point_at_height(0.9)[0])
+
+
+def _module(part, edge, theta_d, z_lo, z_hi, x_final, plate_x):
+    """The left-jaw trapezoid (plate to the flush face) in the jaw frame."""
+    e = edge_at(part, edge, theta_d)
+    f_lo = e.point_at_height(z_lo)[0] - x_final
+    f_hi = e.point_at_height(z_hi)[0] - x_final
+    return shapely.Polygon([(plate_x, z_lo), (f_lo, z_lo), (f_hi, z_hi), (plate_x, z_hi)])
+
+
+def test_usable_heights_never_penetrate_on_a_finer_grid():
+    theta_d, theta_end = math.radians(60), math.radians(46.46)
+    motion = jaw_motion(SQUARE, 3, 1, 0.05, 0.9, theta_end, theta_d)  # the default 0.1° step
+    fine = jaw_motion(SQUARE, 3, 1, 0.05, 0.9, theta_end, theta_d, step=math.radians(0.025))
+    x_final = motion.x_left[-1]
+    for k in facing_edges(SQUARE, theta_d, -1):
+        usable = usable_heights(SQUARE, k, -1, motion, x_final, theta_d, 0.0)
+        for a, b in usable:
+            mod = _module(SQUARE, k, theta_d, a, b, x_final, -5.0)
+            for t, xl in zip(fine.thetas, fine.x_left, strict=True):
+                part = shapely.Polygon(rotated_vertices(SQUARE, [t])[0])
+                moved = shapely.affinity.translate(mod, xoff=xl)
+                # penetration between the search's samples is second order in the step:
+                # below 1e-8 of the part's area at 0.1° (it was 1e-6 at 1°)
+                assert moved.intersection(part).area < 1e-8
+        # and the rest of the edge does penetrate somewhere
+        lo, hi = edge_at(SQUARE, k, theta_d).heights(0.0)
+        for a, b in Intervals_complement(usable, max(lo, 0.0), hi):
+            if b - a < 1e-3:
+                continue
+            mod = _module(SQUARE, k, theta_d, a, b, x_final, -5.0)
+            hits = [
+                shapely.affinity.translate(mod, xoff=xl)
+                .intersection(shapely.Polygon(rotated_vertices(SQUARE, [t])[0]))
+                .area
+                for t, xl in zip(fine.thetas, fine.x_left, strict=True)
+            ]
+            assert max(hits) > 1e-9
+
+
+def Intervals_complement(s, lo, hi):
+    from jawopt.mechanics.intervals import Intervals
+
+    return Intervals.of((lo, hi)).subtract(s)
+
+
+def test_the_pushing_module_hinges_onto_its_edge():
+    """A′'s module face lies on e_i at θ_d and, by convexity, outside the part before: the
+    heights from z_A′ up are usable on e_i."""
+    theta_d, theta_end = math.radians(60), math.radians(46.46)
+    motion = jaw_motion(SQUARE, 3, 1, 0.05, 0.9, theta_end, theta_d)
+    usable = usable_heights(SQUARE, 3, -1, motion, motion.x_left[-1], theta_d, 0.0)
+    assert usable.contains(0.05) and usable.contains(0.3)
