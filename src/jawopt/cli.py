@@ -69,6 +69,26 @@ def _build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_poses)
 
     p = sub.add_parser(
+        "solve",
+        help="design jaws for an instance (ranked designs or a diagnosis)",
+        description=(
+            "Design jaws for an instance and print the ranked designs, or why none exists. "
+            "FILE '-' reads the instance from standard input and writes the JSON result to "
+            "standard output, for programs that embed jawopt as a solver backend."
+        ),
+    )
+    p.add_argument("file", metavar="FILE", help="instance file, or - for standard input")
+    p.add_argument("--top", type=_positive_int, default=5, help="designs to keep (default 5)")
+    p.add_argument("--json", action="store_true", help="print the JSON result")
+    p.add_argument(
+        "--closure",
+        choices=["lp", "hull", "lp-cvxpy", "lp-inradius"],
+        default="lp",
+        help="form-closure backend (default lp)",
+    )
+    p.set_defaults(run=_cmd_solve)
+
+    p = sub.add_parser(
         "topple",
         help="toppling analysis: feasible tip heights per edge pair",
         description=(
@@ -197,6 +217,53 @@ def _cmd_poses(args: argparse.Namespace) -> int:
         print(
             f"{r['edge']:>5} {r['rotation_deg']:>11.3f} {r['com_fraction']:>8.3f} "
             f"{r['com_height']:>11.4g} {r['margin']:>7.3f}{mark}"
+        )
+    return EXIT_OK
+
+
+def _cmd_solve(args: argparse.Namespace) -> int:
+    from jawopt.design import design_jaws, result_to_json
+    from jawopt.io import load_instance_text
+
+    if args.file == "-":
+        inst = load_instance_text(sys.stdin.buffer.read(), source="<stdin>")
+        args.json = True
+        name = inst.name or "stdin"
+    else:
+        inst = _load(Path(args.file))
+        name = inst.name or Path(args.file).stem
+    result = design_jaws(inst, top=args.top, closure_method=args.closure)
+    if args.json:
+        sys.stdout.write(result_to_json(result, instance_name=name))
+        return EXIT_OK
+    print(
+        f"{name}: θ_t = {math.degrees(result.report.theta_t):.3f}°, θ_d = "
+        f"{math.degrees(result.report.theta_d):.3f}°, closure by {args.closure}"
+    )
+    if not result.found:
+        print(f"no design: {result.diagnosis()}")
+        return EXIT_OK
+    print(
+        f"{'rank':>4} {'contact':>9} {'margin':>8} {'tips (e_i/e_j)':>15} {'z_A′':>8} "
+        f"{'z_A ± tol':>16}  modules (edge: z_lo–z_hi), L | R"
+    )
+    for k, d in enumerate(result.designs, 1):
+        mods = " ".join(
+            f"{m.edge}:{m.z_lo:.4g}–{m.z_hi:.4g}"
+            if m.edge >= 0
+            else f"tip:{m.z_lo:.4g}–{m.z_hi:.4g}"
+            for m in d.left
+        )
+        mods += " | " + " ".join(
+            f"{m.edge}:{m.z_lo:.4g}–{m.z_hi:.4g}"
+            if m.edge >= 0
+            else f"tip:{m.z_lo:.4g}–{m.z_hi:.4g}"
+            for m in d.right
+        )
+        print(
+            f"{k:>4} {d.objective:>9.4g} {d.closure.margin:>8.3g} "
+            f"{f'e_{d.pair[0]}/e_{d.pair[1]}':>15} {d.z_ap:>8.4g} "
+            f"{f'{d.z_a:.4g} ± {d.tolerance:.3g}':>16}  {mods}"
         )
     return EXIT_OK
 

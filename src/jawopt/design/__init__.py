@@ -1,13 +1,12 @@
-"""Jaw design (issue 5, in progress): part slices, jaw motion, candidate segments.
+"""Jaw design (MODEL.md §5, §7): slices, jaw motion, candidate segments, profiles, engine.
 
-What exists: :func:`~jawopt.design.slices.part_slices` (the rotating part's horizontal
-extent, vectorised), :func:`~jawopt.design.motion.jaw_motion` (both jaws' positions in the
-pivot frame over pushing, toppling and the fall) and
-:func:`~jawopt.design.segments.usable_heights` / ``candidate_segments`` (the heights at
-which a flush module never penetrates the part, given each jaw's final position).  The
-segment graph, the optimiser and ``design_jaws`` are not written yet.
+:func:`design_jaws` is the front end; see :mod:`jawopt.design.engine` for the steps.
+Work in progress (issue 5): see the module docstrings for what is not done yet.
 """
 
+from jawopt.design.engine import Design, DesignOptions, DesignResult, design_jaws
+from jawopt.design.export import result_to_dict, result_to_json
+from jawopt.design.graph import Profile, best_profiles, segment_graph
 from jawopt.design.motion import JawMotion, jaw_motion
 from jawopt.design.segments import (
     CandidateSegment,
@@ -19,11 +18,20 @@ from jawopt.design.slices import part_slices, rotated_vertices
 
 __all__ = [
     "CandidateSegment",
+    "Design",
+    "DesignOptions",
+    "DesignResult",
     "JawMotion",
+    "Profile",
+    "best_profiles",
     "candidate_segments",
+    "design_jaws",
     "facing_edges",
     "jaw_motion",
     "part_slices",
+    "result_to_dict",
+    "result_to_json",
     "rotated_vertices",
+    "segment_graph",
     "usable_heights",
 ]

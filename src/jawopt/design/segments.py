@@ -18,12 +18,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jawopt.design.motion import JawMotion
-from jawopt.design.slices import part_slices
+from jawopt.design.slices import part_slices, rotated_vertices
 from jawopt.mechanics.contacts import edge_at
 from jawopt.mechanics.intervals import Intervals
 from jawopt.part import Part
 
-__all__ = ["CandidateSegment", "candidate_segments", "facing_edges", "usable_heights"]
+__all__ = [
+    "CandidateSegment",
+    "candidate_segments",
+    "facing_edges",
+    "usable_heights",
+    "vertex_tracks",
+]
 
 _FACE_TOL = 1e-9  # relative to the part's scale: the face may touch the part (flush)
 
@@ -78,7 +84,9 @@ def usable_heights(
     ``x_final`` is the jaw's position (its tip's x in the pivot frame) in the final grasp;
     the jaw's positions over the motion are ``motion.x_left`` / ``x_right``.  Heights are
     tested on a grid of ``samples`` and each change refined by bisection to 1e-9 of the
-    part's size.
+    part's size.  Besides the grid, every height a vertex of the part passes through at a
+    sampled angle is tested: for a convex part the slice's overshoot past a flush face is
+    largest at a vertex.
     """
     e = edge_at(part, edge, theta_d)
     lo, hi = e.heights(epsilon)
@@ -96,10 +104,13 @@ def usable_heights(
             return np.all(at <= x_min + tol, axis=0)
         return np.all(at >= x_max - tol, axis=0)
 
-    zs = np.linspace(lo, hi, samples)
+    # the part's slice bulges furthest at its vertices: test every vertex height the motion
+    # passes through, not only a grid, or a vertex can poke between two grid heights
+    vz = rotated_vertices(part, motion.thetas)[..., 1].ravel()
+    zs = np.unique(np.concatenate([np.linspace(lo, hi, samples), vz[(vz > lo) & (vz < hi)]]))
     flags = ok(zs)
     spans, start = [], (zs[0] if flags[0] else None)
-    for k in range(1, samples):
+    for k in range(1, zs.size):
         if flags[k] == flags[k - 1]:
             continue
         a, b = zs[k - 1], zs[k]
@@ -116,7 +127,55 @@ def usable_heights(
             start = None
     if start is not None:
         spans.append((start, zs[-1]))
-    return Intervals.from_spans(spans)
+    usable = Intervals.from_spans(spans)
+    return usable.subtract(_vertex_sweeps(part, e, side, motion, x_final, lo, hi))
+
+
+def vertex_tracks(part: Part, motion: JawMotion, side: int, refine: int = 16):
+    """The part's vertices and the jaw's position on a grid ``refine`` times finer than the
+    motion's samples (the jaw interpolated linearly between samples).
+
+    Returns
+    -------
+    thetas : (P,) float; jaw : (P,) float; vertices : (P, n, 2) float
+    """
+    th = motion.thetas
+    jaw_x = motion.x_left if side < 0 else motion.x_right
+    frac = np.linspace(0.0, 1.0, refine, endpoint=False)
+    fine = (th[:-1, None] + frac[None, :] * np.diff(th)[:, None]).ravel()
+    fine = np.concatenate([fine, th[-1:]])
+    return fine, np.interp(fine, th, jaw_x), rotated_vertices(part, fine)
+
+
+def _vertex_sweeps(
+    part: Part, e, side: int, motion: JawMotion, x_final: float, lo: float, hi: float
+) -> Intervals:
+    """Heights swept by a part vertex that crosses the face between two sampled angles.
+
+    Every vertex is followed on a grid 16 times finer than the motion's samples; the
+    heights (within the edge's) at which it is inside the face's half-plane are excluded,
+    one interval per run of consecutive inside positions.
+    """
+    tol = _FACE_TOL * part.scale
+    d = e.direction
+    _, jaw, verts = vertex_tracks(part, motion, side)
+    face = e.a[0] + (verts[..., 1] - e.a[1]) * d[0] / d[1] - x_final + jaw[:, None]
+    inside = (
+        (side * (face - verts[..., 0]) < -tol)
+        & (verts[..., 1] >= lo - tol)
+        & (verts[..., 1] <= hi + tol)
+    )
+    out = []
+    for v in range(part.n):
+        flags = inside[:, v]
+        if not flags.any():
+            continue
+        z = verts[:, v, 1]
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], flags.astype(int), [0]])))
+        for a, b in zip(edges[::2], edges[1::2], strict=True):
+            lo_run, hi_run = z[max(a - 1, 0) : b + 1].min(), z[max(a - 1, 0) : b + 1].max()
+            out.append((float(lo_run) - tol, float(hi_run) + tol))
+    return Intervals.from_spans(out)
 
 
 def candidate_segments(

@@ -1,0 +1,332 @@
+"""The jaw design engine: tips, candidate segments, profiles, form closure (MODEL.md §5, §7).
+
+For every tip-edge pair with feasible tip heights (:mod:`jawopt.mechanics.feasible`):
+
+1. take the pair's best tip heights (the widest toppling-tip margin);
+2. sample the jaws' motion (:func:`jawopt.design.motion.jaw_motion`);
+3. fix each jaw's final position: the left jaw is flush on e_i at θ_d (A′ is the lowest
+   corner of that module); the right jaw is flush on e_j with A as the top corner of its
+   module when A is still on e_j at θ_d, and otherwise carries a *dedicated tip module*
+   whose corner is A and which stands ``clearance`` off the part in the final grasp;
+4. list the candidate segments of both jaws and the k heaviest profiles of each jaw that
+   contain the tip modules (:mod:`jawopt.design.graph`);
+5. pair the profiles best-first by total contact length and keep those whose contacts (the
+   two ends of every flush face) are in form closure.
+
+Designs from all pairs are ranked by contact length, then closure margin, then the
+toppling-tip tolerance.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from jawopt.closure import ClosureResult, form_closure
+from jawopt.design.graph import Profile, best_profiles
+from jawopt.design.motion import JawMotion, jaw_motion
+from jawopt.design.segments import CandidateSegment, candidate_segments, vertex_tracks
+from jawopt.design.slices import part_slices, rotated_vertices
+from jawopt.instance import Instance
+from jawopt.mechanics.analysis import ToppleReport, analyse_toppling
+from jawopt.mechanics.contacts import edge_at
+from jawopt.mechanics.feasible import DEFAULT_OPTIONS, FeasibilityOptions, PairFeasibility
+
+__all__ = ["Design", "DesignOptions", "DesignResult", "design_jaws"]
+
+
+@dataclass(frozen=True)
+class DesignOptions:
+    """Manufacturing limits and search sizes (lengths in the instance's units).
+
+    Attributes
+    ----------
+    min_module_height : float or None, shortest module (default 1 % of the part's size)
+    min_gap : float, least vertical gap between two modules on one jaw
+    max_modules : int, most modules per jaw
+    clearance : float or None, gap between a dedicated tip module and the part in the final
+        grasp (default 2 % of the part's size)
+    tip_module_height : float or None, height of a dedicated tip module (default 5 %)
+    profiles_per_jaw : int, how many best profiles of each jaw are paired
+    feasibility : FeasibilityOptions, the toppling analysis' sampling
+    """
+
+    min_module_height: float | None = None
+    min_gap: float = 0.0
+    max_modules: int = 6
+    clearance: float | None = None
+    tip_module_height: float | None = None
+    profiles_per_jaw: int = 12
+    feasibility: FeasibilityOptions = DEFAULT_OPTIONS
+
+    def __post_init__(self) -> None:
+        for name in ("min_module_height", "min_gap", "clearance", "tip_module_height"):
+            v = getattr(self, name)
+            if v is None:
+                continue
+            if not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"{name}: expected a length >= 0, got {v!r}")
+        if self.max_modules < 1 or self.profiles_per_jaw < 1:
+            raise ValueError(
+                f"max_modules and profiles_per_jaw must be >= 1, got {self.max_modules}, "
+                f"{self.profiles_per_jaw}"
+            )
+
+
+@dataclass(frozen=True)
+class Design:
+    """One jaw design, in the canonical (counter-clockwise) frame of the instance.
+
+    Attributes
+    ----------
+    objective : float, total contact length of the flush faces
+    closure : ClosureResult of the final grasp
+    pair : (int, int), the user's edge numbers of e_i (pushing tip) and e_j (toppling tip)
+    z_ap, z_a : float, tip heights; z_a_tolerance : (lo, hi), the feasible z_A span at z_A′
+    left, right : tuple of CandidateSegment, the flush modules bottom to top (edges in the
+        user's numbering); a dedicated tip module appears with edge −1 and length 0
+    tip_module : str, "flush on e_j" or "dedicated"
+    x_final : (float, float), jaw tip positions in the pivot frame in the final grasp
+    theta_end, theta_f : float, radians
+    tip_setback : float, for a dedicated tip module: how far right of A its face's lower
+        corner sits (the face runs from A down to (A_x + setback, A_z − height)), chosen so
+        that the module clears the part over the whole motion and in the final grasp
+    """
+
+    objective: float
+    closure: ClosureResult
+    pair: tuple[int, int]
+    z_ap: float
+    z_a: float
+    z_a_tolerance: tuple[float, float]
+    left: tuple[CandidateSegment, ...]
+    right: tuple[CandidateSegment, ...]
+    tip_module: str
+    x_final: tuple[float, float]
+    theta_end: float
+    theta_f: float
+    tip_setback: float
+    motion: JawMotion = field(repr=False)
+
+    @property
+    def tolerance(self) -> float:
+        return 0.5 * (self.z_a_tolerance[1] - self.z_a_tolerance[0])
+
+
+@dataclass(frozen=True)
+class DesignResult:
+    """Ranked designs, or the diagnosis when there are none.
+
+    Attributes
+    ----------
+    designs : tuple of Design, best first
+    report : ToppleReport, the toppling analysis behind them
+    reasons : dict (i, j) -> str, why each pair gave no design
+    closure_method : str
+    """
+
+    designs: tuple[Design, ...]
+    report: ToppleReport
+    reasons: dict[tuple[int, int], str]
+    closure_method: str
+
+    @property
+    def found(self) -> bool:
+        return bool(self.designs)
+
+    def diagnosis(self) -> str:
+        if self.designs:
+            return ""
+        return self.report.diagnosis() or "; ".join(
+            f"e_{i}/e_{j}: {why}" for (i, j), why in self.reasons.items()
+        )
+
+
+def design_jaws(
+    instance: Instance,
+    *,
+    top: int = 5,
+    closure_method: str = "lp",
+    options: DesignOptions = DesignOptions(),
+) -> DesignResult:
+    """Design jaws for an instance: the ``top`` best designs, or a diagnosis."""
+    report = analyse_toppling(instance, options.feasibility)
+    designs: list[Design] = []
+    reasons: dict[tuple[int, int], str] = {}
+    for pair in report.pairs:
+        key = (report.label(pair.i), report.label(pair.j))
+        if not pair.feasible:
+            reasons[key] = pair.reason
+            continue
+        found, why = _pair_designs(instance, report, pair, top, closure_method, options)
+        designs += found
+        if not found:
+            reasons[key] = why
+    designs.sort(key=lambda d: (-round(d.objective, 9), -d.closure.margin, -d.tolerance))
+    return DesignResult(tuple(designs[:top]), report, reasons, closure_method)
+
+
+def _label(report: ToppleReport, s: CandidateSegment) -> CandidateSegment:
+    if s.edge < 0:
+        return s
+    return CandidateSegment(s.jaw, report.label(s.edge), s.z_lo, s.z_hi, s.length)
+
+
+def _pair_designs(instance, report, pair: PairFeasibility, top, closure_method, options):
+    part, theta_d, eps = report.part, report.theta_d, instance.epsilon
+    scale = part.scale
+    z_ap, z_a, _ = pair.best()
+    sample = next(s for s in pair.samples if s.z_ap == z_ap)
+    span = next((a, b) for a, b in sample.z_a if a <= z_a <= b)
+    motion = jaw_motion(part, pair.i, pair.j, z_ap, z_a, sample.theta_end, theta_d)
+    x_left = float(motion.x_left[-1])
+    clearance = options.clearance if options.clearance is not None else 0.02 * scale
+    tip_h = options.tip_module_height if options.tip_module_height is not None else 0.05 * scale
+
+    ej = edge_at(part, pair.j, theta_d)
+    lo_j, hi_j = ej.heights(eps)
+    flush_tip = sample.theta_f >= theta_d - 1e-12 and lo_j <= z_a <= hi_j
+    if flush_tip:
+        x_right = float(motion.x_right[-1])
+    else:
+        x_max = float(part_slices(part, [theta_d], [z_a])[1][0, 0])
+        x_right = x_max + clearance if math.isfinite(x_max) else float(motion.x_right[-1]) - scale
+        if x_right > motion.x_right[-1] + 1e-12:
+            return [], (
+                "the toppling tip ends inside the clearance of the part in the final "
+                "grasp (the right jaw would have to back away)"
+            )
+    min_h = options.min_module_height if options.min_module_height is not None else 0.01 * scale
+    segments = candidate_segments(
+        part, motion, theta_d, eps, x_final_left=x_left, x_final_right=x_right, min_height=min_h
+    )
+    lefts = [s for s in segments if s.jaw == "L"]
+    rights = [s for s in segments if s.jaw == "R"]
+    a_mod = next(
+        (s for s in lefts if s.edge == pair.i and s.z_lo - 1e-9 * scale <= z_ap <= s.z_hi), None
+    )
+    if a_mod is None:
+        return [], f"the pushing module cannot be flush on e_{report.label(pair.i)} at z_A′"
+    sin_i = abs(edge_at(part, pair.i, theta_d).direction[1])
+    a_mod = CandidateSegment("L", pair.i, z_ap, a_mod.z_hi, (a_mod.z_hi - z_ap) / sin_i)
+    tip_kind = "flush on e_j"
+    t_mod = None
+    if flush_tip:
+        t_mod = next(
+            (s for s in rights if s.edge == pair.j and s.z_lo <= z_a <= s.z_hi + 1e-9 * scale), None
+        )
+        if t_mod is not None:
+            sin_j = abs(ej.direction[1])
+            t_mod = CandidateSegment("R", pair.j, t_mod.z_lo, z_a, (z_a - t_mod.z_lo) / sin_j)
+    tip_setback = 0.0
+    if t_mod is None:
+        tip_kind = "dedicated"
+        t_mod = CandidateSegment("R", -1, max(z_a - tip_h, 0.0), z_a, 0.0)
+        tip_setback = _tip_setback(part, motion, x_right, theta_d, t_mod.z_lo, z_a)
+    left_profiles = best_profiles(
+        lefts,
+        required=[a_mod],
+        min_gap=options.min_gap,
+        max_modules=options.max_modules,
+        k=options.profiles_per_jaw,
+    )
+    right_profiles = best_profiles(
+        rights,
+        required=[t_mod],
+        min_gap=options.min_gap,
+        max_modules=options.max_modules,
+        k=options.profiles_per_jaw,
+    )
+    if not left_profiles or not right_profiles:
+        return [], "no jaw profile fits the manufacturing limits"
+    out = []
+    tried = 0
+    heap = [(-(left_profiles[0].length + right_profiles[0].length), 0, 0)]
+    seen = {(0, 0)}
+    last_closure = None
+    while heap and len(out) < top and tried < 400:
+        _, a, b = heapq.heappop(heap)
+        tried += 1
+        lp, rp = left_profiles[a], right_profiles[b]
+        closure = _closure(part, theta_d, lp, rp, closure_method)
+        last_closure = closure
+        if closure.is_closed:
+            out.append(
+                Design(
+                    objective=lp.length + rp.length,
+                    closure=closure,
+                    pair=(report.label(pair.i), report.label(pair.j)),
+                    z_ap=z_ap,
+                    z_a=z_a,
+                    z_a_tolerance=span,
+                    left=tuple(_label(report, s) for s in lp.segments),
+                    right=tuple(_label(report, s) for s in rp.segments),
+                    tip_module=tip_kind,
+                    x_final=(x_left, x_right),
+                    theta_end=sample.theta_end,
+                    theta_f=sample.theta_f,
+                    tip_setback=tip_setback,
+                    motion=motion,
+                )
+            )
+        for na, nb in ((a + 1, b), (a, b + 1)):
+            if na < len(left_profiles) and nb < len(right_profiles) and (na, nb) not in seen:
+                seen.add((na, nb))
+                heapq.heappush(
+                    heap, (-(left_profiles[na].length + right_profiles[nb].length), na, nb)
+                )
+    if not out:
+        why = last_closure.reason if last_closure is not None else "no profile pair"
+        return [], f"no module arrangement is in form closure ({why})"
+    return out, ""
+
+
+def _tip_setback(
+    part, motion: JawMotion, x_final: float, theta_d: float, z_lo: float, z_a: float
+) -> float:
+    """The least setback s >= 0 of a dedicated tip module's lower face corner that keeps the
+    module (face from A down to (s, z_lo) in the jaw frame) outside the part over the motion
+    and in the final grasp.
+
+    The requirement x <= X(θ) + s (z_A − z)/(z_A − z_lo) is checked for the part's slices on
+    a height grid at every sampled angle and for every vertex followed on a 16× finer grid
+    of angles (a vertex can poke into the module between samples).
+    """
+    if z_a - z_lo <= 0:
+        return 0.0
+    h = z_a - z_lo
+    zs = np.linspace(z_lo, z_a, 41)[:-1]
+    thetas = np.concatenate([motion.thetas, [theta_d]])
+    jaw = np.concatenate([motion.x_right, [x_final]])
+    _, x_max = part_slices(part, thetas, zs)  # (T, Z)
+    need = [((x_max - jaw[:, None]) * h / (z_a - zs)[None, :]).ravel()]
+    _, jaw_fine, verts = vertex_tracks(part, motion, +1)
+    final = rotated_vertices(part, [theta_d])
+    for vv, jj in ((verts, jaw_fine[:, None]), (final, np.array([[x_final]]))):
+        z = vv[..., 1]
+        mask = (z >= z_lo) & (z < z_a)
+        need.append(
+            np.where(mask, (vv[..., 0] - jj) * h / np.where(mask, z_a - z, 1.0), -np.inf).ravel()
+        )
+    need = np.concatenate(need)
+    need = need[np.isfinite(need)]
+    return float(max(0.0, need.max() if need.size else 0.0) * (1 + 1e-6) + 1e-9 * part.scale)
+
+
+def _closure(part, theta_d, left: Profile, right: Profile, method: str) -> ClosureResult:
+    points, normals = [], []
+    for s in (*left.segments, *right.segments):
+        if s.edge < 0 or s.length <= 0:
+            continue
+        ends = s.endpoints(part, theta_d)
+        n = edge_at(part, s.edge, theta_d).normal
+        points += [ends[0], ends[1]]
+        normals += [n, n]
+    if len(points) == 0:
+        points, normals = [np.zeros(2)], [np.array([1.0, 0.0])]
+    return form_closure(
+        np.array(points), np.array(normals), method=method, center=(0.0, 0.0), length=part.scale
+    )

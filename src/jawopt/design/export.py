@@ -1,0 +1,92 @@
+"""Design results as JSON-ready dictionaries (format ``jawopt-design-result``, version 1)."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+from jawopt.design.engine import Design, DesignResult
+from jawopt.design.segments import CandidateSegment
+
+__all__ = ["RESULT_FORMAT", "RESULT_VERSION", "result_to_dict", "result_to_json"]
+
+RESULT_FORMAT = "jawopt-design-result"
+RESULT_VERSION = 1
+
+
+def _num(x: float) -> float | None:
+    return None if not math.isfinite(x) else round(float(x), 9)
+
+
+def _module(s: CandidateSegment) -> dict[str, Any]:
+    if s.edge < 0:
+        return {"kind": "tip", "z_lo": _num(s.z_lo), "z_hi": _num(s.z_hi)}
+    return {
+        "kind": "flush",
+        "edge": s.edge,
+        "z_lo": _num(s.z_lo),
+        "z_hi": _num(s.z_hi),
+        "contact_length": _num(s.length),
+    }
+
+
+def _design(rank: int, d: Design) -> dict[str, Any]:
+    return {
+        "rank": rank,
+        "objective": _num(d.objective),
+        "closure": {
+            "status": d.closure.status.value,
+            "method": d.closure.method,
+            "margin": _num(d.closure.margin),
+            "rank": d.closure.rank,
+            "reason": d.closure.reason,
+        },
+        "tips": {
+            "pushing_edge": d.pair[0],
+            "toppling_edge": d.pair[1],
+            "z_pushing": _num(d.z_ap),
+            "z_toppling": _num(d.z_a),
+            "z_toppling_tolerance": [_num(d.z_a_tolerance[0]), _num(d.z_a_tolerance[1])],
+            "toppling_module": d.tip_module,
+            "tip_setback": _num(d.tip_setback),
+        },
+        "left_jaw": [_module(s) for s in d.left],
+        "right_jaw": [_module(s) for s in d.right],
+        "final_jaw_positions": [_num(d.x_final[0]), _num(d.x_final[1])],
+        "theta_end_deg": _num(math.degrees(d.theta_end)),
+        "theta_f_deg": _num(math.degrees(d.theta_f)),
+    }
+
+
+def result_to_dict(result: DesignResult, *, instance_name: str = "") -> dict[str, Any]:
+    """The result as plain data: designs best first, or the diagnosis."""
+    return {
+        "format": RESULT_FORMAT,
+        "version": RESULT_VERSION,
+        "instance": instance_name,
+        "status": "designs" if result.found else "no design",
+        "closure_method": result.closure_method,
+        "theta_t_deg": _num(math.degrees(result.report.theta_t)),
+        "theta_d_deg": _num(math.degrees(result.report.theta_d)),
+        "mirrored": result.report.mirrored,
+        "designs": [_design(k + 1, d) for k, d in enumerate(result.designs)],
+        "diagnosis": result.diagnosis(),
+        "pairs_without_design": [
+            {"pushing_edge": i, "toppling_edge": j, "reason": why}
+            for (i, j), why in result.reasons.items()
+        ],
+    }
+
+
+def result_to_json(result: DesignResult, *, instance_name: str = "") -> str:
+    """:func:`result_to_dict` as JSON text (sorted keys: byte-identical across runs)."""
+    return (
+        json.dumps(
+            result_to_dict(result, instance_name=instance_name),
+            indent=2,
+            sort_keys=True,
+            ensure_ascii=False,
+        )
+        + "\n"
+    )

@@ -1,0 +1,155 @@
+"""The design engine end to end: designs are form-closed and never penetrate the part."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+import shapely
+
+from jawopt import load_instance
+from jawopt.closure import form_closure
+from jawopt.design import design_jaws, result_to_json
+from jawopt.design.graph import best_profiles
+from jawopt.design.motion import jaw_motion
+from jawopt.design.segments import CandidateSegment
+from jawopt.design.slices import rotated_vertices
+from jawopt.mechanics.contacts import edge_at
+
+from ..conftest import ROOT
+
+FEASIBLE = ["pentagon-regular", "hexagon-regular", "pentagon-house"]
+
+
+def _inst(name):
+    return load_instance(ROOT / "instances" / f"{name}.json")
+
+
+@pytest.fixture(scope="module", params=FEASIBLE)
+def solved(request):
+    inst = _inst(request.param)
+    assert inst.initial_edge == 0 and not inst.clockwise  # user labels = canonical edges
+    return inst, design_jaws(inst, top=3)
+
+
+def test_designs_are_found_and_ranked(solved):
+    _, result = solved
+    assert result.found
+    objectives = [d.objective for d in result.designs]
+    assert objectives == sorted(objectives, reverse=True)
+
+
+def test_final_grasp_is_closed_by_both_backends(solved):
+    _, result = solved
+    part, theta_d = result.report.part, result.report.theta_d
+    for d in result.designs:
+        pts, nrm = [], []
+        for s in (*d.left, *d.right):
+            if s.edge < 0:
+                continue
+            pts += list(s.endpoints(part, theta_d))
+            nrm += [edge_at(part, s.edge, theta_d).normal] * 2
+        for method in ("lp", "hull"):
+            r = form_closure(pts, nrm, method=method, center=(0, 0), length=part.scale)
+            assert r.is_closed, (method, r)
+
+
+def _module_polygons(part, theta_d, d):
+    big = 10 * part.scale
+    x_l, x_r = d.x_final
+    polys = []
+    for s in d.left:
+        e = edge_at(part, s.edge, theta_d)
+        lo, hi = e.point_at_height(s.z_lo)[0] - x_l, e.point_at_height(s.z_hi)[0] - x_l
+        polys.append(
+            ("L", shapely.Polygon([(-big, s.z_lo), (lo, s.z_lo), (hi, s.z_hi), (-big, s.z_hi)]))
+        )
+    for s in d.right:
+        if s.edge < 0:  # the dedicated tip module: face from A down to its set-back corner
+            poly = shapely.Polygon(
+                [(0, s.z_hi), (d.tip_setback, s.z_lo), (big, s.z_lo), (big, s.z_hi)]
+            )
+        else:
+            e = edge_at(part, s.edge, theta_d)
+            lo, hi = e.point_at_height(s.z_lo)[0] - x_r, e.point_at_height(s.z_hi)[0] - x_r
+            poly = shapely.Polygon([(big, s.z_lo), (lo, s.z_lo), (hi, s.z_hi), (big, s.z_hi)])
+        polys.append(("R", poly))
+    return polys
+
+
+def test_modules_never_penetrate_on_a_finer_grid(solved):
+    _, result = solved
+    part, theta_d = result.report.part, result.report.theta_d
+    for d in result.designs[:1]:
+        fine = jaw_motion(
+            part, d.pair[0], d.pair[1], d.z_ap, d.z_a, d.theta_end, theta_d, step=math.radians(0.05)
+        )
+        polys = _module_polygons(part, theta_d, d)
+        for t, xl, xr in zip(fine.thetas, fine.x_left, fine.x_right, strict=True):
+            body = shapely.Polygon(rotated_vertices(part, [t])[0])
+            for jaw, poly in polys:
+                moved = shapely.affinity.translate(poly, xoff=xl if jaw == "L" else xr)
+                assert moved.intersection(body).area < 1e-8 * body.area, (jaw, math.degrees(t))
+        # and the final grasp: both jaws at their final positions
+        body = shapely.Polygon(rotated_vertices(part, [theta_d])[0])
+        for jaw, poly in polys:
+            moved = shapely.affinity.translate(
+                poly, xoff=d.x_final[0] if jaw == "L" else d.x_final[1]
+            )
+            assert moved.intersection(body).area < 1e-8 * body.area
+
+
+def test_obtuse_triangle_has_no_design_and_says_why():
+    result = design_jaws(_inst("triangle-obtuse"))
+    assert not result.found
+    assert "Thales circle" in result.diagnosis()
+
+
+def test_json_is_deterministic_and_versioned():
+    inst = _inst("pentagon-regular")
+    a = result_to_json(design_jaws(inst, top=2), instance_name="p")
+    b = result_to_json(design_jaws(inst, top=2), instance_name="p")
+    assert a == b
+    data = json.loads(a)
+    assert data["format"] == "jawopt-design-result" and data["version"] == 1
+    assert data["status"] == "designs" and data["designs"][0]["rank"] == 1
+
+
+def test_solve_reads_stdin_and_writes_json():
+    text = (ROOT / "instances" / "pentagon-regular.json").read_text()
+    out = subprocess.run(
+        [sys.executable, "-m", "jawopt", "solve", "-"],
+        input=text,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout)["status"] == "designs"
+    bad = subprocess.run(
+        [sys.executable, "-m", "jawopt", "solve", "-"],
+        input="{",
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert bad.returncode == 2 and "not valid JSON" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_best_profiles_respect_required_gap_and_count():
+    segs = [
+        CandidateSegment("L", 3, 0, 10, 10),
+        CandidateSegment("L", 2, 10, 20, 12),
+        CandidateSegment("L", 2, 5, 15, 11),
+        CandidateSegment("L", 1, 21, 30, 9),
+    ]
+    profiles = best_profiles(segs, required=[segs[0]], k=5)
+    assert [p.length for p in profiles] == [31, 22, 19, 10]
+    assert all(segs[0] in p.segments for p in profiles)
+    assert all(segs[2] not in p.segments for p in profiles)  # conflicts with the required one
+    assert best_profiles(segs, required=[segs[0]], max_modules=2, k=1)[0].length == 22
+    gapped = best_profiles(segs, required=[segs[0]], min_gap=0.5, k=5)
+    assert [p.length for p in gapped] == [19, 10]  # 10 -> 10 is closer than the gap
