@@ -89,6 +89,20 @@ def _build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_solve)
 
     p = sub.add_parser(
+        "bench",
+        help="solve every instance in a folder and compare with the expected outcomes",
+        description=(
+            "Solve every instance in DIR (default: instances/) and print, per instance, n, the "
+            "median solve time over R runs, designs found, best objective, the best design's "
+            "closure verdict by both backends, and whether it matches the instance's expected "
+            "block. Exit status 1 on a mismatch."
+        ),
+    )
+    p.add_argument("dir", nargs="?", default="instances", type=Path, metavar="DIR")
+    p.add_argument("--repeat", type=_positive_int, default=1, help="runs per instance (default 1)")
+    p.set_defaults(run=_cmd_bench)
+
+    p = sub.add_parser(
         "topple",
         help="toppling analysis: feasible tip heights per edge pair",
         description=(
@@ -266,6 +280,68 @@ def _cmd_solve(args: argparse.Namespace) -> int:
             f"{f'{d.z_a:.4g} ± {d.tolerance:.3g}':>16}  {mods}"
         )
     return EXIT_OK
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    import statistics
+    import time
+
+    from jawopt.closure import form_closure
+    from jawopt.design import design_jaws
+    from jawopt.errors import InstanceFormatError
+    from jawopt.mechanics.contacts import edge_at
+
+    files = sorted(args.dir.glob("*.json")) if args.dir.is_dir() else []
+    if not files:
+        raise InstanceFormatError(
+            f"{args.dir}: expected a folder of instance .json files, found none"
+        )
+    print(
+        f"{'instance':<24} {'n':>3} {'time ms':>8} {'designs':>7} {'best':>9} "
+        f"{'lp':>10} {'hull':>10}  expected"
+    )
+    mismatches = 0
+    for k, path in enumerate(files, 1):
+        inst = _load(path)
+        times = []
+        for _ in range(args.repeat):
+            t0 = time.perf_counter()
+            result = design_jaws(inst, top=5)
+            times.append(time.perf_counter() - t0)
+        verdicts = ["-", "-"]
+        best = result.designs[0] if result.designs else None
+        if best is not None:
+            part, theta_d = result.report.part, result.report.theta_d
+            pts, nrm = [], []
+            for seg in (*best.left, *best.right):
+                if seg.edge < 0:
+                    continue
+                canon = next(c for c in range(part.n) if result.report.label(c) == seg.edge)
+                e = edge_at(part, canon, theta_d)
+                pts += [e.point_at_height(seg.z_lo), e.point_at_height(seg.z_hi)]
+                nrm += [e.normal, e.normal]
+            verdicts = [
+                form_closure(pts, nrm, method=m, center=(0, 0), length=part.scale).status.value
+                for m in ("lp", "hull")
+            ]
+        exp = inst.expected or {}
+        status = "—"
+        if "design_exists" in exp:
+            ok = bool(exp["design_exists"]) == result.found
+            if ok and best is not None and "best_objective" in exp:
+                ok = abs(best.objective - exp["best_objective"]) <= 1e-6 * max(1.0, part.scale)
+            status = "ok" if ok else "MISMATCH"
+            mismatches += not ok
+        print(
+            f"{path.stem:<24} {inst.part.n:>3} {statistics.median(times) * 1e3:>8.0f} "
+            f"{len(result.designs):>7} {best.objective if best else float('nan'):>9.4g} "
+            f"{verdicts[0]:>10} {verdicts[1]:>10}  {status}",
+            flush=True,
+        )
+        if sys.stderr.isatty():
+            print(f"\r[{k}/{len(files)}]", end="", file=sys.stderr, flush=True)
+    print(f"\n{len(files)} instances, {mismatches} mismatches")
+    return EXIT_FOUND_PROBLEM if mismatches else EXIT_OK
 
 
 def _cmd_topple(args: argparse.Namespace) -> int:

@@ -21,23 +21,29 @@ from jawopt.mechanics.contacts import edge_at
 
 from ..conftest import ROOT
 
-FEASIBLE = ["pentagon-regular", "hexagon-regular", "pentagon-house"]
+SMALL = sorted(
+    p.stem for p in (ROOT / "instances").glob("*.json") if not p.stem.startswith("random-")
+)
+FEASIBLE = ["pentagon-regular", "hexagon-regular", "pentagon-house"]  # designs found (bench)
 
 
 def _inst(name):
     return load_instance(ROOT / "instances" / f"{name}.json")
 
 
-@pytest.fixture(scope="module", params=FEASIBLE)
+@pytest.fixture(scope="module", params=SMALL)
 def solved(request):
     inst = _inst(request.param)
     assert inst.initial_edge == 0 and not inst.clockwise  # user labels = canonical edges
     return inst, design_jaws(inst, top=3)
 
 
-def test_designs_are_found_and_ranked(solved):
-    _, result = solved
-    assert result.found
+def test_designs_are_ranked_or_explained(solved):
+    inst, result = solved
+    assert result.found == (inst.name in FEASIBLE)
+    if not result.found:
+        assert result.diagnosis()
+        return
     objectives = [d.objective for d in result.designs]
     assert objectives == sorted(objectives, reverse=True)
 
