@@ -226,19 +226,15 @@ def _pair_designs(instance, report, pair: PairFeasibility, top, closure_method, 
         tip_kind = "dedicated"
         t_mod = CandidateSegment("R", -1, max(z_a - tip_h, 0.0), z_a, 0.0)
         tip_setback = _tip_setback(part, motion, x_right, theta_d, t_mod.z_lo, z_a)
-    left_profiles = best_profiles(
-        lefts,
-        required=[a_mod],
-        min_gap=options.min_gap,
-        max_modules=options.max_modules,
-        k=options.profiles_per_jaw,
-    )
-    right_profiles = best_profiles(
-        rights,
-        required=[t_mod],
-        min_gap=options.min_gap,
-        max_modules=options.max_modules,
-        k=options.profiles_per_jaw,
+    left_profiles, right_profiles = (
+        best_profiles(
+            pool,
+            required=[tip],
+            min_gap=options.min_gap,
+            max_modules=options.max_modules,
+            k=options.profiles_per_jaw,
+        )
+        for pool, tip in ((lefts, a_mod), (rights, t_mod))
     )
     if not left_profiles or not right_profiles:
         return [], "no jaw profile fits the manufacturing limits"

@@ -19,11 +19,12 @@ from jawopt.mechanics.functions import TipPair
 from jawopt.mechanics.intervals import Intervals
 from jawopt.mechanics.modes import (
     com_at,
-    forces_lp,
+    pinch_mode,
     possible_modes,
     pushing_modes,
     rest_possible,
     tip_contacts,
+    wedge_mode,
 )
 
 __all__ = [
@@ -95,13 +96,7 @@ def lp_wedge_set(
     """Heights at which the wedge LP (full cones, no gravity, N_A >= 1) is feasible."""
 
     def test(z: float) -> bool:
-        contacts = tip_contacts(pair, theta, z_ap, z)
-        return (
-            forces_lp(
-                contacts, ["full"] * 3, com=None, normal_at_least={"A": 1.0}, scale=pair.scale
-            )
-            is not None
-        )
+        return wedge_mode(tip_contacts(pair, theta, z_ap, z), pair.scale).possible
 
     return _lp_set(pair, theta, z_ap, test, samples, resolution)
 
@@ -113,12 +108,7 @@ def lp_pinch_set(
 
     def test(z: float) -> bool:
         contacts = tip_contacts(pair, theta, z_ap, z)
-        return (
-            forces_lp(
-                contacts, ["separating", "full", "full"], com=com_at(pair, theta), scale=pair.scale
-            )
-            is not None
-        )
+        return pinch_mode(contacts, com_at(pair, theta), pair.scale).possible
 
     return _lp_set(pair, theta, z_ap, test, samples, resolution)
 

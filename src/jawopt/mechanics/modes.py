@@ -35,10 +35,12 @@ __all__ = [
     "forces_lp",
     "kinematics_lp",
     "mode_possible",
+    "pinch_mode",
     "possible_modes",
     "pushing_modes",
     "rest_possible",
     "tip_contacts",
+    "wedge_mode",
 ]
 
 _STATES = ("sticking", "sliding+", "sliding-")
@@ -321,13 +323,22 @@ def possible_modes(pair: TipPair, theta: float, z_ap: float, z_a: float) -> dict
             exclude=[("separating", "sticking", "sticking")],
         ),
     }
-    wedge = forces_lp(contacts, ["full"] * 3, com=None, normal_at_least={"A": 1.0}, scale=scale)
-    out["wedge"] = ModeResult("wedge", wedge is not None, ("full",) * 3, forces=wedge)
-    pinch = forces_lp(contacts, ["separating", "full", "full"], com=com, scale=scale)
-    out["pinch"] = ModeResult(
-        "pinch", pinch is not None, ("separating", "full", "full"), forces=pinch
-    )
+    out["wedge"] = wedge_mode(contacts, scale)
+    out["pinch"] = pinch_mode(contacts, com, scale)
     return out
+
+
+def wedge_mode(contacts: Sequence[Contact], scale: float = 1.0) -> ModeResult:
+    """The wedge LP on the contacts (P, A′, A): full cones, no gravity, N_A >= 1."""
+    forces = forces_lp(contacts, ["full"] * 3, com=None, normal_at_least={"A": 1.0}, scale=scale)
+    return ModeResult("wedge", forces is not None, ("full",) * 3, forces=forces)
+
+
+def pinch_mode(contacts: Sequence[Contact], com, scale: float = 1.0) -> ModeResult:
+    """The pinch LP on (P, A′, A): P separating, full tip cones, gravity at ``com``."""
+    states = ("separating", "full", "full")
+    forces = forces_lp(contacts, list(states), com=com, scale=scale)
+    return ModeResult("pinch", forces is not None, states, forces=forces)
 
 
 def rest_possible(pair: TipPair, theta: float, z_ap: float) -> ModeResult:
