@@ -84,9 +84,8 @@ def usable_heights(
     ``x_final`` is the jaw's position (its tip's x in the pivot frame) in the final grasp;
     the jaw's positions over the motion are ``motion.x_left`` / ``x_right``.  Heights are
     tested on a grid of ``samples`` and each change refined by bisection to 1e-9 of the
-    part's size.  Besides the grid, every height a vertex of the part passes through at a
-    sampled angle is tested: for a convex part the slice's overshoot past a flush face is
-    largest at a vertex.
+    part's size.  The grid catches edges crossing a face; vertices, where the overshoot is
+    largest, are followed on a finer angle grid by :func:`_vertex_sweeps`.
     """
     e = edge_at(part, edge, theta_d)
     lo, hi = e.heights(epsilon)
@@ -96,34 +95,33 @@ def usable_heights(
     jaw_x = motion.x_left if side < 0 else motion.x_right
     tol = _FACE_TOL * part.scale
 
+    verts = rotated_vertices(part, motion.thetas)
+
     def ok(z: NDArray[np.float64]) -> NDArray[np.bool_]:
         face = e.point_at_height(z)[..., 0] - x_final  # (Z,) in the jaw frame
-        x_min, x_max = part_slices(part, motion.thetas, z)  # (T, Z)
+        x_min, x_max = part_slices(part, motion.thetas, z, verts)  # (T, Z)
         at = face[None, :] + jaw_x[:, None]
         if side < 0:
             return np.all(at <= x_min + tol, axis=0)
         return np.all(at >= x_max - tol, axis=0)
 
-    # the part's slice bulges furthest at its vertices: test every vertex height the motion
-    # passes through, not only a grid, or a vertex can poke between two grid heights
-    vz = rotated_vertices(part, motion.thetas)[..., 1].ravel()
-    zs = np.unique(np.concatenate([np.linspace(lo, hi, samples), vz[(vz > lo) & (vz < hi)]]))
+    # between two vertex heights the part's slice is linear in z, so the overshoot past a
+    # flush face is largest at a vertex; those are handled exactly by _vertex_sweeps below
+    zs = np.linspace(lo, hi, samples)
     flags = ok(zs)
+    change = np.flatnonzero(flags[1:] != flags[:-1])
+    a, b = zs[change].copy(), zs[change + 1].copy()
+    left_flag = flags[change]
+    while a.size and np.max(b - a) > 1e-9 * part.scale:  # all transitions bisected at once
+        m = 0.5 * (a + b)
+        same = ok(m) == left_flag
+        a, b = np.where(same, m, a), np.where(same, b, m)
     spans, start = [], (zs[0] if flags[0] else None)
-    for k in range(1, zs.size):
-        if flags[k] == flags[k - 1]:
-            continue
-        a, b = zs[k - 1], zs[k]
-        while b - a > 1e-9 * part.scale:
-            m = 0.5 * (a + b)
-            if bool(ok(np.array([m]))[0]) == flags[k - 1]:
-                a = m
-            else:
-                b = m
-        if flags[k]:
-            start = b
+    for k, c in enumerate(change):
+        if flags[c + 1]:
+            start = b[k]
         else:
-            spans.append((start, a))
+            spans.append((start, a[k]))
             start = None
     if start is not None:
         spans.append((start, zs[-1]))

@@ -25,15 +25,20 @@ def rotated_vertices(part: Part, thetas: ArrayLike) -> NDArray[np.float64]:
 
 
 def part_slices(
-    part: Part, thetas: ArrayLike, heights: ArrayLike
+    part: Part,
+    thetas: ArrayLike,
+    heights: ArrayLike,
+    vertices: NDArray[np.float64] | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The part's horizontal extent at each height and angle.
+
+    ``vertices`` may pass :func:`rotated_vertices` of the same angles, computed once.
 
     Returns
     -------
     x_min, x_max : (T, Z) float; +inf / −inf where the height misses the part at that angle.
     """
-    v = rotated_vertices(part, thetas)  # (T, n, 2)
+    v = rotated_vertices(part, thetas) if vertices is None else vertices  # (T, n, 2)
     a, b = v, np.roll(v, -1, axis=1)
     z = np.asarray(heights, dtype=float)[None, None, :]  # (1, 1, Z)
     az, bz = a[..., 1:2], b[..., 1:2]  # (T, n, 1)

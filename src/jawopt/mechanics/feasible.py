@@ -326,40 +326,6 @@ def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, option
     corners = [(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])]
     limit = max(theta_d, tt) + math.radians(1)
     roll_fn, wedge_fn, pinch_fn, _, rest_fn = _BACKENDS[options.backend]
-    windows = [
-        rest_windows(
-            TipPair(part, i, j, ms, mt),
-            z_ap,
-            min(limit, math.pi),
-            options.rest_step,
-            predicate=rest_fn,
-        )
-        for ms, mt in corners
-    ]
-    th_f = max(w.theta_f for w in windows)
-    th_end = min(th_f, theta_d)
-    if theta_d > th_f:
-        early = min(w.next_rest for w in windows)
-        if early < theta_d:
-            return HeightSample(
-                z_ap,
-                Intervals(),
-                th_f,
-                th_end,
-                f"the fall from θ_f = {math.degrees(th_f):.2f}° stops early: the part can rest on "
-                f"P and A′ at θ = {math.degrees(early):.2f}° < θ_d",
-            )
-    # the driven phase is [0, θ_f): at θ_f itself N_A reaches 0 and the mode changes, so
-    # the last sample sits just short of it (θ_d itself when θ_d < θ_f)
-    top = th_end - _THETA_F_GAP if th_f <= theta_d else th_end
-    grid = np.unique(
-        np.concatenate(
-            [
-                np.linspace(0.0, top, max(2, math.ceil(top / options.theta_step) + 1)),
-                [th for th in (tt,) if 0 < th < top],
-            ]
-        )
-    )
     worst = TipPair(part, i, j, mu_s_max, mus[-1])
     rolls = [TipPair(part, i, j, mu_s_max, mt) for mt in mus]
 
@@ -404,6 +370,45 @@ def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, option
 
     def feasible_at(th: float) -> tuple[Intervals, str]:
         return feasible_many([th])[0]
+
+    # cheap first: most pairs fail at θ = 0, before the rest windows are worth scanning
+    first, why0 = feasible_at(0.0)
+    if first.empty:
+        return HeightSample(z_ap, first, tt, 0.0, why0)
+    windows = [
+        rest_windows(
+            TipPair(part, i, j, ms, mt),
+            z_ap,
+            min(limit, math.pi),
+            options.rest_step,
+            predicate=rest_fn,
+        )
+        for ms, mt in corners
+    ]
+    th_f = max(w.theta_f for w in windows)
+    th_end = min(th_f, theta_d)
+    if theta_d > th_f:
+        early = min(w.next_rest for w in windows)
+        if early < theta_d:
+            return HeightSample(
+                z_ap,
+                Intervals(),
+                th_f,
+                th_end,
+                f"the fall from θ_f = {math.degrees(th_f):.2f}° stops early: the part can rest on "
+                f"P and A′ at θ = {math.degrees(early):.2f}° < θ_d",
+            )
+    # the driven phase is [0, θ_f): at θ_f itself N_A reaches 0 and the mode changes, so
+    # the last sample sits just short of it (θ_d itself when θ_d < θ_f)
+    top = th_end - _THETA_F_GAP if th_f <= theta_d else th_end
+    grid = np.unique(
+        np.concatenate(
+            [
+                np.linspace(0.0, top, max(2, math.ceil(top / options.theta_step) + 1)),
+                [th for th in (tt,) if 0 < th < top],
+            ]
+        )
+    )
 
     running = Intervals.of((-math.inf, math.inf))
     per_theta = []
