@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jawopt.design.motion import JawMotion
-from jawopt.design.slices import part_slices, rotated_vertices
+from jawopt.design.slices import rotated_vertices
 from jawopt.mechanics.contacts import edge_at
 from jawopt.mechanics.intervals import Intervals
 from jawopt.part import Part
@@ -77,56 +77,57 @@ def usable_heights(
     x_final: float,
     theta_d: float,
     epsilon: float,
-    samples: int = 160,
+    refine: int = 16,
 ) -> Intervals:
     """Heights of ``edge`` (at θ_d) where a flush module on the ``side`` jaw never penetrates.
 
     ``x_final`` is the jaw's position (its tip's x in the pivot frame) in the final grasp;
-    the jaw's positions over the motion are ``motion.x_left`` / ``x_right``.  Heights are
-    tested on a grid of ``samples`` and each change refined by bisection to 1e-9 of the
-    part's size.  The grid catches edges crossing a face; vertices, where the overshoot is
-    largest, are followed on a finer angle grid by :func:`_vertex_sweeps`.
+    the jaw's positions over the motion are ``motion.x_left`` / ``x_right``.
+
+    Exact at every angle tested: the module's face at height z sits at
+    x_f(z) = face(z) + X(θ), linear in z, and the part's boundary is a union of straight
+    edges, so on each part edge the gap side·(x_f − x_edge) is linear along the edge and the
+    heights where it is negative form one interval per edge, found in closed form.  The
+    union of those intervals over every edge and angle is removed from the face's heights.
+    Angles: the motion's samples refined ``refine`` times (the jaw position interpolated
+    linearly between samples), so that a vertex cannot poke into a module between samples.
     """
     e = edge_at(part, edge, theta_d)
     lo, hi = e.heights(epsilon)
     lo = max(lo, 0.0)
     if hi <= lo:
         return Intervals()
-    jaw_x = motion.x_left if side < 0 else motion.x_right
     tol = _FACE_TOL * part.scale
-
-    verts = rotated_vertices(part, motion.thetas)
-
-    def ok(z: NDArray[np.float64]) -> NDArray[np.bool_]:
-        face = e.point_at_height(z)[..., 0] - x_final  # (Z,) in the jaw frame
-        x_min, x_max = part_slices(part, motion.thetas, z, verts)  # (T, Z)
-        at = face[None, :] + jaw_x[:, None]
-        if side < 0:
-            return np.all(at <= x_min + tol, axis=0)
-        return np.all(at >= x_max - tol, axis=0)
-
-    # between two vertex heights the part's slice is linear in z, so the overshoot past a
-    # flush face is largest at a vertex; those are handled exactly by _vertex_sweeps below
-    zs = np.linspace(lo, hi, samples)
-    flags = ok(zs)
-    change = np.flatnonzero(flags[1:] != flags[:-1])
-    a, b = zs[change].copy(), zs[change + 1].copy()
-    left_flag = flags[change]
-    while a.size and np.max(b - a) > 1e-9 * part.scale:  # all transitions bisected at once
-        m = 0.5 * (a + b)
-        same = ok(m) == left_flag
-        a, b = np.where(same, m, a), np.where(same, b, m)
-    spans, start = [], (zs[0] if flags[0] else None)
-    for k, c in enumerate(change):
-        if flags[c + 1]:
-            start = b[k]
-        else:
-            spans.append((start, a[k]))
-            start = None
-    if start is not None:
-        spans.append((start, zs[-1]))
-    usable = Intervals.from_spans(spans)
-    return usable.subtract(_vertex_sweeps(part, e, side, motion, x_final, lo, hi))
+    _, jaw, verts = vertex_tracks(part, motion, side, refine)  # (P,), (P, n, 2)
+    d = e.direction
+    c1 = d[0] / d[1]
+    c0 = e.a[0] - e.a[1] * c1 - x_final  # face in the jaw frame: x = c0 + c1 z
+    a, b = verts, np.roll(verts, -1, axis=1)
+    za, zb, xa, xb = a[..., 1], b[..., 1], a[..., 0], b[..., 0]
+    g0 = side * (c0 + c1 * za + jaw[:, None] - xa) + tol  # >= 0 where clear
+    g1 = side * (c0 + c1 * zb + jaw[:, None] - xb) + tol
+    # along each part edge (t from 0 to 1) the gap is g0 + t (g1 - g0): violated where < 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_cross = np.clip(g0 / (g0 - g1), 0.0, 1.0)
+    t_lo = np.where(g0 < 0, 0.0, t_cross)
+    t_hi = np.where(g1 < 0, 1.0, t_cross)
+    bad = (g0 < 0) | (g1 < 0)
+    z1 = za + t_lo * (zb - za)
+    z2 = za + t_hi * (zb - za)
+    zlo_v, zhi_v = np.minimum(z1, z2)[bad], np.maximum(z1, z2)[bad]
+    keep = (zhi_v > lo) & (zlo_v < hi)
+    if not keep.any():
+        return Intervals.of((lo, hi))
+    starts, ends = zlo_v[keep], zhi_v[keep]
+    order = np.argsort(starts)
+    starts, ends = starts[order], np.maximum.accumulate(ends[order])
+    new_run = np.concatenate([[True], starts[1:] > ends[:-1]])
+    run_id = np.cumsum(new_run) - 1
+    run_lo = starts[new_run]
+    run_hi = np.zeros(run_lo.size)
+    np.maximum.at(run_hi, run_id, ends)
+    run_hi = np.maximum(run_hi, run_lo)
+    return Intervals.of((lo, hi)).subtract(Intervals.from_spans(zip(run_lo, run_hi, strict=True)))
 
 
 def vertex_tracks(part: Part, motion: JawMotion, side: int, refine: int = 16):
@@ -143,37 +144,6 @@ def vertex_tracks(part: Part, motion: JawMotion, side: int, refine: int = 16):
     fine = (th[:-1, None] + frac[None, :] * np.diff(th)[:, None]).ravel()
     fine = np.concatenate([fine, th[-1:]])
     return fine, np.interp(fine, th, jaw_x), rotated_vertices(part, fine)
-
-
-def _vertex_sweeps(
-    part: Part, e, side: int, motion: JawMotion, x_final: float, lo: float, hi: float
-) -> Intervals:
-    """Heights swept by a part vertex that crosses the face between two sampled angles.
-
-    Every vertex is followed on a grid 16 times finer than the motion's samples; the
-    heights (within the edge's) at which it is inside the face's half-plane are excluded,
-    one interval per run of consecutive inside positions.
-    """
-    tol = _FACE_TOL * part.scale
-    d = e.direction
-    _, jaw, verts = vertex_tracks(part, motion, side)
-    face = e.a[0] + (verts[..., 1] - e.a[1]) * d[0] / d[1] - x_final + jaw[:, None]
-    inside = (
-        (side * (face - verts[..., 0]) < -tol)
-        & (verts[..., 1] >= lo - tol)
-        & (verts[..., 1] <= hi + tol)
-    )
-    out = []
-    for v in range(part.n):
-        flags = inside[:, v]
-        if not flags.any():
-            continue
-        z = verts[:, v, 1]
-        edges = np.flatnonzero(np.diff(np.concatenate([[0], flags.astype(int), [0]])))
-        for a, b in zip(edges[::2], edges[1::2], strict=True):
-            lo_run, hi_run = z[max(a - 1, 0) : b + 1].min(), z[max(a - 1, 0) : b + 1].max()
-            out.append((float(lo_run) - tol, float(hi_run) + tol))
-    return Intervals.from_spans(out)
 
 
 def candidate_segments(
