@@ -323,7 +323,7 @@ def tip_heights_at(
 
 
 def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, options) -> HeightSample:
-    corners = [(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])]
+    corners = sorted({(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])})
     limit = max(theta_d, tt) + math.radians(1)
     roll_fn, wedge_fn, pinch_fn, _, rest_fn = _BACKENDS[options.backend]
     worst = TipPair(part, i, j, mu_s_max, mus[-1])
