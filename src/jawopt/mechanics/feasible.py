@@ -27,8 +27,8 @@ covered by the samples; θ_f is taken at the friction corner that maximises it a
 rest window at the corner that minimises it.
 
 Sampling (MODEL.md §4.4): θ on a grid of ``theta_step`` plus 0, θ_t and θ_end, with a
-golden-section refinement around the angle that binds each end of the feasible set; z_A′
-on ``z_ap_samples`` heights spread over its candidate range.
+batched zoom (two rounds of 12 angles) around the angle that binds each end of the
+feasible set; z_A′ on ``z_ap_samples`` heights spread over its candidate range.
 """
 
 from __future__ import annotations
@@ -92,7 +92,7 @@ class FeasibilityOptions:
         intersected; a fixed grid makes widening the range add samples, never move them
     z_ap_samples : int, pushing-tip heights tried (spaced geometrically up from the bottom)
     rest_step : float, radians, scan step for the rest windows (default 0.25°)
-    refine : bool, golden-section refinement of the binding angles
+    refine : bool, batched zoom on the angles that bind the ends of the feasible set
     backend : "closed-form" (default) or "lp"
         How each height set is computed: the closed forms of
         :mod:`jawopt.mechanics.functions` or the contact-mode LPs
@@ -425,13 +425,20 @@ def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, option
                 or (f"no height of e_{j} works at all angles up to θ = {math.degrees(th):.2f}°"),
             )
     if options.refine and len(grid) > 2:
-        running = _refine(grid, per_theta, running, feasible_at)
+        running = _refine(grid, per_theta, running, feasible_many)
     reason = "" if not running.empty else "refinement between samples closed the gap"
     return HeightSample(z_ap, running, th_f, th_end, reason)
 
 
-def _refine(grid, per_theta, running, feasible_at):
-    """Golden-section search around the angles that bind the ends of the running set."""
+def _refine(grid, per_theta, running, feasible_many, points: int = 12, rounds: int = 2):
+    """Zoom in on the angles that bind the ends of the running set.
+
+    For each end, the sample where it binds (an interior maximum of the lower end, minimum
+    of the upper end) is bracketed by its neighbours; ``points`` angles across the bracket
+    are evaluated in one batched call, the bracket shrinks around the best of them, and so
+    on for ``rounds`` rounds (2° steps become 2°·2/13² ≈ 0.02°).  Every evaluated angle's
+    set is intersected into the result.
+    """
     los = np.array([f.lo for f in per_theta])
     his = np.array([f.hi for f in per_theta])
     for values, sign in ((los, 1.0), (his, -1.0)):
@@ -439,25 +446,15 @@ def _refine(grid, per_theta, running, feasible_at):
         if not (0 < k < len(grid) - 1):
             continue
         a, b = float(grid[k - 1]), float(grid[k + 1])
-        g = (math.sqrt(5) - 1) / 2
-        c, d = b - g * (b - a), a + g * (b - a)
-
-        def score(th, sign=sign):
-            f, _ = feasible_at(th)
-            nonlocal running
-            running = running.intersect(f)
-            return sign * (f.lo if sign > 0 else f.hi) if not f.empty else math.inf
-
-        fc, fd = score(c), score(d)
-        for _ in range(8):
+        for _ in range(rounds):
+            ts = np.linspace(a, b, points + 2)[1:-1]
+            sets = [f for f, _ in feasible_many(ts)]
+            for f in sets:
+                running = running.intersect(f)
             if running.empty:
                 return running
-            if fc > fd:
-                b, d, fd = d, c, fc
-                c = b - g * (b - a)
-                fc = score(c)
-            else:
-                a, c, fc = c, d, fd
-                d = a + g * (b - a)
-                fd = score(d)
+            score = [sign * (f.lo if sign > 0 else f.hi) if not f.empty else math.inf for f in sets]
+            best = int(np.argmax(score))
+            step = ts[1] - ts[0]
+            a, b = ts[best] - step, ts[best] + step
     return running
