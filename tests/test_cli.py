@@ -166,3 +166,22 @@ def test_topple_rejects_bad_options(capsys):
     assert main(["topple", str(SQUARE), "--plot", "out.gif"]) == 2
     assert "--plot: expected a .png, .svg or .pdf" in capsys.readouterr().err
     assert main(["topple", str(SQUARE), "--theta-step-deg", "0"]) == 2
+
+
+def test_bench_checks_expected_outcomes(tmp_path, capsys):
+    obtuse = next(p for p in INSTANCES if p.stem == "triangle-obtuse")
+    (tmp_path / "ok.json").write_text(obtuse.read_text())
+    assert main(["bench", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert out.splitlines()[1].startswith("ok ") and out.splitlines()[1].endswith(" ok")
+    assert "1 instances, 0 mismatches" in out
+    data = json.loads(obtuse.read_text())
+    data["expected"]["design_exists"] = True
+    (tmp_path / "wrong.json").write_text(json.dumps(data))
+    assert main(["bench", str(tmp_path)]) == 1
+    assert "MISMATCH" in capsys.readouterr().out
+
+
+def test_bench_rejects_an_empty_folder(tmp_path, capsys):
+    assert main(["bench", str(tmp_path)]) == 2
+    assert "expected a folder of instance .json files" in capsys.readouterr().err
