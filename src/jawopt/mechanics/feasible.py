@@ -329,34 +329,52 @@ def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, option
     worst = TipPair(part, i, j, mu_s_max, mus[-1])
     rolls = [TipPair(part, i, j, mu_s_max, mt) for mt in mus]
 
-    def feasible_many(thetas) -> list[tuple[Intervals, str]]:
-        """The feasible z_A set at each angle, and the reason when it is empty."""
+    def feasible_many(thetas, *, stop_when_empty: bool = False) -> list[tuple[Intervals, str]]:
+        """The feasible z_A set at each angle, and the reason when it is empty.
+
+        With ``stop_when_empty`` the list ends at the first angle where the running
+        intersection (in the given order) is empty: the wedge and pinch sets, the costly
+        part, are then computed only up to there.
+        """
         thetas = np.asarray(thetas, dtype=float)
         rolling = [roll_fn(pair, thetas, z_ap) for pair in rolls]
-        wedges = wedge_fn(worst, thetas, z_ap)
-        pinches = pinch_fn(worst, thetas, z_ap)
-        out = []
+        stage = []  # (set after the edge and rolling checks, reason if empty)
+        running = Intervals.of((-math.inf, math.inf))
         for k, th in enumerate(thetas):
             deg = math.degrees(float(th))
             if not _facing(part, j, float(th), -1):
-                out.append((Intervals(), f"e_{j} stops facing the right jaw at θ = {deg:.2f}°"))
-                continue
-            lo, hi = edge_at(part, j, float(th)).heights(epsilon)
-            f = Intervals.of((max(lo, 0.0), hi)) if hi >= max(lo, 0.0) else Intervals()
-            if f.empty:
-                out.append((f, f"e_{j} has no height ε from its vertices at θ = {deg:.2f}°"))
-                continue
-            for sets in rolling:
-                f = f.intersect(sets[k])
-            if f.empty:
-                out.append(
-                    (
-                        f,
-                        f"rolling is impossible on e_{j} at θ = {deg:.2f}° "
-                        f"(z_A′ = {z_ap:.4g}): H is above the edge",
+                stage.append((Intervals(), f"e_{j} stops facing the right jaw at θ = {deg:.2f}°"))
+            else:
+                lo, hi = edge_at(part, j, float(th)).heights(epsilon)
+                f = Intervals.of((max(lo, 0.0), hi)) if hi >= max(lo, 0.0) else Intervals()
+                if f.empty:
+                    stage.append((f, f"e_{j} has no height ε from its vertices at θ = {deg:.2f}°"))
+                else:
+                    for sets in rolling:
+                        f = f.intersect(sets[k])
+                    stage.append(
+                        (
+                            f,
+                            ""
+                            if not f.empty
+                            else (
+                                f"rolling is impossible on e_{j} at θ = {deg:.2f}° "
+                                f"(z_A′ = {z_ap:.4g}): H is above the edge"
+                            ),
+                        )
                     )
-                )
+            running = running.intersect(stage[-1][0])
+            if stop_when_empty and running.empty:
+                break
+        todo = [k for k, (f, _) in enumerate(stage) if not f.empty]
+        wedges = dict(zip(todo, wedge_fn(worst, thetas[todo], z_ap), strict=True)) if todo else {}
+        pinches = dict(zip(todo, pinch_fn(worst, thetas[todo], z_ap), strict=True)) if todo else {}
+        out = []
+        for k, (f, why) in enumerate(stage):
+            if f.empty:
+                out.append((f, why))
                 continue
+            deg = math.degrees(float(thetas[k]))
             f = f.subtract(wedges[k])
             if f.empty:
                 out.append(
@@ -412,7 +430,7 @@ def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, option
 
     running = Intervals.of((-math.inf, math.inf))
     per_theta = []
-    for th, (f, why) in zip(grid, feasible_many(grid), strict=True):
+    for th, (f, why) in zip(grid, feasible_many(grid, stop_when_empty=True), strict=False):
         per_theta.append(f)
         running = running.intersect(f)
         if running.empty:
