@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import ConvexHull, QhullError
 
 from jawopt.closure._result import ClosureResult, ClosureStatus
 from jawopt.tolerances import Tolerances
@@ -20,6 +19,8 @@ def closure_hull(w: NDArray[np.float64], tol: Tolerances) -> ClosureResult:
     is inside and minus the violation of the most violated facet plane when it is not.
     The caller has already rejected flat (rank < 3 or affinely flat) sets.
     """
+    from scipy.spatial import ConvexHull, QhullError  # lazy: 0.5 s of import time
+
     try:
         hull = ConvexHull(w.T)
     except QhullError as exc:  # only reached for sets at the edge of the flatness check

@@ -16,8 +16,6 @@ import heapq
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-import networkx as nx
-
 from jawopt.design.segments import CandidateSegment
 
 __all__ = ["Profile", "best_profiles", "segment_graph"]
@@ -35,8 +33,11 @@ def _conflict(a: CandidateSegment, b: CandidateSegment, gap: float) -> bool:
     return not (a.z_hi + gap <= b.z_lo or b.z_hi + gap <= a.z_lo)
 
 
-def segment_graph(segments: Sequence[CandidateSegment], min_gap: float = 0.0) -> nx.DiGraph:
-    """The DAG of one jaw's segments: an arc u -> v when v can stand above u."""
+def segment_graph(segments: Sequence[CandidateSegment], min_gap: float = 0.0):
+    """The DAG of one jaw's segments (a networkx DiGraph): an arc u -> v when v can stand
+    above u."""
+    import networkx as nx  # lazy: 0.15 s of import time for every CLI start
+
     g = nx.DiGraph()
     for k, s in enumerate(segments):
         g.add_node(k, segment=s, weight=s.length)
@@ -78,6 +79,8 @@ def best_profiles(
     if len(need) > limit:
         return []
     # best[node] = list of (length, path) for paths ending at node, at most k per count
+    import networkx as nx
+
     best: dict[int, list[tuple[float, tuple[int, ...]]]] = {}
     for v in nx.topological_sort(g):
         w = g.nodes[v]["weight"]

@@ -11,7 +11,6 @@ import warnings
 import numpy as np
 import shapely
 from numpy.typing import ArrayLike, NDArray
-from scipy.spatial import ConvexHull
 
 from jawopt.errors import InvalidPartError, NonConvexPartError
 from jawopt.tolerances import DEFAULT_TOLERANCES, Tolerances
@@ -86,6 +85,8 @@ def characteristic_length(vertices: ArrayLike) -> float:
 
 def convex_hull(vertices: ArrayLike) -> NDArray[np.float64]:
     """Counter-clockwise vertices of the convex hull (qhull), (h, 2) float."""
+    from scipy.spatial import ConvexHull  # imported here: scipy.spatial costs 0.5 s to import
+
     v = np.asarray(vertices, dtype=float)
     hull = ConvexHull(v)
     return v[hull.vertices]  # qhull returns 2-D hull vertices counter-clockwise
