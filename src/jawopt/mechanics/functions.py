@@ -242,6 +242,9 @@ def _assemble(
     return out
 
 
+_SLIDING = [0, 2, 3, 4]  # one column for P, both for A′ (it may stick), one for A
+
+
 def rolling_sets(pair: TipPair, thetas, z_ap: float) -> list[Intervals]:
     """:func:`rolling_set` at many angles at once (one batched evaluation)."""
     thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
@@ -255,16 +258,24 @@ def rolling_sets(pair: TipPair, thetas, z_ap: float) -> list[Intervals]:
         for sa in (-1.0, 1.0):
 
             def build(v, z, sp=sp, sa=sa):
-                return _columns(
+                cols = _columns(
                     pair, f, v, z, np.full(len(v), sp), np.full(len(v), sa), f.sigma_ap[v]
                 )
+                return cols[:, :, _SLIDING]  # P and A slide: one cone edge each
 
             cuts.append(critical_values(_sample_columns(f, 1, build), b_all, f.lo, f.hi))
 
     def predicate(v, z):
         omega_pos, sig_p, sig_a = _rolling_signs(pair, f, v, z)
         cols = _columns(pair, f, v, z, sig_p, sig_a, f.sigma_ap[v])
-        return omega_pos & in_cone(_gravity_b(pair, f, v), cols)
+        b = _gravity_b(pair, f, v)
+        ok = np.zeros(len(v), dtype=bool)
+        sliding = (sig_p != 0) & (sig_a != 0)  # sticking happens at isolated heights only
+        if sliding.any():
+            ok[sliding] = in_cone(b[sliding], cols[sliding][:, :, _SLIDING])
+        if (~sliding).any():
+            ok[~sliding] = in_cone(b[~sliding], cols[~sliding])
+        return omega_pos & ok
 
     return _assemble(len(thetas), f, np.concatenate(cuts, axis=1), predicate)
 
