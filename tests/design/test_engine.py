@@ -99,6 +99,11 @@ def test_modules_never_penetrate_on_a_finer_grid(solved):
             for jaw, poly in polys:
                 moved = shapely.affinity.translate(poly, xoff=xl if jaw == "L" else xr)
                 assert moved.intersection(body).area < 1e-8 * body.area, (jaw, math.degrees(t))
+            # the bare plates stay clear of the part (2 % of its size by default)
+            gap = 0.02 * part.scale * (1 - 1e-6)
+            xs = rotated_vertices(part, [t])[0][:, 0]
+            assert xl + d.plates[0] <= xs.min() - gap + 1e-6 * part.scale
+            assert xr + d.plates[1] >= xs.max() + gap - 1e-6 * part.scale
         # and the final grasp: both jaws at their final positions
         body = shapely.Polygon(rotated_vertices(part, [theta_d])[0])
         for jaw, poly in polys:

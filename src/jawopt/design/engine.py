@@ -50,6 +50,8 @@ class DesignOptions:
     clearance : float or None, gap between a dedicated tip module and the part in the final
         grasp (default 2 % of the part's size)
     tip_module_height : float or None, height of a dedicated tip module (default 5 %)
+    plate_clearance : float or None, least gap between a bare jaw plate and the part at any
+        time (default 2 % of the part's size)
     profiles_per_jaw : int, how many best profiles of each jaw are paired
     feasibility : FeasibilityOptions, the toppling analysis' sampling
     """
@@ -59,11 +61,13 @@ class DesignOptions:
     max_modules: int = 6
     clearance: float | None = None
     tip_module_height: float | None = None
+    plate_clearance: float | None = None
     profiles_per_jaw: int = 12
     feasibility: FeasibilityOptions = DEFAULT_OPTIONS
 
     def __post_init__(self) -> None:
-        for name in ("min_module_height", "min_gap", "clearance", "tip_module_height"):
+        for name in ("min_module_height", "min_gap", "clearance", "tip_module_height",
+                     "plate_clearance"):
             v = getattr(self, name)
             if v is None:
                 continue
@@ -91,6 +95,9 @@ class Design:
     tip_module : str, "flush on e_j" or "dedicated"
     x_final : (float, float), jaw tip positions in the pivot frame in the final grasp
     theta_end, theta_f : float, radians
+    plates : (float, float), x of the left and right jaw plates in each jaw's frame (the
+        tip at 0): every module runs from its plate to its face, and the bare plates stay
+        ``plate_clearance`` clear of the part over the whole motion and in the final grasp
     tip_setback : float, for a dedicated tip module: how far right of A its face's lower
         corner sits (the face runs from A down to (A_x + setback, A_z − height)), chosen so
         that the module clears the part over the whole motion and in the final grasp
@@ -109,6 +116,7 @@ class Design:
     theta_end: float
     theta_f: float
     tip_setback: float
+    plates: tuple[float, float]
     motion: JawMotion = field(repr=False)
 
     @property
@@ -185,6 +193,7 @@ def _pair_designs(instance, report, pair: PairFeasibility, top, closure_method, 
     x_left = float(motion.x_left[-1])
     clearance = options.clearance if options.clearance is not None else 0.02 * scale
     tip_h = options.tip_module_height if options.tip_module_height is not None else 0.05 * scale
+    plate_gap = options.plate_clearance if options.plate_clearance is not None else 0.02 * scale
 
     ej = edge_at(part, pair.j, theta_d)
     lo_j, hi_j = ej.heights(eps)
@@ -265,6 +274,8 @@ def _pair_designs(instance, report, pair: PairFeasibility, top, closure_method, 
                     theta_end=sample.theta_end,
                     theta_f=sample.theta_f,
                     tip_setback=tip_setback,
+                    plates=_plates(part, motion, (x_left, x_right), theta_d, lp, rp,
+                                   tip_setback, plate_gap),
                     motion=motion,
                 )
             )
@@ -310,6 +321,29 @@ def _tip_setback(
     need = np.concatenate(need)
     need = need[np.isfinite(need)]
     return float(max(0.0, need.max() if need.size else 0.0) * (1 + 1e-6) + 1e-9 * part.scale)
+
+
+def _plates(part, motion: JawMotion, x_final, theta_d, left: Profile, right: Profile,
+            tip_setback: float, gap: float) -> tuple[float, float]:
+    """Plate positions (jaw frames): behind every module face and ``gap`` clear of the part.
+
+    A bare plate is a vertical line at X(θ) + plate; it must stay clear of the part's
+    extreme vertex at every sampled angle and in the final grasp.
+    """
+    verts = rotated_vertices(part, motion.thetas)
+    final = rotated_vertices(part, [theta_d])[0]
+    left_room = min(float(np.min(verts[..., 0].min(axis=1) - motion.x_left)),
+                    float(final[:, 0].min() - x_final[0]))
+    right_room = max(float(np.max(verts[..., 0].max(axis=1) - motion.x_right)),
+                     float(final[:, 0].max() - x_final[1]))
+    faces_l = [edge_at(part, s.edge, theta_d).point_at_height(z)[0] - x_final[0]
+               for s in left.segments if s.edge >= 0 for z in (s.z_lo, s.z_hi)]
+    faces_r = [edge_at(part, s.edge, theta_d).point_at_height(z)[0] - x_final[1]
+               for s in right.segments if s.edge >= 0 for z in (s.z_lo, s.z_hi)]
+    faces_r += [0.0, tip_setback]  # the toppling tip and its module's set-back corner
+    plate_l = min([left_room - gap, *faces_l, 0.0])
+    plate_r = max([right_room + gap, *faces_r])
+    return (plate_l, plate_r)
 
 
 def _closure(part, theta_d, left: Profile, right: Profile, method: str) -> ClosureResult:

@@ -54,6 +54,7 @@ def _design(rank: int, d: Design) -> dict[str, Any]:
         "left_jaw": [_module(s) for s in d.left],
         "right_jaw": [_module(s) for s in d.right],
         "final_jaw_positions": [_num(d.x_final[0]), _num(d.x_final[1])],
+        "plates": [_num(d.plates[0]), _num(d.plates[1])],
         "theta_end_deg": _num(math.degrees(d.theta_end)),
         "theta_f_deg": _num(math.degrees(d.theta_f)),
     }
