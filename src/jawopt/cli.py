@@ -262,24 +262,20 @@ def _cmd_solve(args: argparse.Namespace) -> int:
         f"{'z_A ± tol':>16}  modules (edge: z_lo–z_hi), L | R"
     )
     for k, d in enumerate(result.designs, 1):
-        mods = " ".join(
-            f"{m.edge}:{m.z_lo:.4g}–{m.z_hi:.4g}"
-            if m.edge >= 0
-            else f"tip:{m.z_lo:.4g}–{m.z_hi:.4g}"
-            for m in d.left
-        )
-        mods += " | " + " ".join(
-            f"{m.edge}:{m.z_lo:.4g}–{m.z_hi:.4g}"
-            if m.edge >= 0
-            else f"tip:{m.z_lo:.4g}–{m.z_hi:.4g}"
-            for m in d.right
-        )
+        mods = f"{_modules(d.left)} | {_modules(d.right)}"
         print(
             f"{k:>4} {d.objective:>9.4g} {d.closure.margin:>8.3g} "
             f"{f'e_{d.pair[0]}/e_{d.pair[1]}':>15} {d.z_ap:>8.4g} "
             f"{f'{d.z_a:.4g} ± {d.tolerance:.3g}':>16}  {mods}"
         )
     return EXIT_OK
+
+
+def _modules(segments) -> str:
+    """One jaw's modules as "edge:z_lo–z_hi" (a dedicated tip module as "tip:…")."""
+    return " ".join(
+        f"{m.edge if m.edge >= 0 else 'tip'}:{m.z_lo:.4g}–{m.z_hi:.4g}" for m in segments
+    )
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
@@ -289,7 +285,6 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     from jawopt.closure import form_closure
     from jawopt.design import design_jaws
     from jawopt.errors import InstanceFormatError
-    from jawopt.mechanics.contacts import edge_at
 
     files = sorted(args.dir.glob("*.json")) if args.dir.is_dir() else []
     if not files:
@@ -311,17 +306,9 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         verdicts = ["-", "-"]
         best = result.designs[0] if result.designs else None
         if best is not None:
-            part, theta_d = result.report.part, result.report.theta_d
-            pts, nrm = [], []
-            for seg in (*best.left, *best.right):
-                if seg.edge < 0:
-                    continue
-                canon = next(c for c in range(part.n) if result.report.label(c) == seg.edge)
-                e = edge_at(part, canon, theta_d)
-                pts += [e.point_at_height(seg.z_lo), e.point_at_height(seg.z_hi)]
-                nrm += [e.normal, e.normal]
+            scale = result.report.part.scale
             verdicts = [
-                form_closure(pts, nrm, method=m, center=(0, 0), length=part.scale).status.value
+                form_closure(*best.contacts, method=m, center=(0, 0), length=scale).status.value
                 for m in ("lp", "hull")
             ]
         exp = inst.expected or {}
@@ -329,7 +316,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         if "design_exists" in exp:
             ok = bool(exp["design_exists"]) == result.found
             if ok and best is not None and "best_objective" in exp:
-                ok = abs(best.objective - exp["best_objective"]) <= 1e-6 * max(1.0, part.scale)
+                ok = abs(best.objective - exp["best_objective"]) <= 1e-6 * max(1.0, scale)
             status = "ok" if ok else "MISMATCH"
             mismatches += not ok
         print(

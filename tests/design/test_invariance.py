@@ -9,7 +9,7 @@ import pytest
 
 from jawopt import load_instance
 from jawopt.design import design_jaws
-from jawopt.design.engine import _closure
+from jawopt.design.engine import _closure, grasp_contacts
 from jawopt.design.graph import Profile, best_profiles
 
 from ..conftest import ROOT
@@ -98,7 +98,7 @@ def test_optimiser_matches_brute_force_over_segment_subsets(base):
             lp.length + rp.length
             for lp in subsets(lefts, a_mod)
             for rp in subsets(rights, t_mod)
-            if _closure(part, theta_d, lp, rp, "hull").is_closed
+            if _closure(part, grasp_contacts(part, theta_d, lp, rp), "hull").is_closed
         ),
         default=None,
     )

@@ -35,7 +35,7 @@ from jawopt.mechanics.analysis import ToppleReport, analyse_toppling
 from jawopt.mechanics.contacts import edge_at
 from jawopt.mechanics.feasible import DEFAULT_OPTIONS, FeasibilityOptions, PairFeasibility
 
-__all__ = ["Design", "DesignOptions", "DesignResult", "design_jaws"]
+__all__ = ["Design", "DesignOptions", "DesignResult", "design_jaws", "grasp_contacts"]
 
 
 @dataclass(frozen=True)
@@ -66,8 +66,13 @@ class DesignOptions:
     feasibility: FeasibilityOptions = DEFAULT_OPTIONS
 
     def __post_init__(self) -> None:
-        for name in ("min_module_height", "min_gap", "clearance", "tip_module_height",
-                     "plate_clearance"):
+        for name in (
+            "min_module_height",
+            "min_gap",
+            "clearance",
+            "tip_module_height",
+            "plate_clearance",
+        ):
             v = getattr(self, name)
             if v is None:
                 continue
@@ -95,6 +100,9 @@ class Design:
     tip_module : str, "flush on e_j" or "dedicated"
     x_final : (float, float), jaw tip positions in the pivot frame in the final grasp
     theta_end, theta_f : float, radians
+    contacts : ((m, 2) float, (m, 2) float), the final grasp's contact points and inward
+        normals (the two ends of every flush face, canonical frame at θ_d) that ``closure``
+        was computed from
     plates : (float, float), x of the left and right jaw plates in each jaw's frame (the
         tip at 0): every module runs from its plate to its face, and the bare plates stay
         ``plate_clearance`` clear of the part over the whole motion and in the final grasp
@@ -117,6 +125,7 @@ class Design:
     theta_f: float
     tip_setback: float
     plates: tuple[float, float]
+    contacts: tuple[np.ndarray, np.ndarray] = field(repr=False)
     motion: JawMotion = field(repr=False)
 
     @property
@@ -256,7 +265,8 @@ def _pair_designs(instance, report, pair: PairFeasibility, top, closure_method, 
         _, a, b = heapq.heappop(heap)
         tried += 1
         lp, rp = left_profiles[a], right_profiles[b]
-        closure = _closure(part, theta_d, lp, rp, closure_method)
+        contacts = grasp_contacts(part, theta_d, lp, rp)
+        closure = _closure(part, contacts, closure_method)
         last_closure = closure
         if closure.is_closed:
             out.append(
@@ -274,8 +284,10 @@ def _pair_designs(instance, report, pair: PairFeasibility, top, closure_method, 
                     theta_end=sample.theta_end,
                     theta_f=sample.theta_f,
                     tip_setback=tip_setback,
-                    plates=_plates(part, motion, (x_left, x_right), theta_d, lp, rp,
-                                   tip_setback, plate_gap),
+                    contacts=contacts,
+                    plates=_plates(
+                        part, motion, (x_left, x_right), theta_d, lp, rp, tip_setback, plate_gap
+                    ),
                     motion=motion,
                 )
             )
@@ -323,8 +335,16 @@ def _tip_setback(
     return float(max(0.0, need.max() if need.size else 0.0) * (1 + 1e-6) + 1e-9 * part.scale)
 
 
-def _plates(part, motion: JawMotion, x_final, theta_d, left: Profile, right: Profile,
-            tip_setback: float, gap: float) -> tuple[float, float]:
+def _plates(
+    part,
+    motion: JawMotion,
+    x_final,
+    theta_d,
+    left: Profile,
+    right: Profile,
+    tip_setback: float,
+    gap: float,
+) -> tuple[float, float]:
     """Plate positions (jaw frames): behind every module face and ``gap`` clear of the part.
 
     A bare plate is a vertical line at X(θ) + plate; it must stay clear of the part's
@@ -332,21 +352,35 @@ def _plates(part, motion: JawMotion, x_final, theta_d, left: Profile, right: Pro
     """
     verts = rotated_vertices(part, motion.thetas)
     final = rotated_vertices(part, [theta_d])[0]
-    left_room = min(float(np.min(verts[..., 0].min(axis=1) - motion.x_left)),
-                    float(final[:, 0].min() - x_final[0]))
-    right_room = max(float(np.max(verts[..., 0].max(axis=1) - motion.x_right)),
-                     float(final[:, 0].max() - x_final[1]))
-    faces_l = [edge_at(part, s.edge, theta_d).point_at_height(z)[0] - x_final[0]
-               for s in left.segments if s.edge >= 0 for z in (s.z_lo, s.z_hi)]
-    faces_r = [edge_at(part, s.edge, theta_d).point_at_height(z)[0] - x_final[1]
-               for s in right.segments if s.edge >= 0 for z in (s.z_lo, s.z_hi)]
+    left_room = min(
+        float(np.min(verts[..., 0].min(axis=1) - motion.x_left)),
+        float(final[:, 0].min() - x_final[0]),
+    )
+    right_room = max(
+        float(np.max(verts[..., 0].max(axis=1) - motion.x_right)),
+        float(final[:, 0].max() - x_final[1]),
+    )
+    faces_l = [
+        edge_at(part, s.edge, theta_d).point_at_height(z)[0] - x_final[0]
+        for s in left.segments
+        if s.edge >= 0
+        for z in (s.z_lo, s.z_hi)
+    ]
+    faces_r = [
+        edge_at(part, s.edge, theta_d).point_at_height(z)[0] - x_final[1]
+        for s in right.segments
+        if s.edge >= 0
+        for z in (s.z_lo, s.z_hi)
+    ]
     faces_r += [0.0, tip_setback]  # the toppling tip and its module's set-back corner
     plate_l = min([left_room - gap, *faces_l, 0.0])
     plate_r = max([right_room + gap, *faces_r])
     return (plate_l, plate_r)
 
 
-def _closure(part, theta_d, left: Profile, right: Profile, method: str) -> ClosureResult:
+def grasp_contacts(part, theta_d, left: Profile, right: Profile) -> tuple[np.ndarray, np.ndarray]:
+    """The final grasp's contacts: both ends of every flush face, with the edge's inward
+    normal (canonical edges, part at θ_d).  A dedicated tip module is no contact."""
     points, normals = [], []
     for s in (*left.segments, *right.segments):
         if s.edge < 0 or s.length <= 0:
@@ -355,8 +389,11 @@ def _closure(part, theta_d, left: Profile, right: Profile, method: str) -> Closu
         n = edge_at(part, s.edge, theta_d).normal
         points += [ends[0], ends[1]]
         normals += [n, n]
+    return np.array(points).reshape(-1, 2), np.array(normals).reshape(-1, 2)
+
+
+def _closure(part, contacts, method: str) -> ClosureResult:
+    points, normals = contacts
     if len(points) == 0:
-        points, normals = [np.zeros(2)], [np.array([1.0, 0.0])]
-    return form_closure(
-        np.array(points), np.array(normals), method=method, center=(0.0, 0.0), length=part.scale
-    )
+        points, normals = np.zeros((1, 2)), np.array([[1.0, 0.0]])
+    return form_closure(points, normals, method=method, center=(0.0, 0.0), length=part.scale)

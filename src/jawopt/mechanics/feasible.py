@@ -430,7 +430,9 @@ def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, option
 
     running = Intervals.of((-math.inf, math.inf))
     per_theta = []
-    for th, (f, why) in zip(grid, feasible_many(grid, stop_when_empty=True), strict=False):
+    # θ = 0 (always the first sample) was evaluated above: reuse it
+    at_grid = [(first, why0), *feasible_many(grid[1:], stop_when_empty=True)]
+    for th, (f, why) in zip(grid, at_grid, strict=False):
         per_theta.append(f)
         running = running.intersect(f)
         if running.empty:
