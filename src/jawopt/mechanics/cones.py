@@ -32,6 +32,7 @@ __all__ = [
     "det",
     "in_cone",
     "subset_critical_values",
+    "subset_dets",
     "tangent",
     "wrench",
 ]
@@ -108,6 +109,57 @@ def _subsets(k: int, size: int) -> NDArray[np.intp]:
     return np.array(list(itertools.combinations(range(k), size)), dtype=np.intp).reshape(-1, size)
 
 
+@functools.cache
+def _minor_plan(ncols: int, d: int) -> tuple[tuple[NDArray[np.intp], NDArray[np.intp]], ...]:
+    """Index plans for the minors of every column subset, built up one row at a time.
+
+    Level r (2..d) holds the r × r minors of the bottom r rows for every r-subset of the
+    columns (itertools.combinations order); per subset T and position p the plan gives the
+    column T[p] and where T without T[p] sits in level r − 1 (Laplace along the top row).
+    """
+    plans = []
+    prev = {c: i for i, c in enumerate(itertools.combinations(range(ncols), 1))}
+    for r in range(2, d + 1):
+        subs = list(itertools.combinations(range(ncols), r))
+        col = np.array(subs, dtype=np.intp).reshape(-1, r)
+        rest = np.array(
+            [[prev[t[:p] + t[p + 1 :]] for p in range(r)] for t in subs], dtype=np.intp
+        ).reshape(-1, r)
+        plans.append((col, rest))
+        prev = {t: i for i, t in enumerate(subs)}
+    return tuple(plans)
+
+
+def subset_dets(a: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The determinant of every d-subset of the columns of (..., d, k) matrices.
+
+    Returns (..., C(k, d)) in :func:`itertools.combinations` order.  Each minor of a level
+    is shared by every larger subset that contains it, so the cost is that of C(k, d)
+    determinants, not d! products each.
+    """
+    d, k = a.shape[-2:]
+    level = a[..., d - 1, :]
+    for r, (col, rest) in enumerate(_minor_plan(k, d), start=2):
+        terms = a[..., d - r, :][..., col] * level[..., rest]  # (..., S, r)
+        level = terms[..., 0::2].sum(axis=-1) - terms[..., 1::2].sum(axis=-1)
+    return level
+
+
+@functools.cache
+def _cramer_plan(k: int, d: int) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.float64]]:
+    """For the augmented matrix [columns | b] (k + 1 columns): where each d-subset S of
+    the columns sits among the subsets, and where S with its i-th column replaced by b
+    sits, with the sign of moving b from place i to the end."""
+    pos = {t: n for n, t in enumerate(itertools.combinations(range(k + 1), d))}
+    subs = list(itertools.combinations(range(k), d))
+    base = np.array([pos[s] for s in subs], dtype=np.intp)
+    repl = np.array(
+        [[pos[s[:i] + s[i + 1 :] + (k,)] for i in range(d)] for s in subs], dtype=np.intp
+    ).reshape(-1, d)
+    sign = np.array([(-1.0) ** (d - 1 - i) for i in range(d)])
+    return base, repl, sign
+
+
 def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDArray[np.bool_]:
     """Whether b is a non-negative combination of the columns, batched.
 
@@ -125,9 +177,11 @@ def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDAr
 
     Notes
     -----
-    All d-subsets are solved at once by Cramer's rule (one stacked determinant call).
-    Rows whose columns span fewer than d dimensions (every d-subset singular) fall back to
-    least squares on the lower-dimensional faces.
+    Every d-subset is solved at once by Cramer's rule.  The determinants it needs — each
+    subset's, and each subset's with one column replaced by b — are exactly the
+    determinants of the d-subsets of the augmented matrix [columns | b], computed once
+    each (:func:`subset_dets`).  Rows whose columns span fewer than d dimensions (every
+    d-subset singular) fall back to least squares on the lower-dimensional faces.
     """
     b = np.asarray(b, dtype=float)
     g = np.asarray(columns, dtype=float)
@@ -138,14 +192,11 @@ def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDAr
     bsz, d, k = g.shape
     ok = zero_b.copy()
     if k >= d:
-        idx = _subsets(k, d)  # (S, d)
-        sub = np.moveaxis(g[:, :, idx], 2, 1)  # (B, S, d, d): subset s, rows, its columns
-        dets = det(sub)  # (B, S)
+        base, repl, sign = _cramer_plan(k, d)
+        all_d = subset_dets(np.concatenate([g, b[:, :, None]], axis=2))  # (B, C(k+1, d))
+        dets = all_d[:, base]  # (B, S)
         good = np.abs(dets) > _DET_TOL
-        rep = np.repeat(sub[:, :, None], d, axis=2)  # (B, S, d, d, d)
-        for i in range(d):
-            rep[:, :, i, :, i] = b[:, None, :]
-        coef = det(rep) / np.where(good, dets, 1.0)[:, :, None]
+        coef = all_d[:, repl] * sign / np.where(good, dets, 1.0)[:, :, None]
         ok |= np.any(good & np.all(coef >= -tol, axis=2), axis=1)
         solid = np.any(good, axis=1)
     else:
@@ -154,17 +205,26 @@ def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDAr
     if flat.any():  # lower-dimensional generator sets: try every smaller face
         rows = np.flatnonzero(flat)
         for size in range(min(d - 1, k), 0, -1):
-            for sel in _subsets(k, size):
-                x, res = _lstsq(g[rows][:, :, sel], b[rows])
-                ok[rows] |= (res <= 1e-9) & np.all(x >= -tol, axis=1)
+            ok[rows] |= _in_face_cone(g[rows], b[rows], size, tol)
     return ok
 
 
-def _lstsq(a: NDArray[np.float64], b: NDArray[np.float64]):
-    pinv = np.linalg.pinv(a)  # (B, size, d)
-    x = np.einsum("bij,bj->bi", pinv, b)
-    res = np.linalg.norm(np.einsum("bij,bj->bi", a, x) - b, axis=1)
-    return x, res
+def _in_face_cone(g, b, size: int, tol: float) -> NDArray[np.bool_]:
+    """Whether b is a non-negative combination of some ``size`` linearly independent
+    columns (least squares on every face at once, normal equations by Cramer's rule)."""
+    idx = _subsets(g.shape[2], size)
+    a = np.moveaxis(g[:, :, idx], 2, 1)  # (R, S, d, size)
+    gram = np.einsum("rsdi,rsdj->rsij", a, a)
+    rhs = np.einsum("rsdi,rd->rsi", a, b)
+    dg = det(gram)
+    good = np.abs(dg) > _DET_TOL
+    x = np.empty(rhs.shape)
+    for i in range(size):
+        m = gram.copy()
+        m[..., :, i] = rhs
+        x[..., i] = det(m) / np.where(good, dg, 1.0)
+    res = np.linalg.norm(np.einsum("rsdi,rsi->rsd", a, x) - b[:, None, :], axis=2)
+    return np.any(good & (res <= 1e-9) & np.all(x >= -tol, axis=2), axis=1)
 
 
 def subset_critical_values(
@@ -210,13 +270,9 @@ def critical_values(
     """
     nv, npts, d, k = cols.shape
     vals = []
-    if k >= d:
-        idx = _subsets(k, d)
-        sub = np.moveaxis(cols[:, :, :, idx], 3, 2)  # (V, P, S, d, d)
-        rep = np.repeat(sub[:, :, :, None], d + 1, axis=3)  # slot 0: the subset itself
-        for i in range(d):
-            rep[:, :, :, i + 1, :, i] = b[:, None, None, :]
-        vals.append(det(rep).reshape(nv, npts, -1))
+    if k >= d:  # every subset's determinant and its Cramer numerators: the d-subsets of [cols | b]
+        bb = np.broadcast_to(b[:, None, :, None], (nv, npts, d, 1))
+        vals.append(subset_dets(np.concatenate([cols, bb], axis=3)))
     for size in range(min(d - 1, k), 0, -1):  # b in the span of a face: (size+1)-minors
         idx = _subsets(k, size)
         face = np.moveaxis(cols[:, :, :, idx], 3, 2)  # (V, P, S, d, size)

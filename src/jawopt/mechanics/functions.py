@@ -102,51 +102,54 @@ class _Frames:
     p0: NDArray[np.float64]
 
 
-def _frames(pair: TipPair, thetas: NDArray[np.float64], z_ap: float) -> _Frames:
+def _rotate(p: NDArray[np.float64], c: NDArray[np.float64], s: NDArray[np.float64]):
+    return np.column_stack([c * p[0] - s * p[1], s * p[0] + c * p[1]])
+
+
+def _frames(pair: TipPair, thetas: NDArray[np.float64], z_ap) -> _Frames:
+    """The tip frames at each angle (vectorised); ``z_ap`` is one height or one per angle."""
     part = pair.part
-    rows = []
-    for k, theta in enumerate(thetas):
-        ei = edge_at(part, pair.i, float(theta))
-        ej = edge_at(part, pair.j, float(theta))
-        if (
-            abs(ei.b[1] - ei.a[1]) <= 1e-12 * ei.length
-            or abs(ej.b[1] - ej.a[1]) <= 1e-12 * ej.length
-        ):
-            continue  # a horizontal tip edge cannot carry a tip at a fixed height
-        lo_i, hi_i = sorted((ei.a[1], ei.b[1]))
-        if not (lo_i - 1e-12 <= z_ap <= hi_i + 1e-12):
-            continue
-        p_ap = ei.point_at_height(z_ap)
-        k_ap = float(p_ap[1] - p_ap[0] * ei.normal[1] / ei.normal[0])
-        x_ap = float(p_ap[0])
-        t_z = ei.normal[0]  # t = n turned +90°: t_z = n_x
-        sigma = 0.0 if abs(x_ap) <= _STICK_TOL * pair.scale else float(np.sign(x_ap / t_z))
-        c, s = math.cos(theta), math.sin(theta)
-        com_x = c * part.com[0] - s * part.com[1]
-        lo, hi = sorted((ej.a[1], ej.b[1]))
-        u = (ej.b - ej.a) / (ej.b[1] - ej.a[1])
-        rows.append(
-            (k, p_ap, ei.normal, ej.normal, sigma, k_ap, com_x, lo, hi, u, ej.a - ej.a[1] * u)
-        )
-    if not rows:
-        e = np.empty((0, 2))
-        return _Frames(
-            0,
-            np.empty(0, np.intp),
-            e,
-            e,
-            e,
-            np.empty(0),
-            np.empty(0),
-            np.empty(0),
-            np.empty(0),
-            np.empty(0),
-            e,
-            e,
-        )
-    cols = list(zip(*rows, strict=True))
+    th = np.asarray(thetas, dtype=float)
+    z_ap = np.broadcast_to(np.asarray(z_ap, dtype=float), th.shape)
+    c, s = np.cos(th), np.sin(th)
+    ia, ib = pair.i % part.n, (pair.i + 1) % part.n
+    ja, jb = pair.j % part.n, (pair.j + 1) % part.n
+    ai, bi = _rotate(part.vertices[ia], c, s), _rotate(part.vertices[ib], c, s)
+    aj, bj = _rotate(part.vertices[ja], c, s), _rotate(part.vertices[jb], c, s)
+    n_i = _rotate(part.inward_normals[ia], c, s)
+    n_j = _rotate(part.inward_normals[ja], c, s)
+    dzi, dzj = bi[:, 1] - ai[:, 1], bj[:, 1] - aj[:, 1]
+    lo_i, hi_i = np.minimum(ai[:, 1], bi[:, 1]), np.maximum(ai[:, 1], bi[:, 1])
+    # a horizontal tip edge cannot carry a tip at a fixed height
+    keep = (
+        (np.abs(dzi) > 1e-12 * part.edge_lengths[ia])
+        & (np.abs(dzj) > 1e-12 * part.edge_lengths[ja])
+        & (lo_i - 1e-12 <= z_ap)
+        & (z_ap <= hi_i + 1e-12)
+    )
+    where = np.flatnonzero(keep)
+    ai, bi, aj, bj, n_i, n_j = (x[where] for x in (ai, bi, aj, bj, n_i, n_j))
+    dzi, dzj, z, c, s = dzi[where], dzj[where], z_ap[where], c[where], s[where]
+    p_ap = ai + ((z - ai[:, 1]) / dzi)[:, None] * (bi - ai)
+    k_ap = p_ap[:, 1] - p_ap[:, 0] * n_i[:, 1] / n_i[:, 0]
+    x_ap = p_ap[:, 0]
+    sigma = np.where(np.abs(x_ap) <= _STICK_TOL * pair.scale, 0.0, np.sign(x_ap / n_i[:, 0]))
+    com_x = c * part.com[0] - s * part.com[1]
+    lo, hi = np.minimum(aj[:, 1], bj[:, 1]), np.maximum(aj[:, 1], bj[:, 1])
+    u = (bj - aj) / dzj[:, None]
     return _Frames(
-        len(rows), np.array(cols[0], dtype=np.intp), *(np.array(c, dtype=float) for c in cols[1:])
+        len(where),
+        where.astype(np.intp),
+        p_ap,
+        n_i,
+        n_j,
+        sigma,
+        k_ap,
+        com_x,
+        lo,
+        hi,
+        u,
+        aj - aj[:, 1:2] * u,
     )
 
 
