@@ -48,7 +48,7 @@ from jawopt.mechanics.lp_sets import (
     lp_rolling_set,
     lp_wedge_set,
 )
-from jawopt.mechanics.phases import pushing_safe_set, rest_possible_fast, rest_windows
+from jawopt.mechanics.phases import pushing_safe_set, rest_possible_fast, rest_windows_many
 from jawopt.part import Part
 
 __all__ = [
@@ -63,8 +63,15 @@ __all__ = [
 
 
 def _each(fn):
-    """A per-angle set function applied over many angles (the LP reference has no batch)."""
-    return lambda pair, thetas, z_ap: [fn(pair, float(t), z_ap) for t in thetas]
+    """A per-angle set function applied over many angles (the LP reference has no batch);
+    ``z_ap`` is one height or one per angle."""
+
+    def many(pair, thetas, z_ap):
+        thetas = np.asarray(thetas, dtype=float)
+        zs = np.broadcast_to(np.asarray(z_ap, dtype=float), thetas.shape)
+        return [fn(pair, float(t), float(z)) for t, z in zip(thetas, zs, strict=True)]
+
+    return many
 
 
 # per backend: batched rolling, wedge and pinch sets over angles, pushing-safe set, rest test
@@ -271,9 +278,17 @@ def feasible_tip_heights(
             f"{i} that stays on the edge: " + "; ".join(exclusions),
             exclusions=tuple(exclusions),
         )
-    samples = tuple(
-        _height_sample(part, i, j, theta_d, float(z), epsilon, mu_s_max, mus, tt, options)
-        for z in _spread(safe, options.z_ap_samples)
+    samples = _height_samples(
+        part,
+        i,
+        j,
+        theta_d,
+        _spread(safe, options.z_ap_samples),
+        epsilon,
+        mu_s_max,
+        mus,
+        tt,
+        options,
     )
     reason = ""
     if not any(not s.z_a.empty for s in samples):
@@ -319,27 +334,38 @@ def tip_heights_at(
 ) -> HeightSample:
     """Feasible toppling-tip heights for one given pushing-tip height (conditions 4–5)."""
     mus = mu_t_values(mu_t_min, mu_t_max, options.mu_t_step)
-    return _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, theta_t(part), options)
+    return _height_samples(
+        part, i, j, theta_d, [z_ap], epsilon, mu_s_max, mus, theta_t(part), options
+    )[0]
 
 
-def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, options) -> HeightSample:
+def _height_samples(
+    part, i, j, theta_d, z_aps, epsilon, mu_s_max, mus, tt, options
+) -> tuple[HeightSample, ...]:
+    """Conditions 4–5 for several pushing-tip heights, evaluated in lockstep: every stage
+    (θ = 0, the grid, each zoom round) is one batched call over all heights at once."""
+    z_aps = [float(z) for z in z_aps]
     corners = sorted({(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])})
     limit = max(theta_d, tt) + math.radians(1)
     roll_fn, wedge_fn, pinch_fn, _, rest_fn = _BACKENDS[options.backend]
     worst = TipPair(part, i, j, mu_s_max, mus[-1])
     rolls = [TipPair(part, i, j, mu_s_max, mt) for mt in mus]
 
-    def feasible_many(thetas, *, stop_when_empty: bool = False) -> list[tuple[Intervals, str]]:
-        """The feasible z_A set at each angle, and the reason when it is empty.
+    def feasible_many(thetas, zs, groups=None) -> list[tuple[Intervals, str]]:
+        """The feasible z_A set at each (θ, z_A′), and the reason when it is empty.
 
-        With ``stop_when_empty`` the list ends at the first angle where the running
-        intersection (in the given order) is empty: the wedge and pinch sets, the costly
-        part, are then computed only up to there.
+        With ``groups`` (one label per entry, entries of a group in θ order) a group's
+        entries after the first where its running intersection is empty are left out of
+        the wedge and pinch sets, the costly part (their result is that of the edge and
+        rolling checks alone, which the caller never reads past the empty one).
         """
         thetas = np.asarray(thetas, dtype=float)
-        rolling = [roll_fn(pair, thetas, z_ap) for pair in rolls]
+        zs = np.asarray(zs, dtype=float)
+        rolling = [roll_fn(pair, thetas, zs) for pair in rolls]
         stage = []  # (set after the edge and rolling checks, reason if empty)
-        running = Intervals.of((-math.inf, math.inf))
+        running: dict[int, Intervals] = {}
+        dead: set[int] = set()
+        todo = []
         for k, th in enumerate(thetas):
             deg = math.degrees(float(th))
             if not _facing(part, j, float(th), -1):
@@ -359,19 +385,28 @@ def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, option
                             if not f.empty
                             else (
                                 f"rolling is impossible on e_{j} at θ = {deg:.2f}° "
-                                f"(z_A′ = {z_ap:.4g}): H is above the edge"
+                                f"(z_A′ = {zs[k]:.4g}): H is above the edge"
                             ),
                         )
                     )
-            running = running.intersect(stage[-1][0])
-            if stop_when_empty and running.empty:
-                break
-        todo = [k for k, (f, _) in enumerate(stage) if not f.empty]
-        wedges = dict(zip(todo, wedge_fn(worst, thetas[todo], z_ap), strict=True)) if todo else {}
-        pinches = dict(zip(todo, pinch_fn(worst, thetas[todo], z_ap), strict=True)) if todo else {}
+            g = -1 if groups is None else int(groups[k])
+            if g in dead:
+                continue
+            if not stage[-1][0].empty:
+                todo.append(k)
+            if groups is not None:
+                running[g] = running.get(g, Intervals.of((-math.inf, math.inf))).intersect(
+                    stage[-1][0]
+                )
+                if running[g].empty:
+                    dead.add(g)
+        wedges, pinches = {}, {}
+        if todo:
+            wedges = dict(zip(todo, wedge_fn(worst, thetas[todo], zs[todo]), strict=True))
+            pinches = dict(zip(todo, pinch_fn(worst, thetas[todo], zs[todo]), strict=True))
         out = []
         for k, (f, why) in enumerate(stage):
-            if f.empty:
+            if f.empty or k not in wedges:
                 out.append((f, why))
                 continue
             deg = math.degrees(float(thetas[k]))
@@ -386,95 +421,125 @@ def _height_sample(part, i, j, theta_d, z_ap, epsilon, mu_s_max, mus, tt, option
             out.append((f, why))
         return out
 
-    def feasible_at(th: float) -> tuple[Intervals, str]:
-        return feasible_many([th])[0]
-
+    results: dict[int, HeightSample] = {}
     # cheap first: most pairs fail at θ = 0, before the rest windows are worth scanning
-    first, why0 = feasible_at(0.0)
-    if first.empty:
-        return HeightSample(z_ap, first, tt, 0.0, why0)
-    windows = [
-        rest_windows(
-            TipPair(part, i, j, ms, mt),
-            z_ap,
-            min(limit, math.pi),
-            options.rest_step,
-            predicate=rest_fn,
-        )
-        for ms, mt in corners
-    ]
-    th_f = max(w.theta_f for w in windows)
-    th_end = min(th_f, theta_d)
-    if theta_d > th_f:
-        early = min(w.next_rest for w in windows)
-        if early < theta_d:
-            return HeightSample(
-                z_ap,
-                Intervals(),
-                th_f,
-                th_end,
-                f"the fall from θ_f = {math.degrees(th_f):.2f}° stops early: the part can rest on "
-                f"P and A′ at θ = {math.degrees(early):.2f}° < θ_d",
+    firsts = feasible_many(np.zeros(len(z_aps)), z_aps)
+    plans = {}  # index -> (θ_f, θ_end, grid)
+    alive = [n for n in range(len(z_aps)) if not firsts[n][0].empty]
+    for n in range(len(z_aps)):
+        if n not in alive:
+            results[n] = HeightSample(z_aps[n], firsts[n][0], tt, 0.0, firsts[n][1])
+    jobs = [(TipPair(part, i, j, ms, mt), z_aps[n]) for n in alive for ms, mt in corners]
+    all_windows = rest_windows_many(jobs, min(limit, math.pi), options.rest_step, rest_fn)
+    for q, n in enumerate(alive):
+        z_ap = z_aps[n]
+        windows = all_windows[q * len(corners) : (q + 1) * len(corners)]
+        th_f = max(w.theta_f for w in windows)
+        th_end = min(th_f, theta_d)
+        if theta_d > th_f:
+            early = min(w.next_rest for w in windows)
+            if early < theta_d:
+                results[n] = HeightSample(
+                    z_ap,
+                    Intervals(),
+                    th_f,
+                    th_end,
+                    f"the fall from θ_f = {math.degrees(th_f):.2f}° stops early: the part can "
+                    f"rest on P and A′ at θ = {math.degrees(early):.2f}° < θ_d",
+                )
+                continue
+        # the driven phase is [0, θ_f): at θ_f itself N_A reaches 0 and the mode changes, so
+        # the last sample sits just short of it (θ_d itself when θ_d < θ_f)
+        top = th_end - _THETA_F_GAP if th_f <= theta_d else th_end
+        grid = np.unique(
+            np.concatenate(
+                [
+                    np.linspace(0.0, top, max(2, math.ceil(top / options.theta_step) + 1)),
+                    [th for th in (tt,) if 0 < th < top],
+                ]
             )
-    # the driven phase is [0, θ_f): at θ_f itself N_A reaches 0 and the mode changes, so
-    # the last sample sits just short of it (θ_d itself when θ_d < θ_f)
-    top = th_end - _THETA_F_GAP if th_f <= theta_d else th_end
-    grid = np.unique(
-        np.concatenate(
-            [
-                np.linspace(0.0, top, max(2, math.ceil(top / options.theta_step) + 1)),
-                [th for th in (tt,) if 0 < th < top],
-            ]
         )
+        plans[n] = (th_f, th_end, grid)
+
+    # the grids of every height in one call (θ = 0, always the first sample, is reused)
+    order = list(plans)
+    thetas = np.concatenate([plans[n][2][1:] for n in order]) if order else np.empty(0)
+    zs = np.concatenate([np.full(len(plans[n][2]) - 1, z_aps[n]) for n in order]) if order else []
+    groups = np.concatenate([np.full(len(plans[n][2]) - 1, n) for n in order]) if order else []
+    flat = feasible_many(thetas, zs, groups) if len(thetas) else []
+    pos = 0
+    zoom = {}  # index -> (grid, per-θ sets, running set)
+    for n in order:
+        th_f, th_end, grid = plans[n]
+        at_grid = [firsts[n], *flat[pos : pos + len(grid) - 1]]
+        pos += len(grid) - 1
+        running = Intervals.of((-math.inf, math.inf))
+        per_theta = []
+        for th, (f, why) in zip(grid, at_grid, strict=True):
+            per_theta.append(f)
+            running = running.intersect(f)
+            if running.empty:
+                results[n] = HeightSample(
+                    z_aps[n],
+                    running,
+                    th_f,
+                    th_end,
+                    why
+                    or (
+                        f"no height of e_{j} works at all angles up to θ = {math.degrees(th):.2f}°"
+                    ),
+                )
+                break
+        else:
+            zoom[n] = (grid, per_theta, running)
+    refined = (
+        _refine(zoom, z_aps, feasible_many)
+        if options.refine
+        else {n: r for n, (_, _, r) in zoom.items()}
     )
-
-    running = Intervals.of((-math.inf, math.inf))
-    per_theta = []
-    # θ = 0 (always the first sample) was evaluated above: reuse it
-    at_grid = [(first, why0), *feasible_many(grid[1:], stop_when_empty=True)]
-    for th, (f, why) in zip(grid, at_grid, strict=False):
-        per_theta.append(f)
-        running = running.intersect(f)
-        if running.empty:
-            return HeightSample(
-                z_ap,
-                running,
-                th_f,
-                th_end,
-                why
-                or (f"no height of e_{j} works at all angles up to θ = {math.degrees(th):.2f}°"),
-            )
-    if options.refine and len(grid) > 2:
-        running = _refine(grid, per_theta, running, feasible_many)
-    reason = "" if not running.empty else "refinement between samples closed the gap"
-    return HeightSample(z_ap, running, th_f, th_end, reason)
+    for n, running in refined.items():
+        th_f, th_end, _ = plans[n]
+        reason = "" if not running.empty else "refinement between samples closed the gap"
+        results[n] = HeightSample(z_aps[n], running, th_f, th_end, reason)
+    return tuple(results[n] for n in range(len(z_aps)))
 
 
-def _refine(grid, per_theta, running, feasible_many, points: int = 12, rounds: int = 2):
-    """Zoom in on the angles that bind the ends of the running set.
+def _refine(zoom, z_aps, feasible_many, points: int = 12, rounds: int = 2):
+    """Zoom in on the angles that bind the ends of each height's running set.
 
     For each end, the sample where it binds (an interior maximum of the lower end, minimum
     of the upper end) is bracketed by its neighbours; ``points`` angles across the bracket
-    are evaluated in one batched call, the bracket shrinks around the best of them, and so
-    on for ``rounds`` rounds (2° steps become 2°·2/13² ≈ 0.02°).  Every evaluated angle's
-    set is intersected into the result.
+    are evaluated, the bracket shrinks around the best of them, and so on for ``rounds``
+    rounds (2° steps become 2°·2/13² ≈ 0.02°).  Every evaluated angle's set is intersected
+    into the result.  All heights and both ends advance together, one batched call per
+    round; each bracket depends only on its own end's samples.
     """
-    los = np.array([f.lo for f in per_theta])
-    his = np.array([f.hi for f in per_theta])
-    for values, sign in ((los, 1.0), (his, -1.0)):
-        k = int(np.argmax(sign * values))
-        if not (0 < k < len(grid) - 1):
+    running = {n: r for n, (_, _, r) in zoom.items()}
+    brackets = []  # (height index, sign, a, b)
+    for n, (grid, per_theta, _) in zoom.items():
+        if len(grid) <= 2:
             continue
-        a, b = float(grid[k - 1]), float(grid[k + 1])
-        for _ in range(rounds):
-            ts = np.linspace(a, b, points + 2)[1:-1]
-            sets = [f for f, _ in feasible_many(ts)]
-            for f in sets:
-                running = running.intersect(f)
-            if running.empty:
-                return running
-            score = [sign * (f.lo if sign > 0 else f.hi) if not f.empty else math.inf for f in sets]
+        los = np.array([f.lo for f in per_theta])
+        his = np.array([f.hi for f in per_theta])
+        for values, sign in ((los, 1.0), (his, -1.0)):
+            k = int(np.argmax(sign * values))
+            if 0 < k < len(grid) - 1:
+                brackets.append((n, sign, float(grid[k - 1]), float(grid[k + 1])))
+    for _ in range(rounds):
+        brackets = [br for br in brackets if not running[br[0]].empty]
+        if not brackets:
+            break
+        ts = [np.linspace(a, b, points + 2)[1:-1] for _, _, a, b in brackets]
+        zs = [np.full(points, z_aps[n]) for n, _, _, _ in brackets]
+        sets = [f for f, _ in feasible_many(np.concatenate(ts), np.concatenate(zs))]
+        nxt = []
+        for q, (n, sign, _, _) in enumerate(brackets):
+            mine = sets[q * points : (q + 1) * points]
+            for f in mine:
+                running[n] = running[n].intersect(f)
+            score = [sign * (f.lo if sign > 0 else f.hi) if not f.empty else math.inf for f in mine]
             best = int(np.argmax(score))
-            step = ts[1] - ts[0]
-            a, b = ts[best] - step, ts[best] + step
+            step = ts[q][1] - ts[q][0]
+            nxt.append((n, sign, ts[q][best] - step, ts[q][best] + step))
+        brackets = nxt
     return running

@@ -22,14 +22,12 @@ The LP reference in :mod:`jawopt.mechanics.modes` must agree (tested on random p
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from jawopt.mechanics.cones import critical_values, in_cone, tangent, wrench
-from jawopt.mechanics.contacts import edge_at
 from jawopt.mechanics.intervals import Intervals
 from jawopt.part import Part
 
@@ -221,26 +219,33 @@ def _sample_columns(f: _Frames, degree: int, build) -> tuple[NDArray[np.float64]
 def _assemble(
     count_total: int, f: _Frames, cuts: NDArray[np.float64], predicate
 ) -> list[Intervals]:
-    """Per angle, the set {z in [lo, hi] : predicate}, testing each cell between cuts once."""
+    """Per angle, the set {z in [lo, hi] : predicate}, testing each cell between cuts once
+    (and each cut itself); all angles' cells in one call of the predicate."""
     out = [Intervals() for _ in range(count_total)]
     if f.count == 0:
         return out
-    per, vs, zs = [], [], []
+    inside = np.isfinite(cuts) & (cuts > f.lo[:, None]) & (cuts < f.hi[:, None])
+    pts = np.sort(
+        np.concatenate([f.lo[:, None], np.where(inside, cuts, np.nan), f.hi[:, None]], axis=1),
+        axis=1,
+    )  # (V, C): lo, the cuts inside, hi, then NaN
+    mids = 0.5 * (pts[:, :-1] + pts[:, 1:])
+    ok_pt = np.zeros(pts.shape, dtype=bool)
+    ok_mid = np.zeros(mids.shape, dtype=bool)
+    fin_pt, fin_mid = np.isfinite(pts), np.isfinite(mids) & (pts[:, 1:] > pts[:, :-1])
+    rows_pt, rows_mid = np.nonzero(fin_pt)[0], np.nonzero(fin_mid)[0]
+    ok = np.asarray(
+        predicate(
+            np.concatenate([rows_mid, rows_pt]), np.concatenate([mids[fin_mid], pts[fin_pt]])
+        ),
+        dtype=bool,
+    )
+    ok_mid[fin_mid] = ok[: rows_mid.size]
+    ok_pt[fin_pt] = ok[rows_mid.size :]
     for k in range(f.count):
-        c = cuts[k][np.isfinite(cuts[k])]
-        c = np.unique(np.concatenate([[f.lo[k]], c[(c > f.lo[k]) & (c < f.hi[k])], [f.hi[k]]]))
-        pts = np.concatenate([0.5 * (c[:-1] + c[1:]), c]) if c.size > 1 else c
-        per.append(c)
-        vs.append(np.full(pts.size, k))
-        zs.append(pts)
-    ok = np.asarray(predicate(np.concatenate(vs), np.concatenate(zs)), dtype=bool)
-    pos = 0
-    for k, c in enumerate(per):
-        m = c.size - 1 if c.size > 1 else 0
-        ok_mid, ok_pt = ok[pos : pos + m], ok[pos + m : pos + m + c.size]
-        pos += m + c.size
-        spans = [(c[i], c[i + 1]) for i in np.flatnonzero(ok_mid)]
-        spans += [(x, x) for x, flag in zip(c, ok_pt, strict=True) if flag]
+        c = pts[k]
+        spans = [(c[q], c[q + 1]) for q in np.flatnonzero(ok_mid[k])]
+        spans += [(c[q], c[q]) for q in np.flatnonzero(ok_pt[k])]
         out[int(f.where[k])] = Intervals.from_spans(spans)
     return out
 

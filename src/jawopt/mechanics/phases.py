@@ -23,7 +23,15 @@ from jawopt.mechanics.contacts import edge_at, theta_t
 from jawopt.mechanics.functions import TipPair
 from jawopt.mechanics.intervals import Intervals, cells_where
 
-__all__ = ["RestWindows", "pushing_safe_set", "rest_possible_fast", "rest_windows", "theta_f"]
+__all__ = [
+    "RestWindows",
+    "pushing_safe_set",
+    "rest_possible_fast",
+    "rest_possible_many",
+    "rest_windows",
+    "rest_windows_many",
+    "theta_f",
+]
 
 _UP = np.array([0.0, 1.0])
 
@@ -149,20 +157,30 @@ def pushing_safe_set(pair: TipPair) -> tuple[Intervals, dict[str, Intervals]]:
     }
 
 
-def rest_possible_fast(
-    pair: TipPair, thetas: NDArray[np.float64], z_ap: float
-) -> NDArray[np.bool_]:
-    """Whether the part can rest on P and A′ (full cones, gravity) at each θ, vectorised."""
+def rest_possible_fast(pair: TipPair, thetas: NDArray[np.float64], z_ap) -> NDArray[np.bool_]:
+    """Whether the part can rest on P and A′ (full cones, gravity) at each θ, vectorised;
+    ``z_ap`` is one height or one per angle."""
     th = np.atleast_1d(np.asarray(thetas, dtype=float))
-    part, scale = pair.part, pair.scale
+    return rest_possible_many(
+        pair.part, pair.i, np.full(th.shape, pair.mu_s), np.full(th.shape, pair.mu_t), th, z_ap
+    )
+
+
+def rest_possible_many(part, i: int, mu_s, mu_t, thetas, z_ap) -> NDArray[np.bool_]:
+    """:func:`rest_possible_fast` with its own friction values and z_A′ at every entry."""
+    th = np.atleast_1d(np.asarray(thetas, dtype=float))
+    mu_s, mu_t, z_ap = (
+        np.broadcast_to(np.asarray(x, dtype=float), th.shape) for x in (mu_s, mu_t, z_ap)
+    )
+    scale = part.scale
     c, s = np.cos(th), np.sin(th)
 
     def rot(p):
         return np.column_stack([c * p[0] - s * p[1], s * p[0] + c * p[1]])
 
-    a = rot(part.vertices[pair.i])
-    b = rot(part.vertices[(pair.i + 1) % part.n])
-    n = rot(part.inward_normals[pair.i])
+    a = rot(part.vertices[i])
+    b = rot(part.vertices[(i + 1) % part.n])
+    n = rot(part.inward_normals[i])
     dz = b[:, 1] - a[:, 1]
     valid = (
         (np.minimum(a[:, 1], b[:, 1]) - 1e-12 <= z_ap)
@@ -172,18 +190,19 @@ def rest_possible_fast(
     out = np.zeros(th.shape, dtype=bool)
     if not valid.any():
         return out
-    a, b, n, dz = a[valid], b[valid], n[valid], dz[valid]
-    p = a + ((z_ap - a[:, 1]) / dz)[:, None] * (b - a)
+    a, b, n, dz, z = a[valid], b[valid], n[valid], dz[valid], z_ap[valid]
+    ms, mt = mu_s[valid][:, None], mu_t[valid][:, None]
+    p = a + ((z - a[:, 1]) / dz)[:, None] * (b - a)
     t = tangent(n)
-    up = np.array([0.0, 1.0])
+    up = np.broadcast_to(_UP, p.shape)
     t_up = tangent(up)
     zeros = np.zeros_like(p)
     cols = np.stack(
         [
-            wrench(np.broadcast_to(up - pair.mu_s * t_up, p.shape), zeros, scale),
-            wrench(np.broadcast_to(up + pair.mu_s * t_up, p.shape), zeros, scale),
-            wrench(n - pair.mu_t * t, p, scale),
-            wrench(n + pair.mu_t * t, p, scale),
+            wrench(up - ms * t_up, zeros, scale),
+            wrench(up + ms * t_up, zeros, scale),
+            wrench(n - mt * t, p, scale),
+            wrench(n + mt * t, p, scale),
         ],
         axis=-1,
     )
@@ -210,22 +229,29 @@ class RestWindows:
     next_rest: float
 
 
-def _bisect(pred, a: float, b: float, fa: bool, points: int = 31, tol: float = 1e-13) -> float:
-    """Transition of a vectorised boolean function between a (value fa) and b (not fa).
+def _bisect_many(pred, brackets, points: int = 31, tol: float = 1e-13) -> list[float]:
+    """Transitions of a boolean function of (job, θ), for many brackets in lockstep.
 
-    Each round tests ``points`` interior values at once and keeps the sub-bracket where
-    the value first changes, shrinking the bracket 32-fold per call of the predicate.
+    ``brackets`` holds (job, a, b, fa): the value is fa at a and not fa at b.  Each round
+    tests ``points`` interior angles of every open bracket in one call of
+    ``pred(jobs, thetas)`` and keeps the sub-bracket where the value first changes,
+    shrinking it 32-fold.
     """
-    while b - a > tol:
-        xs = np.linspace(a, b, points + 2)[1:-1]
-        vals = np.asarray(pred(xs), dtype=bool)
-        change = np.flatnonzero(vals != fa)
-        if change.size == 0:
-            a = xs[-1]
-        else:
-            k = int(change[0])
-            a, b = (xs[k - 1] if k > 0 else a), xs[k]
-    return 0.5 * (a + b)
+    state = [[job, a, b, fa] for job, a, b, fa in brackets]
+    while True:
+        live = [st for st in state if st[2] - st[1] > tol]
+        if not live:
+            return [0.5 * (st[1] + st[2]) for st in state]
+        xs = [np.linspace(st[1], st[2], points + 2)[1:-1] for st in live]
+        jobs = np.repeat([st[0] for st in live], points)
+        vals = np.asarray(pred(jobs, np.concatenate(xs)), dtype=bool).reshape(len(live), points)
+        for st, x, v in zip(live, xs, vals, strict=True):
+            change = np.flatnonzero(v != st[3])
+            if change.size == 0:
+                st[1] = x[-1]
+            else:
+                k = int(change[0])
+                st[1], st[2] = (x[k - 1] if k > 0 else st[1]), x[k]
 
 
 def rest_windows(
@@ -242,35 +268,68 @@ def rest_windows(
     on the benchmark instances).  ``predicate(pair, thetas, z_ap)`` defaults to the closed
     form :func:`rest_possible_fast`.
     """
-    tt = theta_t(pair.part)
+    return rest_windows_many([(pair, z_ap)], theta_hi, step, predicate)[0]
 
-    test = rest_possible_fast if predicate is None else predicate
 
-    def pred(th):
-        return test(pair, th, z_ap)
-
+def rest_windows_many(
+    jobs, theta_hi: float, step: float = math.radians(0.25), predicate=None
+) -> list[RestWindows]:
+    """:func:`rest_windows` for many (pair, z_A′) jobs on one part and pushing edge,
+    scanned and bisected in lockstep (one predicate call per round for all of them)."""
+    if not jobs:
+        return []
+    part, i = jobs[0][0].part, jobs[0][0].i
+    tt = theta_t(part)
     if theta_hi <= tt:
-        return RestWindows(tt, tt, math.inf)
+        return [RestWindows(tt, tt, math.inf) for _ in jobs]
+    mu_s = np.array([pair.mu_s for pair, _ in jobs])
+    mu_t = np.array([pair.mu_t for pair, _ in jobs])
+    zs = np.array([float(z) for _, z in jobs])
+
+    def pred(idx, th):
+        idx = np.asarray(idx, dtype=np.intp)
+        if predicate is None or predicate is rest_possible_fast:
+            return rest_possible_many(part, i, mu_s[idx], mu_t[idx], th, zs[idx])
+        out = np.zeros(len(idx), dtype=bool)
+        for q in np.unique(idx):
+            sel = idx == q
+            out[sel] = predicate(jobs[q][0], th[sel], float(zs[q]))
+        return out
+
     n = max(2, math.ceil((theta_hi - tt) / step) + 1)
     grid = np.linspace(tt, theta_hi, n)
     grid[0] = tt + 1e-12
-    ok = pred(grid)
-    if not ok[0]:
-        theta_f = tt
-        k = 0
-    else:
-        off = np.flatnonzero(~ok)
+    ok = pred(np.repeat(np.arange(len(jobs)), n), np.tile(grid, len(jobs))).reshape(len(jobs), n)
+    out: list[list[float]] = [[tt, math.inf] for _ in jobs]
+    starts: dict[int, int] = {}
+    first = []  # θ_f brackets
+    for q in range(len(jobs)):
+        if not ok[q, 0]:
+            starts[q] = 0
+            continue
+        off = np.flatnonzero(~ok[q])
         if off.size == 0:
-            return RestWindows(tt, theta_hi, math.inf)
+            out[q][0] = theta_hi
+            continue
         k = int(off[0])
-        theta_f = _bisect(pred, grid[k - 1], grid[k], True)
-    on = np.flatnonzero(ok[k:]) + k
-    on = on[on > k] if ok[0] else on
-    if on.size == 0:
-        return RestWindows(tt, theta_f, math.inf)
-    j = int(on[0])
-    nxt = _bisect(pred, grid[j - 1], grid[j], False) if j > 0 else grid[j]
-    return RestWindows(tt, theta_f, nxt)
+        starts[q] = k
+        first.append((q, grid[k - 1], grid[k], True))
+    for (q, *_), x in zip(first, _bisect_many(pred, first), strict=True):
+        out[q][0] = x
+    second = []  # next-window brackets
+    for q, k in starts.items():
+        on = np.flatnonzero(ok[q, k:]) + k
+        on = on[on > k] if ok[q, 0] else on
+        if on.size == 0:
+            continue
+        j = int(on[0])
+        if j == 0:
+            out[q][1] = grid[0]
+        else:
+            second.append((q, grid[j - 1], grid[j], False))
+    for (q, *_), x in zip(second, _bisect_many(pred, second), strict=True):
+        out[q][1] = x
+    return [RestWindows(tt, float(a), float(b)) for a, b in out]
 
 
 def theta_f(pair: TipPair, z_ap: float, theta_hi: float | None = None) -> float:
