@@ -21,7 +21,6 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from jawopt.mechanics.contacts import edge_at
 from jawopt.part import Part
 
 __all__ = ["JawMotion", "jaw_motion"]
@@ -80,17 +79,24 @@ def jaw_motion(
     else:
         drive = np.unique(np.concatenate([drive, near]))
     thetas = np.concatenate([drive, fall])
-    x_left = np.array([float(edge_at(part, i, float(t)).point_at_height(z_ap)[0]) for t in thetas])
-    x_right = np.array([float(edge_at(part, j, float(t)).point_at_height(z_a)[0]) for t in drive])
+    x_left, k_left = _tip_track(part, i, thetas, z_ap)
+    x_right, _ = _tip_track(part, j, drive, z_a)
     slide = np.zeros(len(thetas))
     if fall.size:
-        k_ap = np.array(
-            [
-                float(edge_at(part, i, float(t)).k_value(z_ap))
-                for t in np.concatenate([[theta_end], fall])
-            ]
-        )
-        steps = np.diff(np.concatenate([[theta_end], fall]))
+        k_ap = k_left[len(drive) - 1 :]  # θ_end (the last driven sample) and the fall
+        steps = np.diff(thetas[len(drive) - 1 :])
         slide[len(drive) :] = np.cumsum(0.5 * (k_ap[1:] + k_ap[:-1]) * steps)
         x_right = np.concatenate([x_right, x_right[-1] - slide[len(drive) :]])
     return JawMotion(thetas, x_left, x_right, float(theta_end), slide)
+
+
+def _tip_track(part: Part, k: int, thetas, z: float):
+    """x of the point of edge k at height z, and K2's k there, at each θ (vectorised)."""
+    c, s = np.cos(thetas), np.sin(thetas)
+    a0, b0 = part.vertices[k], part.vertices[(k + 1) % part.n]
+    n0 = part.inward_normals[k]
+    ax, az = c * a0[0] - s * a0[1], s * a0[0] + c * a0[1]
+    bx, bz = c * b0[0] - s * b0[1], s * b0[0] + c * b0[1]
+    nx, nz = c * n0[0] - s * n0[1], s * n0[0] + c * n0[1]
+    x = ax + (z - az) / (bz - az) * (bx - ax)
+    return x, z - x * nz / nx

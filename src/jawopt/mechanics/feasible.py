@@ -201,6 +201,24 @@ def _facing(part: Part, k: int, theta: float, side: int) -> bool:
     return bool(side * n[0] > 1e-9)
 
 
+def _edge_states(part: Part, k: int, thetas, epsilon: float):
+    """Per angle: whether edge k faces the right jaw (n_x < 0 outward, as :func:`_facing`
+    with side −1), and the lowest and highest heights of its part ε from its vertices
+    (lo > hi when the edge is shorter than 2ε)."""
+    th = np.asarray(thetas, dtype=float)
+    c, s = np.cos(th), np.sin(th)
+    a0, b0 = part.vertices[k % part.n], part.vertices[(k + 1) % part.n]
+    n0 = part.inward_normals[k % part.n]
+    facing = -(c * n0[0] - s * n0[1]) > 1e-9
+    length = float(part.edge_lengths[k % part.n])
+    if 2 * epsilon >= length:
+        return facing, np.full(th.shape, np.inf), np.full(th.shape, -np.inf)
+    u = (b0 - a0) / length
+    p0, p1 = a0 + epsilon * u, b0 - epsilon * u
+    z0, z1 = s * p0[0] + c * p0[1], s * p1[0] + c * p1[1]
+    return facing, np.minimum(z0, z1), np.maximum(z0, z1)
+
+
 def _edge_height_range(part: Part, k: int, thetas: np.ndarray, epsilon: float) -> Intervals:
     lo, hi = -math.inf, math.inf
     for th in thetas:
@@ -366,29 +384,30 @@ def _height_samples(
         running: dict[int, Intervals] = {}
         dead: set[int] = set()
         todo = []
+        facing, e_lo, e_hi = _edge_states(part, j, thetas, epsilon)
         for k, th in enumerate(thetas):
             deg = math.degrees(float(th))
-            if not _facing(part, j, float(th), -1):
+            if not facing[k]:
                 stage.append((Intervals(), f"e_{j} stops facing the right jaw at θ = {deg:.2f}°"))
+            elif not e_hi[k] >= max(e_lo[k], 0.0):
+                stage.append(
+                    (Intervals(), f"e_{j} has no height ε from its vertices at θ = {deg:.2f}°")
+                )
             else:
-                lo, hi = edge_at(part, j, float(th)).heights(epsilon)
-                f = Intervals.of((max(lo, 0.0), hi)) if hi >= max(lo, 0.0) else Intervals()
-                if f.empty:
-                    stage.append((f, f"e_{j} has no height ε from its vertices at θ = {deg:.2f}°"))
-                else:
-                    for sets in rolling:
-                        f = f.intersect(sets[k])
-                    stage.append(
-                        (
-                            f,
-                            ""
-                            if not f.empty
-                            else (
-                                f"rolling is impossible on e_{j} at θ = {deg:.2f}° "
-                                f"(z_A′ = {zs[k]:.4g}): H is above the edge"
-                            ),
-                        )
+                f = Intervals.of((max(float(e_lo[k]), 0.0), float(e_hi[k])))
+                for sets in rolling:
+                    f = f.intersect(sets[k])
+                stage.append(
+                    (
+                        f,
+                        ""
+                        if not f.empty
+                        else (
+                            f"rolling is impossible on e_{j} at θ = {deg:.2f}° "
+                            f"(z_A′ = {zs[k]:.4g}): H is above the edge"
+                        ),
                     )
+                )
             g = -1 if groups is None else int(groups[k])
             if g in dead:
                 continue
