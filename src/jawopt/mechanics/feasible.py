@@ -66,7 +66,7 @@ def _each(fn):
     """A per-angle set function applied over many angles (the LP reference has no batch);
     ``z_ap`` is one height or one per angle."""
 
-    def many(pair, thetas, z_ap):
+    def many(pair, thetas, z_ap, within=None):  # the LP decides every height: no bounds
         thetas = np.asarray(thetas, dtype=float)
         zs = np.broadcast_to(np.asarray(z_ap, dtype=float), thetas.shape)
         return [fn(pair, float(t), float(z)) for t, z in zip(thetas, zs, strict=True)]
@@ -420,9 +420,16 @@ def _height_samples(
                 if running[g].empty:
                     dead.add(g)
         wedges, pinches = {}, {}
-        if todo:
-            wedges = dict(zip(todo, wedge_fn(worst, thetas[todo], zs[todo]), strict=True))
-            pinches = dict(zip(todo, pinch_fn(worst, thetas[todo], zs[todo]), strict=True))
+        if todo:  # decided only where rolling is possible: the hull of each angle's set
+            bounds = ([stage[k][0].lo for k in todo], [stage[k][0].hi for k in todo])
+            wedges = dict(zip(todo, wedge_fn(worst, thetas[todo], zs[todo], bounds), strict=True))
+            rest = [k for k in todo if not stage[k][0].subtract(wedges[k]).empty]
+            if rest:
+                left = [stage[k][0].subtract(wedges[k]) for k in rest]
+                bounds = ([f.lo for f in left], [f.hi for f in left])
+                pinches = dict(
+                    zip(rest, pinch_fn(worst, thetas[rest], zs[rest], bounds), strict=True)
+                )
         out = []
         for k, (f, why) in enumerate(stage):
             if f.empty or k not in wedges:
@@ -435,7 +442,7 @@ def _height_samples(
                     (f, f"the tips wedge the part at every rolling height at θ = {deg:.2f}°")
                 )
                 continue
-            f = f.subtract(pinches[k])
+            f = f.subtract(pinches.get(k, Intervals()))
             why = f"the part could lift off the table at θ = {deg:.2f}°" if f.empty else ""
             out.append((f, why))
         return out

@@ -288,9 +288,26 @@ def rolling_sets(pair: TipPair, thetas, z_ap: float) -> list[Intervals]:
     return _assemble(len(thetas), f, np.concatenate(cuts, axis=1), predicate)
 
 
-def _full_cone_sets(pair: TipPair, thetas, z_ap: float, *, wedge: bool) -> list[Intervals]:
+def _within(f: _Frames, within) -> _Frames:
+    """The frames with each one's height range [lo, hi] clipped to within[0][k], within[1][k]
+    (per angle, for all angles given); frames left empty are dropped."""
+    lo = np.maximum(f.lo, np.asarray(within[0], dtype=float)[f.where])
+    hi = np.minimum(f.hi, np.asarray(within[1], dtype=float)[f.where])
+    keep = np.flatnonzero(lo <= hi)
+    fields = {
+        name: getattr(f, name)[keep]
+        for name in ("where", "p_ap", "n_i", "n_j", "sigma_ap", "k_ap", "com_x", "u", "p0")
+    }
+    return _Frames(len(keep), lo=lo[keep], hi=hi[keep], **fields)
+
+
+def _full_cone_sets(
+    pair: TipPair, thetas, z_ap: float, *, wedge: bool, within=None
+) -> list[Intervals]:
     thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
     f = _frames(pair, thetas, z_ap)
+    if within is not None:
+        f = _within(f, within)
     if f.count == 0:
         return [Intervals() for _ in thetas]
 
@@ -316,14 +333,16 @@ def _full_cone_sets(pair: TipPair, thetas, z_ap: float, *, wedge: bool) -> list[
     return _assemble(len(thetas), f, cuts, lambda v, z: in_cone(rhs(v), build(v, z)))
 
 
-def wedge_sets(pair: TipPair, thetas, z_ap: float) -> list[Intervals]:
-    """:func:`wedge_set` at many angles at once."""
-    return _full_cone_sets(pair, thetas, z_ap, wedge=True)
+def wedge_sets(pair: TipPair, thetas, z_ap, within=None) -> list[Intervals]:
+    """:func:`wedge_set` at many angles at once; with ``within`` = (lo, hi), one bound
+    each per angle, only the heights between them are decided (the rest count as no
+    wedge) — the caller needs the set only where rolling is possible."""
+    return _full_cone_sets(pair, thetas, z_ap, wedge=True, within=within)
 
 
-def pinch_sets(pair: TipPair, thetas, z_ap: float) -> list[Intervals]:
-    """:func:`pinch_set` at many angles at once."""
-    return _full_cone_sets(pair, thetas, z_ap, wedge=False)
+def pinch_sets(pair: TipPair, thetas, z_ap, within=None) -> list[Intervals]:
+    """:func:`pinch_set` at many angles at once (``within`` as for :func:`wedge_sets`)."""
+    return _full_cone_sets(pair, thetas, z_ap, wedge=False, within=within)
 
 
 def rolling_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
