@@ -78,6 +78,7 @@ def usable_heights(
     theta_d: float,
     epsilon: float,
     refine: int = 16,
+    tracks=None,
 ) -> Intervals:
     """Heights of ``edge`` (at θ_d) where a flush module on the ``side`` jaw never penetrates.
 
@@ -90,7 +91,8 @@ def usable_heights(
     heights where it is negative form one interval per edge, found in closed form.  The
     union of those intervals over every edge and angle is removed from the face's heights.
     Angles: the motion's samples refined ``refine`` times (the jaw position interpolated
-    linearly between samples), so that a vertex cannot poke into a module between samples.
+    linearly between samples), so that a vertex cannot poke into a module between samples;
+    ``tracks`` passes :func:`vertex_tracks` (same ``refine``) when many edges share them.
     """
     e = edge_at(part, edge, theta_d)
     lo, hi = e.heights(epsilon)
@@ -98,14 +100,37 @@ def usable_heights(
     if hi <= lo:
         return Intervals()
     tol = _FACE_TOL * part.scale
-    _, jaw, verts = vertex_tracks(part, motion, side, refine)  # (P,), (P, n, 2)
+    if tracks is None:
+        tracks = vertex_tracks(part, motion, side, refine)
+    _, jaw, verts = tracks  # (P,), (P, n, 2)
     d = e.direction
     c1 = d[0] / d[1]
     c0 = e.a[0] - e.a[1] * c1 - x_final  # face in the jaw frame: x = c0 + c1 z
-    a, b = verts, np.roll(verts, -1, axis=1)
+    # Between two motion samples a vertex's gap to the face changes by at most
+    # (1 + |c1|) r Δθ + |ΔX| (r: its distance from P): intervals whose vertex gaps at the
+    # samples stay above that bound cannot be violated at the refined angles inside them,
+    # so only the others are refined (the result is that of refining everywhere).
+    coarse = verts[::refine], jaw[::refine]
+    gap = side * (c0 + c1 * coarse[0][..., 1] + coarse[1][:, None] - coarse[0][..., 0]) + tol
+    r = np.hypot(part.vertices[:, 0], part.vertices[:, 1])
+    bound = (1 + abs(c1)) * np.diff(motion.thetas)[:, None] * r[None, :] + np.abs(
+        np.diff(coarse[1])
+    )[:, None]
+    near = np.minimum(gap[:-1], gap[1:]) < bound  # (T − 1, n): interval, vertex
+    # every part edge at the samples; inside an interval only the edges with a near end
+    n = part.n
+    near_edge = near | np.roll(near, -1, axis=1)  # edge k runs from vertex k to k + 1
+    q, k = np.nonzero(near_edge)
+    samples = np.arange(0, len(jaw), refine)
+    rows = np.concatenate(
+        [np.repeat(samples, n), (q[:, None] * refine + np.arange(1, refine)[None, :]).ravel()]
+    )
+    edges = np.concatenate([np.tile(np.arange(n), len(samples)), np.repeat(k, refine - 1)])
+    a, b = verts[rows, edges], verts[rows, (edges + 1) % n]
+    jw = jaw[rows]
     za, zb, xa, xb = a[..., 1], b[..., 1], a[..., 0], b[..., 0]
-    g0 = side * (c0 + c1 * za + jaw[:, None] - xa) + tol  # >= 0 where clear
-    g1 = side * (c0 + c1 * zb + jaw[:, None] - xb) + tol
+    g0 = side * (c0 + c1 * za + jw - xa) + tol  # >= 0 where clear
+    g1 = side * (c0 + c1 * zb + jw - xb) + tol
     # along each part edge (t from 0 to 1) the gap is g0 + t (g1 - g0): violated where < 0
     with np.errstate(divide="ignore", invalid="ignore"):
         t_cross = np.clip(g0 / (g0 - g1), 0.0, 1.0)
@@ -159,10 +184,13 @@ def candidate_segments(
     """Every candidate segment of both jaws, ordered by jaw and height."""
     out = []
     for side, jaw, x_final in ((-1, "L", x_final_left), (1, "R", x_final_right)):
+        tracks = vertex_tracks(part, motion, side)
         for k in facing_edges(part, theta_d, side):
             e = edge_at(part, k, theta_d)
             sin = abs(e.b[1] - e.a[1]) / e.length  # contact length per unit of height
-            for a, b in usable_heights(part, k, side, motion, x_final, theta_d, epsilon):
+            for a, b in usable_heights(
+                part, k, side, motion, x_final, theta_d, epsilon, tracks=tracks
+            ):
                 if b - a > max(min_height, 1e-9 * part.scale):
                     out.append(CandidateSegment(jaw, k, float(a), float(b), float((b - a) / sin)))
     return sorted(out, key=lambda s: (s.jaw, s.z_lo, s.edge))

@@ -220,11 +220,10 @@ def _edge_states(part: Part, k: int, thetas, epsilon: float):
 
 
 def _edge_height_range(part: Part, k: int, thetas: np.ndarray, epsilon: float) -> Intervals:
-    lo, hi = -math.inf, math.inf
-    for th in thetas:
-        a, b = edge_at(part, k, float(th)).heights(epsilon)
-        lo, hi = max(lo, a), min(hi, b)
-    return Intervals.of((max(lo, 0.0), hi)) if hi >= max(lo, 0.0) else Intervals()
+    """Heights (above the table) that stay on edge k, ε from its vertices, at every θ."""
+    _, lo, hi = _edge_states(part, k, thetas, epsilon)
+    lo, hi = max(float(lo.max()), 0.0), float(hi.min())
+    return Intervals.of((lo, hi)) if hi >= lo else Intervals()
 
 
 def mu_t_values(mu_t_min: float, mu_t_max: float, step: float) -> list[float]:
