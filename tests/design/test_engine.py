@@ -24,7 +24,13 @@ from ..conftest import ROOT
 SMALL = sorted(
     p.stem for p in (ROOT / "instances").glob("*.json") if not p.stem.startswith("random-")
 )
-FEASIBLE = ["pentagon-regular", "hexagon-regular", "pentagon-house"]  # designs found (bench)
+FEASIBLE = [
+    "hexagon-regular",
+    "pentagon-house",
+    "pentagon-regular",
+    "rectangle-1x2",
+    "rectangle-1x4",
+]  # designs found (jawopt bench; recorded in each instance's expected block)
 
 
 def _inst(name):
@@ -44,8 +50,15 @@ def test_designs_are_ranked_or_explained(solved):
     if not result.found:
         assert result.diagnosis()
         return
-    objectives = [d.objective for d in result.designs]
-    assert objectives == sorted(objectives, reverse=True)
+    # designs whose toppling tip keeps the tip margin come first, each group by length
+    margin = 0.01 * result.report.part.scale
+    keys = [(d.tolerance < margin * (1 - 1e-9), -d.objective) for d in result.designs]
+    assert keys == sorted(keys)
+    for d in result.designs:
+        assert d.z_a_tolerance[0] <= d.z_a <= d.z_a_tolerance[1]
+        assert d.tolerance == pytest.approx(
+            min(d.z_a - d.z_a_tolerance[0], d.z_a_tolerance[1] - d.z_a)
+        )
 
 
 def test_final_grasp_is_closed_by_both_backends(solved):

@@ -35,7 +35,14 @@ from jawopt.mechanics.analysis import ToppleReport, analyse_toppling
 from jawopt.mechanics.contacts import edge_at
 from jawopt.mechanics.feasible import DEFAULT_OPTIONS, FeasibilityOptions, PairFeasibility
 
-__all__ = ["Design", "DesignOptions", "DesignResult", "design_jaws", "grasp_contacts"]
+__all__ = [
+    "Design",
+    "DesignOptions",
+    "DesignResult",
+    "design_jaws",
+    "grasp_contacts",
+    "tip_choices",
+]
 
 
 @dataclass(frozen=True)
@@ -53,6 +60,9 @@ class DesignOptions:
     plate_clearance : float or None, least gap between a bare jaw plate and the part at any
         time (default 2 % of the part's size)
     profiles_per_jaw : int, how many best profiles of each jaw are paired
+    tip_margin : float or None, least distance from the toppling tip to the ends of its
+        feasible interval that designs are built for (default 1 % of the part's size); see
+        :func:`tip_choices`
     feasibility : FeasibilityOptions, the toppling analysis' sampling
     """
 
@@ -63,6 +73,7 @@ class DesignOptions:
     tip_module_height: float | None = None
     plate_clearance: float | None = None
     profiles_per_jaw: int = 12
+    tip_margin: float | None = None
     feasibility: FeasibilityOptions = DEFAULT_OPTIONS
 
     def __post_init__(self) -> None:
@@ -72,6 +83,7 @@ class DesignOptions:
             "clearance",
             "tip_module_height",
             "plate_clearance",
+            "tip_margin",
         ):
             v = getattr(self, name)
             if v is None:
@@ -130,7 +142,9 @@ class Design:
 
     @property
     def tolerance(self) -> float:
-        return 0.5 * (self.z_a_tolerance[1] - self.z_a_tolerance[0])
+        """How far A may move along the jaw and stay feasible: its distance to the nearer
+        end of its feasible span."""
+        return min(self.z_a - self.z_a_tolerance[0], self.z_a_tolerance[1] - self.z_a)
 
 
 @dataclass(frozen=True)
@@ -182,8 +196,32 @@ def design_jaws(
         designs += found
         if not found:
             reasons[key] = why
-    designs.sort(key=lambda d: (-round(d.objective, 9), -d.closure.margin, -d.tolerance))
+    margin = options.tip_margin if options.tip_margin is not None else 0.01 * report.part.scale
+    designs = _dedupe(designs)
+    designs.sort(
+        key=lambda d: (
+            d.tolerance < margin * (1 - 1e-9),  # designs within the tip margin first
+            -round(d.objective, 9),
+            -d.closure.margin,
+            -d.tolerance,
+        )
+    )
     return DesignResult(tuple(designs[:top]), report, reasons, closure_method)
+
+
+def _dedupe(designs: list[Design]) -> list[Design]:
+    """One design per distinct arrangement (tips and modules); the most tolerant kept."""
+    best: dict[tuple, Design] = {}
+    for d in designs:
+        key = (
+            d.pair,
+            round(d.z_ap, 9),
+            round(d.z_a, 9),
+            tuple((s.edge, round(s.z_lo, 9), round(s.z_hi, 9)) for s in d.left + d.right),
+        )
+        if key not in best or d.tolerance > best[key].tolerance:
+            best[key] = d
+    return list(best.values())
 
 
 def _label(report: ToppleReport, s: CandidateSegment) -> CandidateSegment:
@@ -192,12 +230,61 @@ def _label(report: ToppleReport, s: CandidateSegment) -> CandidateSegment:
     return CandidateSegment(s.jaw, report.label(s.edge), s.z_lo, s.z_hi, s.length)
 
 
+def tip_choices(pair: PairFeasibility, margin: float, limit: int = 4):
+    """The tip heights a pair's designs are built from, best candidates first.
+
+    Every feasible (z_A′ sample, z_A span) whose half-width is at least ``margin`` may
+    hold A anywhere at least ``margin`` inside the span; the candidates tried are the
+    widest span's centre (the most tolerance), and at the lowest such z_A′ (the longest
+    pushing module) its highest span's top less the margin (the longest flush toppling
+    module), that span's centre, and the highest span top over all samples less the
+    margin.  When no span is that wide, only the widest span's centre is tried.
+
+    Returns a list of (sample, z_A, span).
+    """
+    spans = [(s, span) for s in pair.samples for span in s.z_a]
+    if not spans:
+        return []
+    widest = max(spans, key=lambda t: (round(t[1][1] - t[1][0], 12), -t[0].z_ap))
+    out = [(widest[0], 0.5 * (widest[1][0] + widest[1][1]), widest[1])]
+    wide = [(s, sp) for s, sp in spans if sp[1] - sp[0] >= 2 * margin]
+    if wide:
+        low = min(s.z_ap for s, _ in wide)
+        s_low, sp_low = max(((s, sp) for s, sp in wide if s.z_ap == low), key=lambda t: t[1][1])
+        s_top, sp_top = max(wide, key=lambda t: (t[1][1], -t[0].z_ap))
+        out += [
+            (s_low, sp_low[1] - margin, sp_low),
+            (s_low, 0.5 * (sp_low[0] + sp_low[1]), sp_low),
+            (s_top, sp_top[1] - margin, sp_top),
+        ]
+    unique, seen = [], set()
+    for s, z, sp in out:
+        key = (s.z_ap, round(z, 12))
+        if key not in seen:
+            seen.add(key)
+            unique.append((s, z, sp))
+    return unique[:limit]
+
+
 def _pair_designs(instance, report, pair: PairFeasibility, top, closure_method, options):
+    scale = report.part.scale
+    margin = options.tip_margin if options.tip_margin is not None else 0.01 * scale
+    designs, why = [], ""
+    for sample, z_a, span in tip_choices(pair, margin):
+        found, reason = _tip_designs(
+            instance, report, pair, sample, z_a, span, top, closure_method, options
+        )
+        designs += found
+        why = why or reason
+    return designs, ("" if designs else why)
+
+
+def _tip_designs(
+    instance, report, pair: PairFeasibility, sample, z_a, span, top, closure_method, options
+):
     part, theta_d, eps = report.part, report.theta_d, instance.epsilon
     scale = part.scale
-    z_ap, z_a, _ = pair.best()
-    sample = next(s for s in pair.samples if s.z_ap == z_ap)
-    span = next((a, b) for a, b in sample.z_a if a <= z_a <= b)
+    z_ap = sample.z_ap
     motion = jaw_motion(part, pair.i, pair.j, z_ap, z_a, sample.theta_end, theta_d)
     x_left = float(motion.x_left[-1])
     clearance = options.clearance if options.clearance is not None else 0.02 * scale
