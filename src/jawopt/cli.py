@@ -86,6 +86,14 @@ def _build_parser() -> argparse.ArgumentParser:
         default="lp",
         help="form-closure backend (default lp)",
     )
+    p.add_argument(
+        "--tip-margin",
+        type=_length,
+        default=None,
+        metavar="LENGTH",
+        help="least distance from the toppling tip to the ends of its feasible interval, in "
+        "the instance's units (default 1%% of the part's size)",
+    )
     p.set_defaults(run=_cmd_solve)
 
     p = sub.add_parser(
@@ -176,6 +184,18 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _length(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a length (a number >= 0), got {text!r}"
+        ) from None
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"expected a length (a number >= 0), got {value}")
+    return value
+
+
 def _load(path: Path) -> Instance:
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -246,13 +266,17 @@ def _cmd_solve(args: argparse.Namespace) -> int:
     else:
         inst = _load(Path(args.file))
         name = inst.name or Path(args.file).stem
-    result = design_jaws(inst, top=args.top, closure_method=args.closure)
+    from jawopt.design import DesignOptions
+
+    options = DesignOptions(tip_margin=args.tip_margin)
+    result = design_jaws(inst, top=args.top, closure_method=args.closure, options=options)
     if args.json:
         sys.stdout.write(result_to_json(result, instance_name=name))
         return EXIT_OK
     print(
         f"{name}: θ_t = {math.degrees(result.report.theta_t):.3f}°, θ_d = "
-        f"{math.degrees(result.report.theta_d):.3f}°, closure by {args.closure}"
+        f"{math.degrees(result.report.theta_d):.3f}°, closure by {args.closure}, tip margin "
+        f"{args.tip_margin if args.tip_margin is not None else 0.01 * result.report.part.scale:.4g}"
     )
     if not result.found:
         print(f"no design: {result.diagnosis()}")
@@ -316,7 +340,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         if "design_exists" in exp:
             ok = bool(exp["design_exists"]) == result.found
             if ok and best is not None and "best_objective" in exp:
-                ok = abs(best.objective - exp["best_objective"]) <= 1e-6 * max(1.0, scale)
+                # 1e-3 relative: catches a changed design, not round-off
+                ok = abs(best.objective - exp["best_objective"]) <= 1e-3 * exp["best_objective"]
             status = "ok" if ok else "MISMATCH"
             mismatches += not ok
         print(

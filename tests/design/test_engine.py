@@ -29,7 +29,6 @@ FEASIBLE = [
     "pentagon-house",
     "pentagon-regular",
     "rectangle-1x2",
-    "rectangle-1x4",
 ]  # designs found (jawopt bench; recorded in each instance's expected block)
 
 

@@ -152,3 +152,68 @@ def test_chain_contact_picks_the_outermost_point():
     k, p = chain_contact(hexagon, 0.0, 1.5, +1)
     assert k == 2 and p == pytest.approx([2.5, 1.5])
     assert chain_contact(hexagon, 0.0, 2.5, +1) is None
+
+
+@pytest.mark.parametrize("mu_s", [0.05, 0.2, 0.5])
+@pytest.mark.parametrize("mu_t", [0.0, 0.1, 0.3])
+@pytest.mark.parametrize("z_f", [0.3, 0.8, 1.5])
+def test_final_push_against_one_vertical_face(mu_s, mu_t, z_f):
+    """The part leans left on P (COM at x_c < 0) and touches the left jaw at one point
+    (x_f, z_f) of a vertical face (inward normal (1, 0)); the face force is (F, G), |G| <= μ_t F.
+
+    Sliding right at μ_s: F = μ_s N, N + G = W, and moments about P
+    x_f G − z_f F − x_c W = 0, so G = W (z_f μ_s + x_c) / (x_f + z_f μ_s); the push is
+    possible iff |G| <= μ_t F = μ_t μ_s (W − G) and N = W − G >= 0.
+    """
+    from jawopt.mechanics.phases import final_push
+
+    part = Part.from_vertices([(0, 0), (1, 0), (0.2, 1.0)])
+    radius, phi = math.hypot(*part.com), math.atan2(part.com[1], part.com[0])
+    x_f = -0.35
+    seen = set()
+    # lean x_c around the balance value −z_f μ_s (G = 0), reached by turning the part
+    for delta in np.linspace(-0.6, 0.6, 25):
+        x_c = -z_f * mu_s * (1 + delta)
+        if abs(x_c) >= radius:
+            continue
+        th = math.acos(x_c / radius) - phi
+        if not 0 < th < math.pi / 2:
+            continue
+        g = (z_f * mu_s + x_c) / (x_f + z_f * mu_s)  # per unit weight
+        if abs(abs(g) - mu_t * mu_s * (1 - g)) < 1e-6:
+            continue  # on the boundary: either verdict is right
+        expect = abs(g) <= mu_t * mu_s * (1 - g) and 1 - g >= 0
+        why = final_push(
+            part,
+            th,
+            np.array([[x_f, z_f]]),
+            np.array([[1.0, 0.0]]),
+            mu_s_max=mu_s,
+            mu_t_min=mu_t,
+            mu_t_max=mu_t,
+        )
+        assert ("cannot slide" not in why) == expect, (math.degrees(th), x_c, g, why)
+        seen.add(bool(expect))
+    if mu_t > 0 and z_f * mu_s < 0.3:
+        assert seen == {True, False}  # the sweep crosses the boundary
+
+
+@pytest.mark.parametrize(("mu_s", "jams"), [(0.2, False), (0.5, True)])
+def test_final_push_jams_when_the_face_force_line_falls_in_the_table_cone(mu_s, jams):
+    """A frictionless face at r = (−0.35, 1) whose normal points along r → P: without
+    gravity the face force and the table force at P balance iff they lie on the line
+    through r and P, i.e. iff the table cone holds (−0.35, 1): μ_s >= 0.35."""
+    from jawopt.mechanics.phases import final_push
+
+    part = Part.from_vertices([(0, 0), (1, 0), (0.2, 1.0)])
+    n = np.array([0.35, -1.0]) / math.hypot(0.35, 1.0)
+    why = final_push(
+        part,
+        math.radians(30),
+        np.array([[-0.35, 1.0]]),
+        n[None],
+        mu_s_max=mu_s,
+        mu_t_min=0.0,
+        mu_t_max=0.0,
+    )
+    assert ("jams" in why) == jams

@@ -34,6 +34,7 @@ from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport, analyse_toppling
 from jawopt.mechanics.contacts import edge_at
 from jawopt.mechanics.feasible import DEFAULT_OPTIONS, FeasibilityOptions, PairFeasibility
+from jawopt.mechanics.phases import final_push
 
 __all__ = [
     "Design",
@@ -190,12 +191,12 @@ def design_jaws(
     for pair in report.pairs:
         key = (report.label(pair.i), report.label(pair.j))
         if not pair.feasible:
-            reasons[key] = pair.reason
+            reasons[key] = report.relabel(pair.reason)
             continue
         found, why = _pair_designs(instance, report, pair, top, closure_method, options)
         designs += found
         if not found:
-            reasons[key] = why
+            reasons[key] = report.relabel(why)
     margin = options.tip_margin if options.tip_margin is not None else 0.01 * report.part.scale
     designs = _dedupe(designs)
     designs.sort(
@@ -314,7 +315,7 @@ def _tip_designs(
         (s for s in lefts if s.edge == pair.i and s.z_lo - 1e-9 * scale <= z_ap <= s.z_hi), None
     )
     if a_mod is None:
-        return [], f"the pushing module cannot be flush on e_{report.label(pair.i)} at z_A′"
+        return [], f"the pushing module cannot be flush on e_{pair.i} at z_A′"
     sin_i = abs(edge_at(part, pair.i, theta_d).direction[1])
     a_mod = CandidateSegment("L", pair.i, z_ap, a_mod.z_hi, (a_mod.z_hi - z_ap) / sin_i)
     tip_kind = "flush on e_j"
@@ -343,6 +344,21 @@ def _tip_designs(
     )
     if not left_profiles or not right_profiles:
         return [], "no jaw profile fits the manufacturing limits"
+    fr = instance.friction
+    pushes = [
+        final_push(
+            part,
+            theta_d,
+            *grasp_contacts(part, theta_d, lp, Profile((), 0.0)),
+            mu_s_max=fr.mu_s_max,
+            mu_t_min=fr.mu_t_min,
+            mu_t_max=fr.mu_t_max,
+        )
+        for lp in left_profiles
+    ]
+    if all(pushes):
+        return [], pushes[0]
+    left_profiles = [lp for lp, why in zip(left_profiles, pushes, strict=True) if not why]
     out = []
     tried = 0
     heap = [(-(left_profiles[0].length + right_profiles[0].length), 0, 0)]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -71,12 +72,17 @@ class ToppleReport:
             )
         first = self.pairs[0]
         return f"every tip pair fails; e.g. e_{self.label(first.i)}/e_{self.label(first.j)}: " + (
-            first.reason
+            self.relabel(first.reason)
         )
 
     def label(self, k: int) -> int:
         """The user's edge index for a canonical edge."""
         return self.edge_labels[k]
+
+    def relabel(self, text: str) -> str:
+        """A message of the analysis (which names canonical edges "e_k") in the user's
+        edge numbering."""
+        return re.sub(r"\be_(\d+)\b", lambda m: f"e_{self.label(int(m.group(1)))}", text)
 
 
 def _thales_value(part: Part) -> float:

@@ -25,6 +25,7 @@ from jawopt.mechanics.intervals import Intervals, cells_where
 
 __all__ = [
     "RestWindows",
+    "final_push",
     "pushing_safe_set",
     "rest_possible_fast",
     "rest_possible_many",
@@ -336,3 +337,74 @@ def theta_f(pair: TipPair, z_ap: float, theta_hi: float | None = None) -> float:
     """θ_f for one friction value: where the driven phase really ends (MODEL.md §3)."""
     hi = theta_hi if theta_hi is not None else pair.part.exterior_angle(0)
     return rest_windows(pair, z_ap, hi).theta_f
+
+
+def final_push(
+    part,
+    theta_d: float,
+    points: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    *,
+    mu_s_max: float,
+    mu_t_min: float,
+    mu_t_max: float,
+) -> str:
+    """Whether the left jaw's flush faces can push the part along the table at θ_d (the
+    fixturing phase, MODEL.md §3.4); "" when they can, otherwise why not.
+
+    The part stands on P only (the pivot; nothing else touches the table at θ_d < θ_max)
+    and touches the left jaw at ``points`` (both ends of every flush face, inward normals
+    ``normals``, relative to P at θ_d).  Two conditions, each a cone test:
+
+    * **sliding** — the part translating with the jaw (P sliding right, so its force is the
+      cone edge n − μ_s t with the friction pointing left; the faces sticking, full cones)
+      balances gravity, at μ_s,max as for the push at θ = 0 (the most the jaw must
+      overcome) and at μ_t,min (the faces' cones only help).  The feasible μ_s form an
+      interval (a ratio of a convex cone's coordinates) that need not reach 0: a part
+      leaning on the left jaw past θ_t has no quasi-static equilibrium on a frictionless
+      table (nothing resists the lean's horizontal thrust) and slides ahead of the jaw
+      dynamically — beyond what this model decides, left to the simulation;
+    * **no jamming** — no non-negative forces at P and the faces with a unit face normal
+      total balance without gravity (the push would be resisted by the table alone), at the
+      largest cones (μ_s,max, μ_t,max).
+
+    Other modes (the part turning about P while pushed) are not excluded here; the
+    rigid-body simulation checks the whole closing.
+    """
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    normals = np.asarray(normals, dtype=float).reshape(-1, 2)
+    if len(points) == 0:
+        return "the left jaw has no flush face to push with"
+    scale = part.scale
+    c, s = math.cos(theta_d), math.sin(theta_d)
+    com_x = c * part.com[0] - s * part.com[1]
+    b = np.array([[0.0, 1.0, com_x / scale]])
+    t = tangent(normals)
+    zeros = np.zeros((1, 2))
+
+    def face_cols(mu):
+        return [wrench(normals - mu * t, points, scale), wrench(normals + mu * t, points, scale)]
+
+    up = np.array([[0.0, 1.0]])
+    p_cols = [
+        wrench(up - mu_s_max * tangent(up), zeros, scale),
+        wrench(up + mu_s_max * tangent(up), zeros, scale),
+    ]
+    faces = face_cols(mu_t_max)
+    cols = np.concatenate(
+        [
+            np.concatenate([np.concatenate(p_cols, axis=0), np.zeros((2, 1))], axis=1),
+            *(np.concatenate([f, np.ones((len(f), 1))], axis=1) for f in faces),
+        ],
+        axis=0,
+    ).T[None]
+    if in_cone(np.array([[0.0, 0.0, 0.0, 1.0]]), cols)[0]:
+        return "the final push jams: the table and the left jaw's faces wedge the part at θ_d"
+    p_col = wrench(np.array([[-mu_s_max, 1.0]]), zeros, scale)  # (−μ_s N, N) at P
+    cols = np.concatenate([p_col, *face_cols(mu_t_min)], axis=0).T[None]
+    if not in_cone(b, cols)[0]:
+        return (
+            "the final push fails: the left jaw's faces cannot slide the part along the "
+            f"table at θ_d (table friction {mu_s_max:.3g}, jaw friction {mu_t_min:.3g})"
+        )
+    return ""
