@@ -38,7 +38,8 @@ def timed(inst, repeat: int) -> tuple[float, int]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--sizes", type=int, nargs="+", default=[8, 16, 32, 64])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[8, 12, 16, 24, 32, 48, 64])
+    ap.add_argument("--seeds", type=int, default=3, help="generated n-gons per size")
     args = ap.parse_args()
     small = []
     print("bundled instances with n <= 10:")
@@ -53,13 +54,14 @@ def main() -> None:
         f"  median over {len(small)} instances: {statistics.median(small) * 1e3:.0f} ms "
         "(target 50 ms)"
     )
-    print("\ngenerated n-gons (seed = n):")
+    print(f"\ngenerated n-gons ({args.seeds} seeds per size, median time):")
     ns, ts = [], []
     for n in args.sizes:
-        t, found = timed(random_instance(n, seed=n), 1)
+        runs = [timed(random_instance(n, seed=1000 * n + k), 1) for k in range(args.seeds)]
+        t = statistics.median(r[0] for r in runs)
         ns.append(n)
         ts.append(t)
-        print(f"  n = {n:>3}  {t:>8.2f} s  {found} designs")
+        print(f"  n = {n:>3}  {t:>8.2f} s  designs per seed {[r[1] for r in runs]}")
     slope = np.polyfit(np.log(ns), np.log(ts), 1)[0]
     print(f"  fitted exponent of time vs n: {slope:.2f} (the paper: 3 plus a log factor)")
     ten = ROOT / "instances" / "decagon-irregular.json"

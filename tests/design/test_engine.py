@@ -29,6 +29,7 @@ FEASIBLE = [
     "pentagon-house",
     "pentagon-regular",
     "rectangle-1x2",
+    "square",
 ]  # designs found (jawopt bench; recorded in each instance's expected block)
 
 

@@ -107,3 +107,29 @@ def test_optimiser_matches_brute_force_over_segment_subsets(base):
     dp = best_profiles(lefts, required=[a_mod], k=50)
     enum = sorted((p.length for p in subsets(lefts, a_mod)), reverse=True)
     assert [p.length for p in dp] == pytest.approx(enum[: len(dp)])
+
+
+@pytest.mark.parametrize("name", ["square", "rectangle-1x2", "pentagon-house"])
+def test_optimiser_matches_brute_force_over_tip_heights(name):
+    """Brute force over the tips: every feasible pushing-tip sample of every pair, the
+    toppling tip on a 17-point grid over each span (within the tip margin), each set up
+    and finished like the engine's own choices (whose profile search is checked against
+    every segment subset above).  The engine's best objective must be the grid's best."""
+    from jawopt.design.engine import DesignOptions, _tip_finish, _tip_setup
+
+    inst = load_instance(ROOT / "instances" / f"{name}.json")
+    result = design_jaws(inst, top=1)
+    report, options = result.report, DesignOptions()
+    margin = 0.01 * report.part.scale
+    best = -np.inf
+    for pair in report.pairs:
+        for sample in pair.samples if pair.feasible else ():
+            for lo, hi in sample.z_a:
+                if hi - lo < 2 * margin:
+                    continue
+                for z in np.linspace(lo + margin, hi - margin, 17):
+                    st, _ = _tip_setup(inst, report, pair, sample, float(z), (lo, hi), options)
+                    found = _tip_finish(st, 1, "lp")[0] if st is not None else []
+                    best = max([best, *(d.objective for d in found)])
+    assert result.found
+    assert result.designs[0].objective >= best * (1 - 1e-9)

@@ -64,6 +64,9 @@ class DesignOptions:
     tip_margin : float or None, least distance from the toppling tip to the ends of its
         feasible interval that designs are built for (default 1 % of the part's size); see
         :func:`tip_choices`
+    tip_grid : int, toppling-tip heights searched per feasible span (:func:`tip_choices`)
+        on the two pushing-tip samples with the longest left profiles, for the
+        ``grid_pairs`` tip pairs whose designs at the spans' ends and centres are best
     feasibility : FeasibilityOptions, the toppling analysis' sampling
     """
 
@@ -75,6 +78,8 @@ class DesignOptions:
     plate_clearance: float | None = None
     profiles_per_jaw: int = 12
     tip_margin: float | None = None
+    tip_grid: int = 8
+    grid_pairs: int = 3
     feasibility: FeasibilityOptions = DEFAULT_OPTIONS
 
     def __post_init__(self) -> None:
@@ -91,10 +96,10 @@ class DesignOptions:
                 continue
             if not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"{name}: expected a length >= 0, got {v!r}")
-        if self.max_modules < 1 or self.profiles_per_jaw < 1:
+        if self.max_modules < 1 or self.profiles_per_jaw < 1 or self.tip_grid < 1:
             raise ValueError(
-                f"max_modules and profiles_per_jaw must be >= 1, got {self.max_modules}, "
-                f"{self.profiles_per_jaw}"
+                "max_modules, profiles_per_jaw and tip_grid must be >= 1, got "
+                f"{self.max_modules}, {self.profiles_per_jaw}, {self.tip_grid}"
             )
 
 
@@ -188,15 +193,26 @@ def design_jaws(
     report = analyse_toppling(instance, options.feasibility)
     designs: list[Design] = []
     reasons: dict[tuple[int, int], str] = {}
-    for pair in report.pairs:
+    # first every feasible pair at its spans' ends and centres, then the full toppling-tip
+    # grid for the pairs with the best designs so far (the search budget: see DesignOptions)
+    first: dict[int, list[Design]] = {}
+    for n, pair in enumerate(report.pairs):
         key = (report.label(pair.i), report.label(pair.j))
         if not pair.feasible:
             reasons[key] = report.relabel(pair.reason)
             continue
-        found, why = _pair_designs(instance, report, pair, top, closure_method, options)
-        designs += found
+        found, why = _pair_designs(instance, report, pair, top, closure_method, options, grid=1)
+        first[n] = found
         if not found:
             reasons[key] = report.relabel(why)
+    ranked = sorted(first, key=lambda n: -max((d.objective for d in first[n]), default=-1.0))
+    for n in ranked[: options.grid_pairs]:
+        if options.tip_grid > 1:
+            found, _ = _pair_designs(
+                instance, report, report.pairs[n], top, closure_method, options
+            )
+            first[n] += found
+    designs = [d for found in first.values() for d in found]
     margin = options.tip_margin if options.tip_margin is not None else 0.01 * report.part.scale
     designs = _dedupe(designs)
     designs.sort(
@@ -231,58 +247,122 @@ def _label(report: ToppleReport, s: CandidateSegment) -> CandidateSegment:
     return CandidateSegment(s.jaw, report.label(s.edge), s.z_lo, s.z_hi, s.length)
 
 
-def tip_choices(pair: PairFeasibility, margin: float, limit: int = 4):
-    """The tip heights a pair's designs are built from, best candidates first.
+def tip_choices(pair: PairFeasibility, margin: float, grid: int = 8):
+    """The tip heights a pair's designs are built from.
 
-    Every feasible (z_A′ sample, z_A span) whose half-width is at least ``margin`` may
-    hold A anywhere at least ``margin`` inside the span; the candidates tried are the
-    widest span's centre (the most tolerance), and at the lowest such z_A′ (the longest
-    pushing module) its highest span's top less the margin (the longest flush toppling
-    module), that span's centre, and the highest span top over all samples less the
-    margin.  When no span is that wide, only the widest span's centre is tried.
+    A may sit anywhere at least ``margin`` inside a feasible z_A span; the contact length
+    is not monotone in z_A (the right jaw's path over the motion moves with it), so every
+    feasible z_A′ sample's spans at least 2·margin wide are searched on ``grid`` heights
+    from lo + margin to hi − margin, plus the centre.  When no span is that wide, only the
+    widest span's centre is tried (its designs rank after those within the margin).
 
     Returns a list of (sample, z_A, span).
     """
     spans = [(s, span) for s in pair.samples for span in s.z_a]
     if not spans:
         return []
-    widest = max(spans, key=lambda t: (round(t[1][1] - t[1][0], 12), -t[0].z_ap))
-    out = [(widest[0], 0.5 * (widest[1][0] + widest[1][1]), widest[1])]
     wide = [(s, sp) for s, sp in spans if sp[1] - sp[0] >= 2 * margin]
-    if wide:
-        low = min(s.z_ap for s, _ in wide)
-        s_low, sp_low = max(((s, sp) for s, sp in wide if s.z_ap == low), key=lambda t: t[1][1])
-        s_top, sp_top = max(wide, key=lambda t: (t[1][1], -t[0].z_ap))
-        out += [
-            (s_low, sp_low[1] - margin, sp_low),
-            (s_low, 0.5 * (sp_low[0] + sp_low[1]), sp_low),
-            (s_top, sp_top[1] - margin, sp_top),
-        ]
-    unique, seen = [], set()
-    for s, z, sp in out:
-        key = (s.z_ap, round(z, 12))
-        if key not in seen:
-            seen.add(key)
-            unique.append((s, z, sp))
-    return unique[:limit]
+    if not wide:
+        s, sp = max(spans, key=lambda t: (round(t[1][1] - t[1][0], 12), -t[0].z_ap))
+        return [(s, 0.5 * (sp[0] + sp[1]), sp)]
+    out, seen = [], set()
+    for s, (lo, hi) in wide:
+        zs = [*np.linspace(lo + margin, hi - margin, max(grid, 1)), 0.5 * (lo + hi)]
+        for z in zs:
+            key = (s.z_ap, round(float(z), 12))
+            if key not in seen:
+                seen.add(key)
+                out.append((s, float(z), (lo, hi)))
+    return out
 
 
-def _pair_designs(instance, report, pair: PairFeasibility, top, closure_method, options):
+def _pair_designs(instance, report, pair: PairFeasibility, top, closure_method, options, grid=None):
+    """Designs of one tip pair: every tip choice is set up (jaw motion, candidate
+    segments, the k best profiles of each jaw), then finished (profiles paired, form
+    closure) in order of its bound — the sum of its two best profiles — until the next
+    bound cannot beat the ``top``-th design found."""
     scale = report.part.scale
     margin = options.tip_margin if options.tip_margin is not None else 0.01 * scale
-    designs, why = [], ""
-    for sample, z_a, span in tip_choices(pair, margin):
-        found, reason = _tip_designs(
-            instance, report, pair, sample, z_a, span, top, closure_method, options
+    setups, why, cache = [], "", {}
+    choices = tip_choices(pair, margin, options.tip_grid if grid is None else grid)
+    # the left jaw depends on z_A′ alone: rank the samples by their best left profile and
+    # search the toppling tip's grid on the two best, the spans' centres elsewhere
+    lengths = {}
+    for sample, z_a, _ in choices:
+        if sample.z_ap in lengths:
+            continue
+        motion = jaw_motion(
+            report.part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, report.theta_d
         )
+        left = _left_setup(
+            instance,
+            report,
+            pair,
+            motion,
+            float(motion.x_left[-1]),
+            sample.z_ap,
+            _min_height(options, report.part.scale),
+            options,
+        )
+        cache[sample.z_ap] = left
+        lengths[sample.z_ap] = left[0][0].length if left[0] else -math.inf
+    searched = set(sorted(lengths, key=lambda z: -lengths[z])[:2])
+    widest = max(choices, key=lambda c: (round(c[2][1] - c[2][0], 12), -c[0].z_ap))
+    for sample, z_a, span in choices:
+        centre = math.isclose(z_a, 0.5 * (span[0] + span[1]))
+        if grid == 1:  # the first pass: the centres on the two best samples, and the widest
+            if not centre or (sample.z_ap not in searched and (sample, z_a, span) != widest):
+                continue
+        elif sample.z_ap not in searched or centre:
+            continue  # the grid pass: the first pass tried the centres
+        setup, reason = _tip_setup(instance, report, pair, sample, z_a, span, options, cache)
+        if setup is None:
+            why = why or reason
+        else:
+            setups.append(setup)
+    setups.sort(key=lambda st: -st.bound)
+    designs: list[Design] = []
+    for st in setups:
+        if len(designs) >= top:
+            kth = sorted((d.objective for d in designs), reverse=True)[top - 1]
+            if st.bound < kth * (1 - 1e-9):
+                break
+        found, reason = _tip_finish(st, top, closure_method)
         designs += found
         why = why or reason
     return designs, ("" if designs else why)
 
 
-def _tip_designs(
-    instance, report, pair: PairFeasibility, sample, z_a, span, top, closure_method, options
-):
+@dataclass(frozen=True)
+class _TipSetup:
+    """One tip choice, set up: everything a design needs but the pairing of profiles."""
+
+    report: ToppleReport
+    pair: PairFeasibility
+    sample: object
+    z_a: float
+    span: tuple[float, float]
+    motion: JawMotion
+    x_final: tuple[float, float]
+    tip_kind: str
+    tip_z_lo: float
+    left_profiles: list[Profile]
+    right_profiles: list[Profile]
+    plate_gap: float
+
+    @property
+    def bound(self) -> float:
+        return self.left_profiles[0].length + self.right_profiles[0].length
+
+
+def _tip_setup(instance, report, pair: PairFeasibility, sample, z_a, span, options, cache=None):
+    """Set one tip choice up (see :class:`_TipSetup`), or (None, why it fails).
+
+    ``cache`` (a dict, one per pair) keeps what depends on the pushing tip alone — the
+    left jaw's profiles and their final push, the part's vertices over the motion's
+    angles — for the other toppling-tip heights of the same sample.
+    """
+    cache = {} if cache is None else cache
     part, theta_d, eps = report.part, report.theta_d, instance.epsilon
     scale = part.scale
     z_ap = sample.z_ap
@@ -291,6 +371,7 @@ def _tip_designs(
     clearance = options.clearance if options.clearance is not None else 0.02 * scale
     tip_h = options.tip_module_height if options.tip_module_height is not None else 0.05 * scale
     plate_gap = options.plate_clearance if options.plate_clearance is not None else 0.02 * scale
+    min_h = _min_height(options, scale)
 
     ej = edge_at(part, pair.j, theta_d)
     lo_j, hi_j = ej.heights(eps)
@@ -301,23 +382,25 @@ def _tip_designs(
         x_max = float(part_slices(part, [theta_d], [z_a])[1][0, 0])
         x_right = x_max + clearance if math.isfinite(x_max) else float(motion.x_right[-1]) - scale
         if x_right > motion.x_right[-1] + 1e-12:
-            return [], (
+            return None, (
                 "the toppling tip ends inside the clearance of the part in the final "
                 "grasp (the right jaw would have to back away)"
             )
-    min_h = options.min_module_height if options.min_module_height is not None else 0.01 * scale
-    segments = candidate_segments(
-        part, motion, theta_d, eps, x_final_left=x_left, x_final_right=x_right, min_height=min_h
+    if z_ap not in cache:
+        cache[z_ap] = _left_setup(instance, report, pair, motion, x_left, z_ap, min_h, options)
+    left_profiles, why, vertices = cache[z_ap]
+    if left_profiles is None:
+        return None, why
+    rights = candidate_segments(
+        part,
+        motion,
+        theta_d,
+        eps,
+        x_final_left=None,
+        x_final_right=x_right,
+        min_height=min_h,
+        vertices=vertices,
     )
-    lefts = [s for s in segments if s.jaw == "L"]
-    rights = [s for s in segments if s.jaw == "R"]
-    a_mod = next(
-        (s for s in lefts if s.edge == pair.i and s.z_lo - 1e-9 * scale <= z_ap <= s.z_hi), None
-    )
-    if a_mod is None:
-        return [], f"the pushing module cannot be flush on e_{pair.i} at z_A′"
-    sin_i = abs(edge_at(part, pair.i, theta_d).direction[1])
-    a_mod = CandidateSegment("L", pair.i, z_ap, a_mod.z_hi, (a_mod.z_hi - z_ap) / sin_i)
     tip_kind = "flush on e_j"
     t_mod = None
     if flush_tip:
@@ -327,23 +410,70 @@ def _tip_designs(
         if t_mod is not None:
             sin_j = abs(ej.direction[1])
             t_mod = CandidateSegment("R", pair.j, t_mod.z_lo, z_a, (z_a - t_mod.z_lo) / sin_j)
-    tip_setback = 0.0
     if t_mod is None:
         tip_kind = "dedicated"
         t_mod = CandidateSegment("R", -1, max(z_a - tip_h, 0.0), z_a, 0.0)
-        tip_setback = _tip_setback(part, motion, x_right, theta_d, t_mod.z_lo, z_a)
-    left_profiles, right_profiles = (
-        best_profiles(
-            pool,
-            required=[tip],
-            min_gap=options.min_gap,
-            max_modules=options.max_modules,
-            k=options.profiles_per_jaw,
-        )
-        for pool, tip in ((lefts, a_mod), (rights, t_mod))
+    right_profiles = best_profiles(
+        rights,
+        required=[t_mod],
+        min_gap=options.min_gap,
+        max_modules=options.max_modules,
+        k=options.profiles_per_jaw,
     )
-    if not left_profiles or not right_profiles:
-        return [], "no jaw profile fits the manufacturing limits"
+    if not right_profiles:
+        return None, "no jaw profile fits the manufacturing limits"
+    setup = _TipSetup(
+        report,
+        pair,
+        sample,
+        z_a,
+        span,
+        motion,
+        (x_left, x_right),
+        tip_kind,
+        t_mod.z_lo,
+        left_profiles,
+        right_profiles,
+        plate_gap,
+    )
+    return setup, ""
+
+
+def _min_height(options, scale: float) -> float:
+    return options.min_module_height if options.min_module_height is not None else 0.01 * scale
+
+
+def _left_setup(instance, report, pair, motion, x_left, z_ap, min_h, options):
+    """The left jaw's k best profiles that carry the pushing module and pass the final
+    push, or (None, why); with the part's vertices over the motion's angles."""
+    part, theta_d, scale = report.part, report.theta_d, report.part.scale
+    _, _, vertices = vertex_tracks(part, motion, -1)
+    lefts = candidate_segments(
+        part,
+        motion,
+        theta_d,
+        instance.epsilon,
+        x_final_left=x_left,
+        x_final_right=None,
+        min_height=min_h,
+        vertices=vertices,
+    )
+    a_mod = next(
+        (s for s in lefts if s.edge == pair.i and s.z_lo - 1e-9 * scale <= z_ap <= s.z_hi), None
+    )
+    if a_mod is None:
+        return None, f"the pushing module cannot be flush on e_{pair.i} at z_A′", vertices
+    sin_i = abs(edge_at(part, pair.i, theta_d).direction[1])
+    a_mod = CandidateSegment("L", pair.i, z_ap, a_mod.z_hi, (a_mod.z_hi - z_ap) / sin_i)
+    profiles = best_profiles(
+        lefts,
+        required=[a_mod],
+        min_gap=options.min_gap,
+        max_modules=options.max_modules,
+        k=options.profiles_per_jaw,
+    )
+    if not profiles:
+        return None, "no jaw profile fits the manufacturing limits", vertices
     fr = instance.friction
     pushes = [
         final_push(
@@ -354,11 +484,30 @@ def _tip_designs(
             mu_t_min=fr.mu_t_min,
             mu_t_max=fr.mu_t_max,
         )
-        for lp in left_profiles
+        for lp in profiles
     ]
     if all(pushes):
-        return [], pushes[0]
-    left_profiles = [lp for lp, why in zip(left_profiles, pushes, strict=True) if not why]
+        return None, pushes[0], vertices
+    return [lp for lp, why in zip(profiles, pushes, strict=True) if not why], "", vertices
+
+
+def _tip_finish(st: _TipSetup, top: int, closure_method: str):
+    """Pair one tip choice's profiles best-first; keep those in form closure."""
+    report, pair, sample, z_a, span, motion = (
+        st.report,
+        st.pair,
+        st.sample,
+        st.z_a,
+        st.span,
+        st.motion,
+    )
+    part, theta_d = report.part, report.theta_d
+    z_ap, (x_left, x_right) = sample.z_ap, st.x_final
+    tip_kind, plate_gap = st.tip_kind, st.plate_gap
+    tip_setback = 0.0
+    if tip_kind == "dedicated":
+        tip_setback = _tip_setback(part, motion, x_right, theta_d, st.tip_z_lo, z_a)
+    left_profiles, right_profiles = st.left_profiles, st.right_profiles
     out = []
     tried = 0
     heap = [(-(left_profiles[0].length + right_profiles[0].length), 0, 0)]

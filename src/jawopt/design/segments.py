@@ -155,9 +155,12 @@ def usable_heights(
     return Intervals.of((lo, hi)).subtract(Intervals.from_spans(zip(run_lo, run_hi, strict=True)))
 
 
-def vertex_tracks(part: Part, motion: JawMotion, side: int, refine: int = 16):
+def vertex_tracks(part: Part, motion: JawMotion, side: int, refine: int = 16, vertices=None):
     """The part's vertices and the jaw's position on a grid ``refine`` times finer than the
     motion's samples (the jaw interpolated linearly between samples).
+
+    ``vertices`` may pass the rotated vertices of an earlier call on a motion with the
+    same angles (they depend on the angles only).
 
     Returns
     -------
@@ -168,7 +171,9 @@ def vertex_tracks(part: Part, motion: JawMotion, side: int, refine: int = 16):
     frac = np.linspace(0.0, 1.0, refine, endpoint=False)
     fine = (th[:-1, None] + frac[None, :] * np.diff(th)[:, None]).ravel()
     fine = np.concatenate([fine, th[-1:]])
-    return fine, np.interp(fine, th, jaw_x), rotated_vertices(part, fine)
+    if vertices is None or len(vertices) != len(fine):
+        vertices = rotated_vertices(part, fine)
+    return fine, np.interp(fine, th, jaw_x), vertices
 
 
 def candidate_segments(
@@ -177,14 +182,18 @@ def candidate_segments(
     theta_d: float,
     epsilon: float,
     *,
-    x_final_left: float,
-    x_final_right: float,
+    x_final_left: float | None,
+    x_final_right: float | None,
     min_height: float = 0.0,
+    vertices=None,
 ) -> list[CandidateSegment]:
-    """Every candidate segment of both jaws, ordered by jaw and height."""
+    """Every candidate segment of both jaws (of one, when the other's final position is
+    None), ordered by jaw and height.  ``vertices``: see :func:`vertex_tracks`."""
     out = []
     for side, jaw, x_final in ((-1, "L", x_final_left), (1, "R", x_final_right)):
-        tracks = vertex_tracks(part, motion, side)
+        if x_final is None:
+            continue
+        tracks = vertex_tracks(part, motion, side, vertices=vertices)
         for k in facing_edges(part, theta_d, side):
             e = edge_at(part, k, theta_d)
             sin = abs(e.b[1] - e.a[1]) / e.length  # contact length per unit of height
