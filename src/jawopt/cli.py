@@ -320,7 +320,16 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         f"{'lp':>10} {'hull':>10}  expected"
     )
     mismatches = 0
+    bar = sys.stderr.isatty()  # a progress bar on a terminal only
     for k, path in enumerate(files, 1):
+        if bar:
+            done = round(30 * (k - 1) / len(files))
+            print(
+                f"\r[{'#' * done}{'.' * (30 - done)}] {k}/{len(files)} solving {path.stem[:30]}",
+                end="",
+                file=sys.stderr,
+                flush=True,
+            )
         inst = _load(path)
         times = []
         for _ in range(args.repeat):
@@ -344,14 +353,14 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                 ok = abs(best.objective - exp["best_objective"]) <= 1e-3 * exp["best_objective"]
             status = "ok" if ok else "MISMATCH"
             mismatches += not ok
+        if bar:
+            print("\r\033[K", end="", file=sys.stderr, flush=True)  # clear the bar's line
         print(
             f"{path.stem:<24} {inst.part.n:>3} {statistics.median(times) * 1e3:>8.0f} "
             f"{len(result.designs):>7} {best.objective if best else float('nan'):>9.4g} "
             f"{verdicts[0]:>10} {verdicts[1]:>10}  {status}",
             flush=True,
         )
-        if sys.stderr.isatty():
-            print(f"\r[{k}/{len(files)}]", end="", file=sys.stderr, flush=True)
     print(f"\n{len(files)} instances, {mismatches} mismatches")
     return EXIT_FOUND_PROBLEM if mismatches else EXIT_OK
 
