@@ -97,6 +97,19 @@ def _build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_solve)
 
     p = sub.add_parser(
+        "serve",
+        help="run the web CAD tool (a page and a JSON API) on this machine",
+        description=(
+            "Serve the web CAD tool: draw a part, set its COM and friction, pick the poses, "
+            "design jaws and animate them. Listens on 127.0.0.1 unless told otherwise."
+        ),
+    )
+    p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
+    p.add_argument("--port", type=_positive_int, default=8000, help="port (default 8000)")
+    p.add_argument("--open", action="store_true", help="open the page in a browser")
+    p.set_defaults(run=_cmd_serve)
+
+    p = sub.add_parser(
         "bench",
         help="solve every instance in a folder and compare with the expected outcomes",
         description=(
@@ -292,6 +305,13 @@ def _cmd_solve(args: argparse.Namespace) -> int:
             f"{f'e_{d.pair[0]}/e_{d.pair[1]}':>15} {d.z_ap:>8.4g} "
             f"{f'{d.z_a:.4g} ± {d.tolerance:.3g}':>16}  {mods}"
         )
+    return EXIT_OK
+
+
+def _cmd_serve(args: argparse.Namespace) -> int:
+    from jawopt.web.app import serve
+
+    serve(args.host, args.port, open_browser=args.open)
     return EXIT_OK
 
 

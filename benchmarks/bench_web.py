@@ -1,0 +1,93 @@
+"""Load benchmark of the web API: concurrent clients designing 10-gons against a local server.
+
+Run: .venv/bin/python benchmarks/bench_web.py [--clients 8] [--requests 64] [--workers 2]
+
+Starts `jawopt serve` on a free loopback port (its default settings: solver worker
+processes, time limit), sends ``--requests`` POST /api/design requests for generated
+10-gons (a different seed each) from ``--clients`` threads, and prints p50/p95 latency and
+throughput.  Target (issue 6): p95 <= 300 ms on the reference machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import json
+import socket
+import statistics
+import subprocess
+import sys
+import time
+import urllib.request
+
+from jawopt.generate import random_instance
+from jawopt.io import dump_instance
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--clients", type=int, default=8)
+    ap.add_argument("--requests", type=int, default=64)
+    ap.add_argument("--n", type=int, default=10, help="vertices of the generated parts")
+    args = ap.parse_args()
+    port = free_port()
+    url = f"http://127.0.0.1:{port}"
+    server = subprocess.Popen(
+        [sys.executable, "-m", "jawopt", "serve", "--port", str(port)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        for _ in range(200):
+            try:
+                urllib.request.urlopen(url + "/api/health", timeout=1).read()
+                break
+            except OSError:
+                time.sleep(0.05)
+        bodies = [
+            json.dumps({"instance": json.loads(dump_instance(random_instance(args.n, seed=s)))})
+            for s in range(args.requests)
+        ]
+
+        def one(body: str) -> tuple[float, int]:
+            req = urllib.request.Request(
+                url + "/api/design",
+                data=body.encode(),
+                headers={"Content-Type": "application/json"},
+            )
+            t0 = time.perf_counter()
+            try:
+                with urllib.request.urlopen(req, timeout=120) as r:
+                    r.read()
+                    status = r.status
+            except urllib.error.HTTPError as e:
+                status = e.code
+            return time.perf_counter() - t0, status
+
+        one(bodies[0])  # warm the worker processes
+        t0 = time.perf_counter()
+        with concurrent.futures.ThreadPoolExecutor(args.clients) as pool:
+            results = list(pool.map(one, bodies))
+        wall = time.perf_counter() - t0
+    finally:
+        server.terminate()
+        server.wait(timeout=10)
+    lat = sorted(r[0] for r in results)
+    codes = sorted({r[1] for r in results})
+    p95 = lat[min(len(lat) - 1, round(0.95 * (len(lat) - 1)))]
+    print(
+        f"{args.requests} designs of {args.n}-gons from {args.clients} clients: "
+        f"p50 {statistics.median(lat) * 1e3:.0f} ms, p95 {p95 * 1e3:.0f} ms, "
+        f"max {lat[-1] * 1e3:.0f} ms, throughput {args.requests / wall:.1f} designs/s, "
+        f"HTTP statuses {codes} (target p95 <= 300 ms)"
+    )
+
+
+if __name__ == "__main__":
+    main()

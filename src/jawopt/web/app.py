@@ -1,0 +1,375 @@
+"""The web CAD tool's server: one static page and a JSON API over the engine.
+
+A thin layer: every request is validated by the instance schema (pydantic), solved by
+:func:`jawopt.design.design_jaws` in a worker process (off the event loop, with a time
+limit), and answered as JSON.  Nothing is written to disk; only the package's own static
+files and the bundled example instances are served.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import concurrent.futures
+import contextlib
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.responses import FileResponse, JSONResponse, Response
+from fastapi.staticfiles import StaticFiles
+from pydantic import BaseModel, Field
+
+from jawopt.errors import (
+    InstanceFormatError,
+    InvalidFrictionError,
+    InvalidPartError,
+    InvalidRotationError,
+    JawoptError,
+    UnstablePoseError,
+)
+from jawopt.io import load_instance_text
+
+__all__ = ["ServerConfig", "create_app"]
+
+STATIC = Path(__file__).resolve().parent / "static"
+EXAMPLES = Path(__file__).resolve().parents[3] / "instances"
+
+
+@dataclass(frozen=True)
+class ServerConfig:
+    """Limits of the web API (each reported to the user in words when hit).
+
+    Attributes
+    ----------
+    max_body_bytes : int, largest request body accepted
+    max_vertices : int, most outline vertices per part
+    max_top : int, most designs per request
+    solve_timeout : float, seconds a design may take before the request gets a 504
+    workers : int, solver processes (concurrent solves); 0 runs solves in threads
+    examples : Path, folder of bundled instances served by /api/examples
+    """
+
+    max_body_bytes: int = 64 * 1024
+    max_vertices: int = 64
+    max_top: int = 20
+    solve_timeout: float = 20.0
+    workers: int = 2
+    examples: Path = EXAMPLES
+
+
+class DesignRequest(BaseModel):
+    """POST /api/design: an instance document and how many designs to return."""
+
+    instance: dict[str, Any] = Field(..., description="a jawopt-instance document")
+    top: int = Field(5, ge=1, description="designs to return")
+    closure: str = Field("lp", pattern="^(lp|hull)$", description="form-closure backend")
+    options: dict[str, float | int] = Field(
+        default_factory=dict,
+        description="manufacturing options: min_module_height, min_gap, max_modules, tip_margin",
+    )
+
+
+class ApiError(Exception):
+    def __init__(self, status: int, field: str, message: str):
+        super().__init__(message)
+        self.status, self.field, self.message = status, field, message
+
+
+_FIELDS = {
+    InvalidPartError: "vertices",
+    UnstablePoseError: "initial_edge",
+    InvalidRotationError: "rotation_deg",
+    InvalidFrictionError: "friction",
+}
+
+
+def _instance(doc: dict[str, Any], config: ServerConfig):
+    """Validate an instance document; ApiError (422, field, message) when it is bad."""
+    vertices = doc.get("vertices")
+    if isinstance(vertices, list) and len(vertices) > config.max_vertices:
+        raise ApiError(
+            422,
+            "vertices",
+            f"vertices: at most {config.max_vertices} vertices per part on this server, got "
+            f"{len(vertices)}; simplify the outline or run jawopt locally",
+        )
+    try:
+        text = json.dumps(doc, allow_nan=False)
+    except ValueError:  # a NaN or infinity from the client
+        raise ApiError(
+            422, "instance", "instance: every number must be finite (no NaN or infinity)"
+        ) from None
+    try:
+        inst = load_instance_text(text, source="instance")
+    except InstanceFormatError as exc:
+        first = exc.problems[0] if exc.problems else str(exc)
+        parts = [p.strip() for p in first.split(":")]
+        if parts and parts[0] == "(document)" and len(parts) > 2:
+            parts = parts[1:]  # a check across fields names its field after the marker
+        field = parts[0].split(".")[0] if parts and parts[0] else "instance"
+        raise ApiError(422, field, "; ".join(exc.problems) or str(exc)) from None
+    except JawoptError as exc:
+        field = next((f for cls, f in _FIELDS.items() if isinstance(exc, cls)), "instance")
+        raise ApiError(422, field, str(exc).removeprefix("instance: ")) from None
+    try:
+        _ = inst.rotation  # validated lazily: ask now
+    except JawoptError as exc:
+        raise ApiError(422, "rotation_deg", str(exc)) from None
+    return inst
+
+
+class PartRequest(BaseModel):
+    """POST /api/part: an outline and (optionally) its centre of mass."""
+
+    vertices: list[list[float]] = Field(..., description="outline corners (x, z), in order")
+    com: list[float] | None = Field(None, description="centre of mass; default the centroid")
+
+
+def _part_info(req: PartRequest, config: ServerConfig) -> dict[str, Any]:
+    import warnings
+
+    import numpy as np
+
+    from jawopt.part import Part
+    from jawopt.poses import place_on_edge, stable_poses
+
+    v = req.vertices
+    if len(v) > config.max_vertices:
+        raise ApiError(
+            422,
+            "vertices",
+            f"vertices: at most {config.max_vertices} vertices per part on this server, got "
+            f"{len(v)}; simplify the outline or run jawopt locally",
+        )
+    if any(len(q) != 2 or not all(math.isfinite(c) for c in q) for q in v):
+        raise ApiError(422, "vertices", "vertices: expected finite (x, z) pairs")
+    com = req.com
+    if com is not None and (len(com) != 2 or not all(math.isfinite(c) for c in com)):
+        raise ApiError(422, "com", f"com: expected a finite point (x, z), got {com}")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # dropped collinear vertices: reported below
+            part = Part.from_vertices(np.array(v, dtype=float), com)
+    except JawoptError as exc:
+        field = "com" if "com" in str(exc).split(":", 1)[0].lower() else "vertices"
+        raise ApiError(422, field, str(exc)) from None
+    poses = []
+    for pose in stable_poses(part):
+        placed = place_on_edge(part, pose.edge)
+        length = float(placed.vertices[1][0])
+        poses.append(
+            {
+                "edge": part.input_edge(pose.edge)[0],
+                "placed": [[round(float(x), 9), round(float(z), 9)] for x, z in placed.vertices],
+                "com": [round(float(c), 9) for c in placed.com],
+                "support_length": round(length, 9),
+                "theta_t_deg": round(
+                    math.degrees(math.pi / 2 - math.atan2(placed.com[1], placed.com[0])), 6
+                ),
+                "ccw_limit_deg": round(math.degrees(placed.exterior_angle(0)), 6),
+                "cw_limit_deg": round(math.degrees(placed.exterior_angle(1)), 6),
+                "com_fraction": round(pose.com_fraction, 6),
+            }
+        )
+    return {"n": part.n, "n_input": len(v), "poses": poses}
+
+
+_OPTIONS = ("min_module_height", "min_gap", "max_modules", "tip_margin")
+
+
+def _design_options(raw: dict[str, Any]):
+    from jawopt.design import DesignOptions
+
+    unknown = sorted(set(raw) - set(_OPTIONS))
+    if unknown:
+        raise ApiError(
+            422, "options", f"options: unknown {unknown}; expected some of {list(_OPTIONS)}"
+        )
+    if "max_modules" in raw and float(raw["max_modules"]) != int(raw["max_modules"]):
+        raise ApiError(
+            422,
+            "options",
+            f"options.max_modules: expected a whole number, got {raw['max_modules']}",
+        )
+    values = {k: (int(v) if k == "max_modules" else float(v)) for k, v in raw.items()}
+    try:
+        return DesignOptions(**values)
+    except ValueError as exc:
+        raise ApiError(422, "options", f"options: {exc}") from None
+
+
+def _solve(doc: dict[str, Any], top: int, closure: str, options: dict[str, Any]) -> dict[str, Any]:
+    """Runs in a worker: design jaws and the drawing of every design."""
+    from jawopt.design import design_jaws, result_to_dict
+    from jawopt.design.scene import design_scene, part_scene
+
+    inst = load_instance_text(json.dumps(doc), source="instance")
+    result = design_jaws(inst, top=top, closure_method=closure, options=_design_options(options))
+    return {
+        "result": result_to_dict(result, instance_name=inst.name),
+        "part": part_scene(result),
+        "scenes": [design_scene(result, k) for k in range(len(result.designs))],
+    }
+
+
+def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
+    """The FastAPI app (OpenAPI schema at /openapi.json, docs at /docs)."""
+    pool: dict[str, Any] = {}
+
+    @contextlib.asynccontextmanager
+    async def lifespan(_app):
+        yield
+        if "pool" in pool:  # the solver processes end with the server
+            pool.pop("pool").shutdown(wait=False, cancel_futures=True)
+
+    app = FastAPI(
+        title="jawopt",
+        description="Design gripper jaws that topple a part into a desired orientation and "
+        "hold it in form closure.",
+        version=_version(),
+        lifespan=lifespan,
+    )
+
+    def executor():
+        if "pool" not in pool:
+            pool["pool"] = (
+                concurrent.futures.ProcessPoolExecutor(max_workers=config.workers)
+                if config.workers > 0
+                else concurrent.futures.ThreadPoolExecutor(max_workers=2)
+            )
+        return pool["pool"]
+
+    @app.middleware("http")
+    async def limits_and_headers(request: Request, call_next):
+        length = request.headers.get("content-length")
+        if length is not None and (not length.isdigit() or int(length) > config.max_body_bytes):
+            return _error(
+                413,
+                "body",
+                f"request body: at most {config.max_body_bytes} bytes, got {length}; send one "
+                "instance at a time",
+            )
+        response = await call_next(request)
+        response.headers["Content-Security-Policy"] = (
+            "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
+            "connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'"
+        )
+        response.headers["X-Content-Type-Options"] = "nosniff"
+        return response
+
+    @app.exception_handler(ApiError)
+    async def _api_error(request: Request, exc: ApiError):
+        return _error(exc.status, exc.field, exc.message)
+
+    @app.get("/", include_in_schema=False)
+    async def index() -> FileResponse:
+        return FileResponse(STATIC / "index.html", media_type="text/html")
+
+    app.mount("/static", StaticFiles(directory=STATIC), name="static")
+
+    @app.get("/api/health")
+    async def health() -> dict[str, Any]:
+        """Liveness, and the limits this server applies."""
+        return {
+            "status": "ok",
+            "version": _version(),
+            "limits": {
+                "max_body_bytes": config.max_body_bytes,
+                "max_vertices": config.max_vertices,
+                "max_top": config.max_top,
+                "solve_timeout_s": config.solve_timeout,
+                "workers": config.workers,
+            },
+        }
+
+    @app.get("/api/examples")
+    async def examples() -> list[dict[str, Any]]:
+        """The bundled example instances (name, vertex count, description)."""
+        out = []
+        for name, path in _example_files(config).items():
+            doc = json.loads(path.read_text(encoding="utf-8"))
+            out.append(
+                {"name": name, "n": len(doc["vertices"]), "description": doc.get("description", "")}
+            )
+        return out
+
+    @app.get("/api/examples/{name}")
+    async def example(name: str) -> dict[str, Any]:
+        """One bundled instance document, by name (as listed by /api/examples)."""
+        files = _example_files(config)
+        if name not in files:
+            raise ApiError(404, "example", f"example: no bundled instance named {name!r}")
+        return json.loads(files[name].read_text(encoding="utf-8"))
+
+    @app.post("/api/part")
+    async def part(req: PartRequest) -> dict[str, Any]:
+        """Validate an outline and COM and list the stable poses in 'Next stable pose'
+        order, each with the part placed on it (support edge renumbered 0, pivot at the
+        origin), its θ_t and the rotation limits each way."""
+        return _part_info(req, config)
+
+    @app.post("/api/design")
+    async def design(req: DesignRequest) -> dict[str, Any]:
+        """Design jaws: the ranked designs with their drawings, or the diagnosis."""
+        if req.top > config.max_top:
+            raise ApiError(
+                422, "top", f"top: at most {config.max_top} designs per request, got {req.top}"
+            )
+        _instance(req.instance, config)
+        _design_options(req.options)
+        loop = asyncio.get_running_loop()
+        future = loop.run_in_executor(
+            executor(), _solve, req.instance, req.top, req.closure, req.options
+        )
+        try:
+            return await asyncio.wait_for(future, timeout=config.solve_timeout)
+        except TimeoutError:
+            raise ApiError(
+                504,
+                "design",
+                f"design: no answer within the server's limit of {config.solve_timeout:g} s; "
+                "try a part with fewer vertices, or run jawopt locally",
+            ) from None
+        except concurrent.futures.process.BrokenProcessPool:
+            pool.pop("pool", None)
+            raise ApiError(
+                503, "design", "design: the solver process stopped; please try again"
+            ) from None
+
+    return app
+
+
+def _example_files(config: ServerConfig) -> dict[str, Path]:
+    folder = config.examples
+    if not folder.is_dir():
+        return {}
+    return {p.stem: p for p in sorted(folder.glob("*.json")) if p.is_file()}
+
+
+def _error(status: int, field: str, message: str) -> Response:
+    return JSONResponse(status_code=status, content={"error": {"field": field, "message": message}})
+
+
+def _version() -> str:
+    from jawopt import __version__
+
+    return __version__
+
+
+def serve(host: str = "127.0.0.1", port: int = 8000, open_browser: bool = False) -> None:
+    """Run the app under uvicorn (blocking)."""
+    import uvicorn
+
+    url = f"http://{host}:{port}/"
+    if host not in ("127.0.0.1", "localhost", "::1"):
+        print(f"jawopt serve: listening on {host} — reachable from other machines", flush=True)
+    print(f"jawopt serve: {url}", flush=True)
+    if open_browser:
+        import threading
+        import webbrowser
+
+        threading.Timer(1.0, lambda: webbrowser.open(url)).start()
+    uvicorn.run(create_app(), host=host, port=port, log_level="warning")

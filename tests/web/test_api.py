@@ -1,0 +1,177 @@
+"""Every endpoint of the web API, with bad input, the limits and the time limit."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from fastapi.testclient import TestClient
+
+from jawopt.web import ServerConfig, create_app
+
+from ..conftest import ROOT
+
+SQUARE = json.loads((ROOT / "instances" / "square.json").read_text(encoding="utf-8"))
+
+
+@pytest.fixture(scope="module")
+def client():
+    with TestClient(create_app(ServerConfig(workers=0, solve_timeout=60.0))) as c:
+        yield c
+
+
+def err(response):
+    body = response.json()
+    assert set(body) == {"error"} and set(body["error"]) == {"field", "message"}
+    return body["error"]
+
+
+def test_page_and_static_files_with_a_content_security_policy(client):
+    r = client.get("/")
+    assert r.status_code == 200 and "text/html" in r.headers["content-type"]
+    assert "script-src 'self'" in r.headers["content-security-policy"]
+    assert "<script" in r.text and "<script>" not in r.text  # no inline script
+    assert client.get("/static/app.js").status_code == 200
+    assert client.get("/static/style.css").status_code == 200
+
+
+@pytest.mark.parametrize(
+    "path",
+    [
+        "/static/../app.py",
+        "/static/%2e%2e/app.py",
+        "/static/..%2F..%2F..%2Fpyproject.toml",
+        "/api/examples/..%2F..%2Fpyproject",
+        "/api/examples/%2e%2e",
+    ],
+)
+def test_path_traversal_is_refused(client, path):
+    r = client.get(path)
+    assert r.status_code == 404
+    assert "jawopt" not in r.text or "error" in r.text
+
+
+def test_openapi_schema_is_published(client):
+    schema = client.get("/openapi.json").json()
+    assert {"/api/health", "/api/examples", "/api/part", "/api/design"} <= set(schema["paths"])
+
+
+def test_health_reports_the_limits(client):
+    body = client.get("/api/health").json()
+    assert body["status"] == "ok"
+    assert body["limits"]["max_vertices"] == 64 and body["limits"]["max_top"] == 20
+
+
+def test_examples_list_and_fetch(client):
+    names = [e["name"] for e in client.get("/api/examples").json()]
+    assert "square" in names and "triangle-obtuse" in names
+    doc = client.get("/api/examples/square").json()
+    assert doc["vertices"] == SQUARE["vertices"]
+    r = client.get("/api/examples/nonexistent")
+    assert r.status_code == 404 and "no bundled instance" in err(r)["message"]
+
+
+def test_part_lists_stable_poses_placed(client):
+    body = client.post("/api/part", json={"vertices": SQUARE["vertices"]}).json()
+    assert [p["edge"] for p in body["poses"]] == [0, 3, 2, 1]
+    first = body["poses"][0]
+    assert first["placed"][0] == [0.0, 0.0] and first["theta_t_deg"] == pytest.approx(45)
+    assert first["ccw_limit_deg"] == pytest.approx(90)
+
+
+@pytest.mark.parametrize(
+    ("body", "field", "words"),
+    [
+        ({"vertices": [[0, 0], [1, 0]]}, "vertices", "at least 3"),
+        ({"vertices": [[0, 0], [2, 0], [1, 0.2], [1, 2]]}, "vertices", "convex"),
+        ({"vertices": [[0, 0], [1, 0], [0, 1]], "com": [5, 5]}, "com", "com"),
+        ({"vertices": [[0, 0]] * 65}, "vertices", "at most 64"),
+        ({"vertices": "square"}, None, None),
+    ],
+)
+def test_part_rejects_bad_outlines(client, body, field, words):
+    r = client.post("/api/part", json=body)
+    assert r.status_code == 422
+    if field is not None:
+        e = err(r)
+        assert e["field"] == field and words in e["message"]
+
+
+def test_design_returns_ranked_designs_with_drawings(client):
+    r = client.post("/api/design", json={"instance": SQUARE, "top": 2})
+    assert r.status_code == 200
+    body = r.json()
+    assert body["result"]["status"] == "designs"
+    assert len(body["scenes"]) == len(body["result"]["designs"]) >= 1
+    scene = body["scenes"][0]
+    assert scene["left"]["modules"] and scene["right"]["modules"]
+    assert {f["phase"] for f in scene["frames"]} >= {"approach", "topple", "close"}
+    # the final frame puts the jaws at their final positions
+    assert scene["frames"][-1]["left"] == pytest.approx(scene["left"]["final"])
+    assert scene["frames"][-1]["right"] == pytest.approx(scene["right"]["final"])
+
+
+def test_design_without_solution_gives_the_reason(client):
+    doc = json.loads((ROOT / "instances" / "triangle-obtuse.json").read_text(encoding="utf-8"))
+    body = client.post("/api/design", json={"instance": doc}).json()
+    assert body["result"]["status"] == "no design" and "Thales" in body["result"]["diagnosis"]
+    assert body["part"]["thales"]["apex_inside"] is True and body["scenes"] == []
+
+
+@pytest.mark.parametrize(
+    ("change", "field", "words"),
+    [
+        (
+            {"friction": {"table_max_deg": 10, "jaw_min_deg": 20, "jaw_max_deg": 10}},
+            "friction",
+            "jaw_max",
+        ),
+        ({"rotation_deg": 170}, "rotation_deg", "at most"),
+        ({"rotation_deg": 0}, "rotation_deg", "non-zero"),
+        ({"initial_edge": 9}, "initial_edge", "initial_edge"),
+        ({"vertices": [[0, 0], [1, 0], [1, 1], [0, 1]] * 20}, "vertices", "at most 64"),
+        ({"epsilon": -1}, "epsilon", "epsilon"),
+    ],
+)
+def test_design_rejects_bad_instances_naming_the_field(client, change, field, words):
+    doc = {**SQUARE, **change}
+    r = client.post("/api/design", json={"instance": doc})
+    assert r.status_code == 422, r.text
+    e = err(r)
+    assert e["field"] == field and words in e["message"], e
+
+
+@pytest.mark.parametrize(
+    ("extra", "field"),
+    [
+        ({"top": 21}, "top"),
+        ({"options": {"max_modules": 0}}, "options"),
+        ({"options": {"colour": 1}}, "options"),
+    ],
+)
+def test_design_limits_and_options(client, extra, field):
+    r = client.post("/api/design", json={"instance": SQUARE, **extra})
+    assert r.status_code == 422 and err(r)["field"] == field
+
+
+def test_non_finite_numbers_are_refused(client):
+    text = json.dumps({"instance": SQUARE}).replace("40.0", "NaN", 1)
+    r = client.post("/api/design", content=text, headers={"content-type": "application/json"})
+    assert r.status_code == 422
+
+
+def test_request_body_limit():
+    with TestClient(create_app(ServerConfig(workers=0, max_body_bytes=1000))) as c:
+        r = c.post("/api/design", json={"instance": SQUARE, "pad": "x" * 2000})
+    assert r.status_code == 413 and "at most 1000 bytes" in err(r)["message"]
+
+
+def test_solve_time_limit_answers_504():
+    with TestClient(create_app(ServerConfig(workers=0, solve_timeout=0.01))) as c:
+        r = c.post("/api/design", json={"instance": SQUARE})
+    assert r.status_code == 504 and "limit of 0.01 s" in err(r)["message"]
+
+
+def test_no_endpoint_writes(client):
+    paths = client.get("/openapi.json").json()["paths"]
+    assert all(set(ops) <= {"get", "post"} for ops in paths.values())
