@@ -89,7 +89,6 @@ def test_draw_a_pentagon_and_drag_its_com(page):
     drag_world(page, (moved, z0 + 4), (x0 + 400, z0))
     assert "cannot leave the part" in page.inner_text("#com-msg")
     assert float(com.get_attribute("data-x")) < x0 + 60
-    page.errors.clear()
 
 
 def test_cycle_the_stable_poses(page):
@@ -159,6 +158,14 @@ def test_permalink_restores_the_state(page, browser, server):
     assert not errors
 
 
+def test_a_crossing_side_is_flagged_while_drawing(page):
+    for x, z in [(-30, 5), (30, 5), (0, 40), (0, 1)]:
+        click_world(page, x, z)
+    assert "crosses the outline" in page.inner_text("#part-msg")
+    page.click("#undo")
+    assert page.locator("[data-role=vertex]").count() == 3
+
+
 def test_non_convex_outline_offers_its_hull(page):
     draw(page, [(-30, 5), (30, 5), (30, 40), (0, 15), (-30, 40)], placed=False)
     assert "not convex" in page.inner_text("#part-msg")
@@ -179,7 +186,9 @@ def test_empty_friction_range_is_reported_next_to_friction(page):
     assert "jaw_max" in page.inner_text("#friction-msg")
     assert part_points(page) == before  # the drawing and settings stay
     assert page.input_value("#mu-t-min") == "20"
-    page.errors.clear()  # the 422 shows up as a failed fetch in the console
+    # Chromium logs the 422 answer itself as a console error; nothing else may appear
+    assert all("status of 422" in e for e in page.errors), page.errors
+    page.errors.clear()
 
 
 def test_no_design_shows_the_reason_and_the_thales_circle(page):

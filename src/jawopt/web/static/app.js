@@ -276,6 +276,14 @@ function onCanvasClick(evt) {
   v.push([round(p[0], 3), round(p[1], 3)]);
   invalidateDesign();
   drawPart(); updatePermalink();
+  // live feedback while drawing: the open outline must not cross itself
+  const n = v.length;
+  for (let i = 0; i + 1 < n - 2; i++) {
+    if (segmentsCross(v[i], v[i + 1], v[n - 2], v[n - 1])) {
+      showError("vertices", "vertices: the last side crosses the outline; Undo it, or close and use the convex hull");
+      break;
+    }
+  }
 }
 
 function checkOutline() {
