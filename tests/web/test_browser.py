@@ -205,3 +205,16 @@ def test_downloads_the_instance(page):
         page.click("#dl-instance")
     doc = json.loads(Path(info.value.path()).read_text(encoding="utf-8"))
     assert doc["format"] == "jawopt-instance" and len(doc["vertices"]) == 4
+
+
+def test_drag_a_vertex_to_edit_the_outline(page):
+    load_example(page, "square")  # stored rotation 68°: the handles sit on the ghost
+    drag_world(page, (40, 40), (46, 44))
+
+    def ghost():
+        pts = page.get_attribute("[data-role=ghost]", "points") or ""
+        return [tuple(map(float, p.split(","))) for p in pts.split()]
+
+    wait_until(page, lambda: any(abs(x - 46) < 0.6 and abs(z - 44) < 0.6 for x, z in ghost()))
+    assert page.inner_text("#part-msg") == ""  # still convex
+    assert page.get_attribute("[data-role=part]", "data-rotation") == "68"  # kept

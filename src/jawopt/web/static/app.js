@@ -182,7 +182,7 @@ function drawPart() {
     el("path", { d: `M${com[0] - u * 2.2},${com[1]} h${u * 4.4} M${com[0]},${com[1] - u * 2.2} v${u * 4.4}`, stroke: "#1d2733", "stroke-width": u * 0.4 }, c);
     c.addEventListener("pointerdown", startComDrag);
   }
-  if (state.rotation === 0 || state.mode === "draw") {
+  {  // vertex handles on the resting outline (the ghost when the part is turned)
     v.forEach((p, k) => {
       const m = el("circle", { cx: p[0], cy: p[1], r: u * 1.6, fill: k === 0 && state.mode === "draw" ? "#1f6feb" : "#fff", stroke: "#1f6feb", "stroke-width": u * 0.5, "data-role": "vertex", "data-index": k }, h);
       m.addEventListener("pointerdown", (e) => startVertexDrag(e, k));
@@ -328,7 +328,13 @@ async function placePart(edge) {
     state.poses = info.poses;
     let k = info.poses.findIndex((p) => p.edge === edge);
     if (k < 0) { k = 0; if (info.poses.length) note("vertices", `edge ${edge} is not a stable pose; showing the part on edge ${info.poses[0].edge}`); }
+    const keep = k === info.poses.findIndex((p) => p.edge === edge) ? state.rotation : 0;
     setPose(k, false);
+    const pose = state.poses[k];
+    if (pose && keep && keep <= pose.ccw_limit_deg && -keep <= pose.cw_limit_deg) {
+      state.rotation = keep;  // editing the outline keeps the desired rotation
+      drawPart(); updatePermalink();
+    }
   } catch (e) {
     showError(e.field || "vertices", e.message);
   }
