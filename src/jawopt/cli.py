@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from jawopt._version import __version__
-from jawopt.errors import JawoptError
+from jawopt.errors import InstanceFormatError, JawoptError
 from jawopt.instance import Instance
 from jawopt.io import load_instance
 from jawopt.io.schema import instance_json_schema
@@ -95,6 +95,51 @@ def _build_parser() -> argparse.ArgumentParser:
         "the instance's units (default 1%% of the part's size)",
     )
     p.set_defaults(run=_cmd_solve)
+
+    p = sub.add_parser(
+        "render",
+        help="draw a design: one picture, a strip of the motion, an animated GIF, or plots",
+        description=(
+            "Draw design K of FILE: the final grasp (default), the pose at --theta-deg, a strip "
+            "of --frames pictures over the motion, or (.gif) an animation; --functions draws the "
+            "rolling and jamming functions of the design's tip pair, --intervals the feasible "
+            "toppling-tip heights over θ. The output format follows -o's suffix."
+        ),
+    )
+    p.add_argument("file", metavar="FILE", type=Path)
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT")
+    p.add_argument("--design", type=_positive_int, default=1, help="design rank (default 1)")
+    p.add_argument("--theta-deg", type=float, default=None, help="draw the pose at this θ")
+    p.add_argument(
+        "--frames", type=_positive_int, default=None, help="a strip (or GIF) of N frames"
+    )
+    p.add_argument("--functions", action="store_true", help="plot H and J for the design's tips")
+    p.add_argument("--intervals", action="store_true", help="plot the feasible z_A per angle")
+    p.set_defaults(run=_cmd_render)
+
+    p = sub.add_parser(
+        "export",
+        help="write a design for making: DXF profiles, STL solids, SVG drawing, JSON",
+        description=(
+            "Write design K of FILE: --dxf (each jaw's profile, plate and modules on named "
+            "layers, in the instance's units), --stl (each jaw extruded to --thickness), --svg "
+            "(the drawing), --json (the design result)."
+        ),
+    )
+    p.add_argument("file", metavar="FILE", type=Path)
+    p.add_argument("--design", type=_positive_int, default=1, help="design rank (default 1)")
+    p.add_argument("--dxf", type=Path, metavar="OUT.dxf")
+    p.add_argument("--stl", type=Path, metavar="OUT.stl")
+    p.add_argument("--svg", type=Path, metavar="OUT.svg")
+    p.add_argument("--json", type=Path, metavar="OUT.json")
+    p.add_argument(
+        "--thickness", type=_length, default=None, help="STL extrusion (default 20%% of the part)"
+    )
+    p.add_argument(
+        "--separate", action="store_true", help="one STL file per jaw (OUT-L.stl, OUT-R.stl)"
+    )
+    p.add_argument("--made", default=None, help="date of making for the DXF title block")
+    p.set_defaults(run=_cmd_export)
 
     p = sub.add_parser(
         "serve",
@@ -305,6 +350,110 @@ def _cmd_solve(args: argparse.Namespace) -> int:
             f"{f'e_{d.pair[0]}/e_{d.pair[1]}':>15} {d.z_ap:>8.4g} "
             f"{f'{d.z_a:.4g} ± {d.tolerance:.3g}':>16}  {mods}"
         )
+    return EXIT_OK
+
+
+def _solved(path: Path, rank: int, need_design: bool = True):
+    from jawopt.design import design_jaws
+
+    inst = _load(path)
+    result = design_jaws(inst, top=max(rank, 5))
+    if need_design and not result.designs:
+        raise InstanceFormatError(f"{path}: no design to draw or export: {result.diagnosis()}")
+    if need_design and rank > len(result.designs):
+        raise InstanceFormatError(
+            f"--design: expected a rank from 1 to {len(result.designs)}, got {rank}"
+        )
+    return inst, result
+
+
+def _cmd_render(args: argparse.Namespace) -> int:
+    from jawopt.exports import drawing
+
+    suffix = args.output.suffix.lower()
+    allowed = (".gif",) if args.frames and suffix == ".gif" else (".svg", ".png", ".pdf", ".gif")
+    if suffix not in allowed:
+        raise InstanceFormatError(
+            f"-o: expected a .svg, .png, .pdf or .gif file name, got {str(args.output)!r}"
+        )
+    inst, result = _solved(args.file, args.design)
+    k = args.design - 1
+    d = result.designs[k]
+    f = inst.friction
+    pair = next(
+        p
+        for p in result.report.pairs
+        if (result.report.label(p.i), result.report.label(p.j)) == d.pair
+    )
+    if args.functions or args.intervals:
+        from jawopt.plots import plot_geometric_functions, plot_tip_intervals
+
+        friction = {"mu_s_max": f.mu_s_max, "mu_t_min": f.mu_t_min, "mu_t_max": f.mu_t_max}
+        if args.functions:
+            plot_geometric_functions(
+                result.report,
+                pair,
+                args.output,
+                epsilon=inst.epsilon,
+                tips=(d.z_ap, d.z_a, d.tolerance),
+                **friction,
+            )
+        else:
+            plot_tip_intervals(
+                result.report,
+                pair,
+                args.output,
+                z_ap=d.z_ap,
+                z_a=d.z_a,
+                epsilon=inst.epsilon,
+                **friction,
+            )
+    elif suffix == ".gif":
+        drawing.render_gif(result, args.output, design=k, frames=args.frames or 40)
+    elif args.frames:
+        drawing.render_strip(result, args.output, design=k, frames=args.frames)
+    else:
+        try:
+            drawing.render(result, args.output, design=k, theta_deg=args.theta_deg)
+        except ValueError as exc:
+            raise InstanceFormatError(f"--{exc}") from None
+    print(f"wrote {args.output}")
+    return EXIT_OK
+
+
+def _cmd_export(args: argparse.Namespace) -> int:
+    from jawopt.design import result_to_json
+    from jawopt.exports import drawing, write_dxf, write_stl
+
+    if not any((args.dxf, args.stl, args.svg, args.json)):
+        raise InstanceFormatError("export: expected at least one of --dxf, --stl, --svg, --json")
+    for flag, path, suffix in (
+        ("--dxf", args.dxf, ".dxf"),
+        ("--stl", args.stl, ".stl"),
+        ("--svg", args.svg, ".svg"),
+        ("--json", args.json, ".json"),
+    ):
+        if path is not None and path.suffix.lower() != suffix:
+            raise InstanceFormatError(f"{flag}: expected a {suffix} file name, got {str(path)!r}")
+    inst, result = _solved(args.file, args.design)
+    k = args.design - 1
+    name = inst.name or args.file.stem
+    if args.dxf:
+        n = write_dxf(
+            result, args.dxf, design=k, instance_name=name, units=inst.units, made=args.made
+        )
+        print(f"wrote {args.dxf} ({n} entities)")
+    if args.stl:
+        for p in write_stl(
+            result, args.stl, design=k, thickness=args.thickness, separate=args.separate
+        ):
+            print(f"wrote {p}")
+    if args.svg:
+        drawing.render(result, args.svg, design=k)
+        print(f"wrote {args.svg}")
+    if args.json:
+        args.json.write_text(result_to_json(result, instance_name=name), encoding="utf-8")
+        print(f"wrote {args.json}")
     return EXIT_OK
 
 

@@ -11,7 +11,7 @@ from jawopt.mechanics.analysis import ToppleReport, geometric_functions
 from jawopt.mechanics.contacts import edge_at
 from jawopt.mechanics.feasible import PairFeasibility
 
-__all__ = ["plot_geometric_functions"]
+__all__ = ["plot_geometric_functions", "plot_tip_intervals"]
 
 
 def plot_geometric_functions(
@@ -25,8 +25,11 @@ def plot_geometric_functions(
     epsilon: float = 0.0,
     samples: int = 121,
     title: str = "",
+    tips: tuple[float, float, float] | None = None,
 ) -> None:
     """Draw H_j(θ) and J_j(θ) against θ with the chosen tip heights, like the paper's figures.
+
+    ``tips`` = (z_A′, z_A, tolerance) draws a design's tips instead of the pair's best.
 
     The curves are drawn at the chosen z_A′ (the best sample, or the lowest candidate)
     over [0, θ_end]; the band between the lowest and highest usable heights of e_j is
@@ -37,10 +40,10 @@ def plot_geometric_functions(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    best = pair.best()
+    best = tips if tips is not None else pair.best()
     sample = None
     if best is not None:
-        sample = next(s for s in pair.samples if s.z_ap == best[0])
+        sample = next((s for s in pair.samples if s.z_ap == best[0]), None)
     elif pair.samples:
         sample = pair.samples[0]
     z_ap = best[0] if best else (pair.z_ap_candidates.lo if not pair.z_ap_candidates.empty else 0.0)
@@ -92,6 +95,77 @@ def plot_geometric_functions(
         or (f"A′ on e_{report.label(pair.i)} at z_A′ = {z_ap:.4g}, A on e_{report.label(pair.j)}")
     )
     ax.legend(loc="best", fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def plot_tip_intervals(
+    report: ToppleReport,
+    pair: PairFeasibility,
+    path: str | os.PathLike[str],
+    *,
+    z_ap: float,
+    mu_s_max: float,
+    mu_t_min: float,
+    mu_t_max: float,
+    epsilon: float = 0.0,
+    samples: int = 91,
+    z_a: float | None = None,
+) -> None:
+    """The feasible toppling-tip heights at each θ for one pushing-tip height: per angle,
+    the usable part of e_j that lies in the rolling set at every sampled jaw friction and
+    outside the wedge and pinch sets (the sets the analysis intersects over θ).  Their
+    intersection over the driven phase — the design's feasible span — is shaded across."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from jawopt.mechanics.functions import TipPair, pinch_sets, rolling_sets, wedge_sets
+    from jawopt.mechanics.intervals import Intervals
+
+    sample = min(pair.samples, key=lambda s: abs(s.z_ap - z_ap)) if pair.samples else None
+    th_end = sample.theta_end if sample else report.theta_d
+    thetas = np.linspace(0.0, max(th_end - 1e-6, 0.0), samples)
+    mus = sorted({mu_t_min, mu_t_max, 0.5 * (mu_t_min + mu_t_max)})
+    rolls = [
+        rolling_sets(TipPair(report.part, pair.i, pair.j, mu_s_max, m), thetas, z_ap) for m in mus
+    ]
+    worst = TipPair(report.part, pair.i, pair.j, mu_s_max, mu_t_max)
+    wedges = wedge_sets(worst, thetas, z_ap)
+    pinches = pinch_sets(worst, thetas, z_ap)
+    fig, ax = plt.subplots(figsize=(7.5, 4.6), dpi=120)
+    deg = np.degrees(thetas)
+    width = (deg[1] - deg[0]) * 0.8 if len(deg) > 1 else 1.0
+    for k, t in enumerate(thetas):
+        lo, hi = edge_at(report.part, pair.j, float(t)).heights(epsilon)
+        f = Intervals.of((max(lo, 0.0), hi)) if hi >= max(lo, 0.0) else Intervals()
+        for r in rolls:
+            f = f.intersect(r[k])
+        f = f.subtract(wedges[k]).subtract(pinches[k])
+        for a, b in f:
+            ax.add_patch(
+                plt.Rectangle(
+                    (deg[k] - width / 2, a), width, max(b - a, 1e-9), color="#6fa8dc", lw=0
+                )
+            )
+    if sample is not None:
+        for a, b in sample.z_a:
+            ax.axhspan(a, b, color="#27ae60", alpha=0.15, lw=0)
+    if z_a is not None:
+        ax.axhline(z_a, color="#27ae60", lw=1.5, label=f"z_A = {z_a:.4g}")
+        ax.legend(loc="best", fontsize=8)
+    ax.set_xlim(deg[0] - width, deg[-1] + width)
+    ax.autoscale(axis="y")
+    ax.set_xlabel("rotation θ (degrees)")
+    ax.set_ylabel("feasible height of the toppling tip z_A")
+    ax.set_title(
+        f"A′ on e_{report.label(pair.i)} at z_A′ = {z_ap:.4g}, A on e_{report.label(pair.j)}: "
+        "feasible z_A per angle (blue), over the motion (green)",
+        fontsize=9,
+    )
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path)

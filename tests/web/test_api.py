@@ -175,3 +175,25 @@ def test_solve_time_limit_answers_504():
 def test_no_endpoint_writes(client):
     paths = client.get("/openapi.json").json()["paths"]
     assert all(set(ops) <= {"get", "post"} for ops in paths.values())
+
+
+@pytest.mark.parametrize(
+    ("fmt", "magic"), [("dxf", b"SECTION"), ("stl", None), ("svg", b"<svg"), ("png", b"\x89PNG")]
+)
+def test_export_returns_the_file(client, fmt, magic):
+    r = client.post("/api/export", json={"instance": SQUARE, "format": fmt})
+    assert r.status_code == 200, r.text
+    assert "attachment" in r.headers["content-disposition"]
+    if magic:
+        assert magic in r.content[:400]
+    else:
+        assert len(r.content) == 84 + 50 * int.from_bytes(r.content[80:84], "little")  # binary STL
+
+
+def test_export_without_design_or_bad_format(client):
+    doc = json.loads((ROOT / "instances" / "triangle-obtuse.json").read_text(encoding="utf-8"))
+    r = client.post("/api/export", json={"instance": doc, "format": "dxf"})
+    assert r.status_code == 422 and "no design" in err(r)["message"]
+    assert client.post("/api/export", json={"instance": SQUARE, "format": "exe"}).status_code == 422
+    r = client.post("/api/export", json={"instance": SQUARE, "format": "dxf", "design": 9})
+    assert r.status_code == 422 and "rank from 1" in err(r)["message"]

@@ -218,3 +218,24 @@ def test_drag_a_vertex_to_edit_the_outline(page):
     wait_until(page, lambda: any(abs(x - 46) < 0.6 and abs(z - 44) < 0.6 for x, z in ghost()))
     assert page.inner_text("#part-msg") == ""  # still convex
     assert page.get_attribute("[data-role=part]", "data-rotation") == "68"  # kept
+
+
+@pytest.mark.parametrize("fmt", ["dxf", "stl"])
+def test_downloads_the_design_for_making(page, fmt, tmp_path):
+    load_example(page, "square")
+    page.click("#design")
+    page.wait_for_selector("[data-role=module]", timeout=60000)
+    with page.expect_download() as info:
+        page.click(f"#dl-{fmt}")
+    target = tmp_path / f"d.{fmt}"
+    info.value.save_as(target)
+    if fmt == "dxf":
+        import ezdxf
+
+        layers = {e.dxf.layer for e in ezdxf.readfile(target).modelspace()}
+        assert {"JAW_L", "JAW_R"} <= layers
+    else:
+        import trimesh
+
+        mesh = trimesh.load(target)
+        assert mesh.is_watertight and mesh.body_count == 2

@@ -23,7 +23,7 @@ __all__ = ["design_scene", "part_scene"]
 
 
 def _r(x: float) -> float:
-    return round(float(x), 6)
+    return round(float(x), 9)
 
 
 def _pts(points) -> list[list[float]]:

@@ -177,6 +177,48 @@ def _part_info(req: PartRequest, config: ServerConfig) -> dict[str, Any]:
     return {"n": part.n, "n_input": len(v), "poses": poses}
 
 
+class ExportRequest(DesignRequest):
+    """POST /api/export: the design request and which design to export in which format."""
+
+    design: int = Field(1, ge=1, description="design rank")
+    format: str = Field(..., pattern="^(dxf|stl|svg|png)$", description="dxf, stl, svg or png")
+
+
+_MEDIA = {
+    "dxf": "application/dxf",
+    "stl": "model/stl",
+    "svg": "image/svg+xml",
+    "png": "image/png",
+}
+
+
+def _export(doc, top, closure, options, rank: int, fmt: str) -> bytes | str:
+    """Runs in a worker: the design's file, in memory."""
+    import io
+
+    from jawopt.design import design_jaws
+    from jawopt.exports import drawing, write_dxf, write_stl
+
+    inst = load_instance_text(json.dumps(doc), source="instance")
+    result = design_jaws(
+        inst, top=max(top, rank), closure_method=closure, options=_design_options(options)
+    )
+    if not result.designs:
+        return "no design: " + result.diagnosis()
+    if rank > len(result.designs):
+        return f"design: expected a rank from 1 to {len(result.designs)}, got {rank}"
+    if fmt == "dxf":
+        text = io.StringIO()
+        write_dxf(result, text, design=rank - 1, instance_name=inst.name, units=inst.units)
+        return text.getvalue().encode("utf-8")
+    buf = io.BytesIO()
+    if fmt == "stl":
+        write_stl(result, buf, design=rank - 1)
+    else:
+        drawing.render(result, buf, design=rank - 1, fmt=fmt)
+    return buf.getvalue()
+
+
 _OPTIONS = ("min_module_height", "min_gap", "max_modules", "tip_margin")
 
 
@@ -338,6 +380,39 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
             raise ApiError(
                 503, "design", "design: the solver process stopped; please try again"
             ) from None
+
+    @app.post("/api/export")
+    async def export(req: ExportRequest) -> Response:
+        """One design as a file: DXF profiles, STL solids, or the drawing (SVG, PNG)."""
+        _instance(req.instance, config)
+        _design_options(req.options)
+        loop = asyncio.get_running_loop()
+        future = loop.run_in_executor(
+            executor(),
+            _export,
+            req.instance,
+            req.top,
+            req.closure,
+            req.options,
+            req.design,
+            req.format,
+        )
+        try:
+            data = await asyncio.wait_for(future, timeout=config.solve_timeout)
+        except TimeoutError:
+            raise ApiError(
+                504,
+                "design",
+                f"export: no answer within the server's limit of {config.solve_timeout:g} s",
+            ) from None
+        if isinstance(data, str):
+            raise ApiError(422, "design", data)
+        name = f"jawopt-design-{req.design}.{req.format}"
+        return Response(
+            content=data,
+            media_type=_MEDIA[req.format],
+            headers={"Content-Disposition": f'attachment; filename="{name}"'},
+        )
 
     return app
 

@@ -258,6 +258,7 @@ function pushUndo() { state.undo.push(JSON.stringify({ v: state.vertices, c: sta
 function invalidateDesign() {
   state.result = null; state.frame = -1; stopPlay();
   $("results").hidden = true; $("diagnosis").hidden = true; $("dl-design").disabled = true;
+  for (const id of ["dl-dxf", "dl-stl", "dl-png"]) $(id).disabled = true;
   $("play").disabled = true; $("theta-slider").disabled = true; $("phase").textContent = "";
   clear("jaw-layer");
 }
@@ -464,6 +465,7 @@ function showResult() {
   const n = r.scenes.length;
   $("results").hidden = n === 0; $("diagnosis").hidden = n !== 0;
   $("dl-design").disabled = false;
+  for (const id of ["dl-dxf", "dl-stl", "dl-png"]) $(id).disabled = n === 0;
   $("play").disabled = n === 0; $("theta-slider").disabled = n === 0;
   if (n === 0) {
     $("diagnosis").textContent = "No design: " + r.result.diagnosis;
@@ -557,6 +559,23 @@ function download(name, type, text) {
   a.href = URL.createObjectURL(new Blob([text], { type }));
   a.download = name; document.body.appendChild(a); a.click(); a.remove();
 }
+async function exportFile(fmt) {
+  // the server's exports of the selected design (the same files as `jawopt export`)
+  clearErrors();
+  let doc;
+  try { doc = instanceDoc(); } catch (e) { showError(e.field, e.message); return; }
+  const body = { instance: doc, top: Number($("top").value || 5), closure: $("closure").value, options: optionsDoc(), design: state.designIndex + 1, format: fmt };
+  const res = await fetch("/api/export", { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) });
+  if (!res.ok) {
+    const data = await res.json().catch(() => ({}));
+    showError("export", (data.error && data.error.message) || `server answered ${res.status}`);
+    return;
+  }
+  const a = document.createElement("a");
+  a.href = URL.createObjectURL(await res.blob());
+  a.download = `jawopt-design-${state.designIndex + 1}.${fmt}`;
+  document.body.appendChild(a); a.click(); a.remove();
+}
 function svgText() {
   const svg = $("canvas").cloneNode(true);
   svg.setAttribute("xmlns", SVGNS);
@@ -604,7 +623,12 @@ function wire() {
   for (const r of document.querySelectorAll('input[name="units"]')) r.addEventListener("change", () => { invalidateDesign(); updatePermalink(); });
   $("dl-instance").addEventListener("click", () => { try { download("instance.json", "application/json", JSON.stringify(instanceDoc(), null, 2)); } catch (e) { showError(e.field, e.message); } });
   $("dl-design").addEventListener("click", () => { if (state.result) download("design.json", "application/json", JSON.stringify(state.result.result, null, 2)); });
-  $("dl-svg").addEventListener("click", () => download("jawopt.svg", "image/svg+xml", svgText()));
+  $("dl-svg").addEventListener("click", () => {
+    // with a design: the dimensioned drawing from the server; otherwise this page's picture
+    if (state.result && state.result.scenes.length) exportFile("svg");
+    else download("jawopt.svg", "image/svg+xml", svgText());
+  });
+  for (const id of ["dl-dxf", "dl-stl", "dl-png"]) $(id).addEventListener("click", () => exportFile($(id).dataset.format));
   $("load-example").addEventListener("click", async () => {
     const name = $("examples").value; if (!name) return;
     try { await loadDoc(await api(`/api/examples/${encodeURIComponent(name)}`)); } catch (e) { showError(e.field || "vertices", e.message); }

@@ -1,0 +1,259 @@
+"""Pictures of a design (matplotlib): one frame, a strip of the motion, an animated GIF.
+
+Drawn from :func:`jawopt.design.scene.design_scene` — the same geometry the web page
+draws — in the user's frame (mirrored back for a clockwise rotation), pivot P at the
+origin.  Each module is labelled with its dimensions: heights z_lo–z_hi, the face's angle
+from the vertical, and its protrusion from the plate.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from typing import Any
+
+import numpy as np
+
+from jawopt.design.engine import DesignResult
+from jawopt.design.scene import design_scene, part_scene
+
+__all__ = ["draw_frame", "frame_at", "render", "render_gif", "render_strip"]
+
+_FLUSH = ("#8fb8ff", "#1c4fa8")
+_TIP = ("#ffd8a8", "#d9480f")
+
+
+def frame_at(scene: dict[str, Any], theta_deg: float | None) -> dict[str, Any]:
+    """The jaws' positions at θ (degrees) over the toppling and fall, or the final grasp
+    when ``theta_deg`` is None; θ = 0 gives the moment the pushing tip first touches."""
+    if theta_deg is None:
+        return {
+            "theta_deg": scene["frames"][-1]["theta_deg"],
+            "left": scene["left"]["final"],
+            "right": scene["right"]["final"],
+            "phase": "final grasp",
+        }
+    motion = [f for f in scene["frames"] if f["phase"] in ("topple", "fall")]
+    th = np.array([f["theta_deg"] for f in motion])
+    if not th[0] - 1e-9 <= theta_deg <= th[-1] + 1e-9:
+        raise ValueError(
+            f"theta-deg: expected an angle in [{th[0]:g}, {th[-1]:g}]° (the motion), got "
+            f"{theta_deg:g}"
+        )
+    k = int(np.clip(np.searchsorted(th, theta_deg), 1, len(th) - 1))
+    a = 0.0 if th[k] == th[k - 1] else (theta_deg - th[k - 1]) / (th[k] - th[k - 1])
+    lerp = lambda key: (1 - a) * motion[k - 1][key] + a * motion[k][key]  # noqa: E731
+    phase = motion[k]["phase"] if a > 0.5 else motion[k - 1]["phase"]
+    return {"theta_deg": theta_deg, "left": lerp("left"), "right": lerp("right"), "phase": phase}
+
+
+def _rot(points, deg):
+    t = math.radians(deg)
+    c, s = math.cos(t), math.sin(t)
+    p = np.asarray(points, dtype=float)
+    return np.column_stack([c * p[:, 0] - s * p[:, 1], s * p[:, 0] + c * p[:, 1]])
+
+
+def draw_frame(
+    ax,
+    result: DesignResult,
+    k: int,
+    frame: dict[str, Any] | None = None,
+    *,
+    dims: bool = True,
+    title: str | None = None,
+    scene=None,
+) -> None:
+    """Draw design ``k`` at one frame (default: the final grasp) on a matplotlib axes."""
+    from matplotlib.patches import FancyArrowPatch, Polygon
+
+    scene = scene or design_scene(result, k)
+    part = part_scene(result)
+    frame = frame or frame_at(scene, None)
+    mirrored = part["mirrored"]
+    length = part["vertices"][1][0]
+    user = (lambda x: length - x) if mirrored else (lambda x: x)
+
+    def pts(p):
+        p = np.asarray(p, dtype=float)
+        return np.column_stack([user(p[:, 0]), p[:, 1]])
+
+    scale = part["scale"]
+    th = frame["theta_deg"]
+    ax.add_patch(
+        Polygon(
+            pts(part["vertices"]),
+            closed=True,
+            fill=True,
+            fc="#f1f3f5",
+            ec="#adb5bd",
+            ls="--",
+            lw=0.8,
+            zorder=1,
+        )
+    )
+    turned = pts(_rot(part["vertices"], th))
+    ax.add_patch(Polygon(turned, closed=True, fc="#dbe9ff", ec="#1f6feb", lw=1.4, zorder=3))
+    com = pts(_rot([part["com"]], th))[0]
+    ax.plot(*com, marker="o", color="#1d2733", ms=4, zorder=4)
+    thick = 0.12 * scale
+    all_x = list(turned[:, 0])
+    for side, key, sign in (("L", "left", -1.0), ("R", "right", 1.0)):
+        jaw = scene[key]
+        at = frame[key]
+        x0 = at + jaw["plate"]
+        plate = pts(
+            [(x0, 0), (x0 + sign * thick, 0), (x0 + sign * thick, scene["top"]), (x0, scene["top"])]
+        )
+        ax.add_patch(Polygon(plate, closed=True, fc="#cfd6de", ec="#6b7785", lw=0.8, zorder=2))
+        all_x += list(plate[:, 0])
+        for n, m in enumerate(jaw["modules"]):
+            poly = pts([(x + at, z) for x, z in m["polygon"]])
+            fc, ec = _TIP if m["kind"] == "tip" else _FLUSH
+            ax.add_patch(Polygon(poly, closed=True, fc=fc, ec=ec, lw=0.9, zorder=2))
+            if dims:
+                # the trapezoid: plate-bottom, face-bottom, face-top, plate-top
+                (px, zlo), (fx_lo, _), (fx_hi, zhi) = m["polygon"][:3]
+                protrusion = max(abs(fx_lo - px), abs(fx_hi - px))
+                angle = math.degrees(math.atan2(fx_hi - fx_lo, zhi - zlo)) if zhi > zlo else 0.0
+                label = f"{side}{n + 1} z {zlo:.4g}–{zhi:.4g}\n{angle:+.1f}° · {protrusion:.3g}"
+                lx = user(x0 + sign * thick) + (sign if not mirrored else -sign) * 0.05 * scale
+                ax.annotate(
+                    label,
+                    xy=(float(np.mean(poly[:, 0])), 0.5 * (zlo + zhi)),
+                    xytext=(lx, 0.5 * (zlo + zhi)),
+                    fontsize=6.5,
+                    ha="left" if (sign > 0) != mirrored else "right",
+                    va="center",
+                    color=ec,
+                    arrowprops={"arrowstyle": "-", "color": ec, "lw": 0.5},
+                    zorder=6,
+                )
+        tip = pts([(at + jaw["tip"][0], jaw["tip"][1])])[0]
+        direction = (1.0 if side == "L" else -1.0) * (-1.0 if mirrored else 1.0)
+        ax.add_patch(
+            FancyArrowPatch(
+                (tip[0] - direction * 0.18 * scale, tip[1]),
+                tuple(tip),
+                arrowstyle="-|>",
+                mutation_scale=9,
+                color="#d9480f",
+                lw=1.3,
+                zorder=5,
+            )
+        )
+    lo, hi = min(all_x), max(all_x)
+    pad = 0.45 * scale if dims else 0.1 * scale
+    ax.plot([lo - pad, hi + pad], [0, 0], color="#4a5563", lw=1.2, zorder=2)
+    ax.set_xlim(lo - pad, hi + pad)
+    ax.set_ylim(-0.08 * scale, scene["top"] * 1.05)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x")
+    ax.set_ylabel("z")
+    ax.tick_params(labelsize=7)
+    ax.set_title(title or f"design {k + 1}: θ = {th:.4g}° ({frame['phase']})", fontsize=9)
+
+
+def render(
+    result: DesignResult,
+    path,
+    *,
+    design: int = 0,
+    theta_deg: float | None = None,
+    dims: bool = True,
+    fmt: str | None = None,
+) -> None:
+    """One picture of a design: SVG or PNG by the file's suffix (``path`` a file name), or
+    ``fmt`` into a binary stream."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    _check(result, design)
+    scene = design_scene(result, design)
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    draw_frame(
+        ax,
+        result,
+        design,
+        frame_at(scene, theta_deg),
+        dims=dims,
+        scene=scene,
+        title=_title(result, design, theta_deg),
+    )
+    fig.tight_layout()
+    fig.savefig(path if hasattr(path, "write") else os.fspath(path), dpi=160, format=fmt)
+    plt.close(fig)
+
+
+def render_strip(
+    result: DesignResult, path: str | os.PathLike[str], *, design: int = 0, frames: int = 6
+) -> None:
+    """A strip of ``frames`` pictures over the motion, from θ = 0 to the final grasp."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    _check(result, design)
+    if frames < 2:
+        raise ValueError(f"frames: expected at least 2, got {frames}")
+    scene = design_scene(result, design)
+    motion = [f for f in scene["frames"] if f["phase"] in ("topple", "fall")]
+    angles = np.linspace(motion[0]["theta_deg"], motion[-1]["theta_deg"], frames - 1)
+    cols = min(frames, 4)
+    rows = math.ceil(frames / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.8 * rows), squeeze=False)
+    for ax, th in zip(axes.flat, [*angles, None], strict=False):
+        draw_frame(ax, result, design, frame_at(scene, th), dims=False, scene=scene)
+    for ax in list(axes.flat)[frames:]:
+        ax.axis("off")
+    fig.suptitle(_title(result, design, None), fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.fspath(path), dpi=130)
+    plt.close(fig)
+
+
+def render_gif(
+    result: DesignResult, path: str | os.PathLike[str], *, design: int = 0, frames: int = 40
+) -> None:
+    """An animated GIF of the approach, toppling, fall and final closing."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    _check(result, design)
+    scene = design_scene(result, design)
+    seq = scene["frames"]
+    idx = np.unique(np.linspace(0, len(seq) - 1, max(2, frames)).round().astype(int))
+    fig, ax = plt.subplots(figsize=(6, 4))
+
+    def show(i):
+        ax.clear()
+        draw_frame(ax, result, design, seq[int(i)], dims=False, scene=scene)
+
+    anim = FuncAnimation(fig, show, frames=idx, interval=80)
+    anim.save(os.fspath(path), writer=PillowWriter(fps=12))
+    plt.close(fig)
+
+
+def _check(result: DesignResult, design: int) -> None:
+    if not result.designs:
+        raise ValueError("no design to draw: " + result.diagnosis())
+    if not 0 <= design < len(result.designs):
+        raise ValueError(
+            f"design: expected a rank from 1 to {len(result.designs)}, got {design + 1}"
+        )
+
+
+def _title(result: DesignResult, k: int, theta_deg: float | None) -> str:
+    d = result.designs[k]
+    when = "final grasp" if theta_deg is None else f"θ = {theta_deg:g}°"
+    return (
+        f"design {k + 1}: contact {d.objective:.4g}, closure margin {d.closure.margin:.3g}, "
+        f"A′ e_{d.pair[0]} z {d.z_ap:.4g}, A e_{d.pair[1]} z {d.z_a:.4g} ± "
+        f"{d.tolerance:.3g} — {when}"
+    )
