@@ -116,6 +116,7 @@ def draw_frame(
                 (px, zlo), (fx_lo, _), (fx_hi, zhi) = m["polygon"][:3]
                 protrusion = max(abs(fx_lo - px), abs(fx_hi - px))
                 angle = math.degrees(math.atan2(fx_hi - fx_lo, zhi - zlo)) if zhi > zlo else 0.0
+                angle = round(angle, 1) or 0.0  # no "-0.0°"
                 label = f"{side}{n + 1} z {zlo:.4g}–{zhi:.4g}\n{angle:+.1f}° · {protrusion:.3g}"
                 lx = user(x0 + sign * thick) + (sign if not mirrored else -sign) * 0.05 * scale
                 ax.annotate(
