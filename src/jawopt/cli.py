@@ -142,6 +142,27 @@ def _build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_export)
 
     p = sub.add_parser(
+        "simulate",
+        help="re-check a design in a rigid-body simulation (pymunk) at the friction corners",
+        description=(
+            "Simulate the whole closing of design K of FILE with pymunk: the part dynamic, the "
+            "jaws kinematic, closing slowly; run at the corners of the friction ranges. Prints, "
+            "per corner, the verdict, the final angle, the peak penetration and when each "
+            "phase began."
+        ),
+    )
+    p.add_argument("file", metavar="FILE", type=Path)
+    p.add_argument("--design", type=_positive_int, default=1, help="design rank (default 1)")
+    p.add_argument(
+        "--trajectory",
+        type=Path,
+        default=None,
+        metavar="OUT.json",
+        help="write every run's trajectory (t, θ°, x_P, z_P, x_L, x_R) as JSON",
+    )
+    p.set_defaults(run=_cmd_simulate)
+
+    p = sub.add_parser(
         "serve",
         help="run the web CAD tool (a page and a JSON API) on this machine",
         description=(
@@ -166,6 +187,11 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("dir", nargs="?", default="instances", type=Path, metavar="DIR")
     p.add_argument("--repeat", type=_positive_int, default=1, help="runs per instance (default 1)")
+    p.add_argument(
+        "--simulate",
+        action="store_true",
+        help="also simulate every design found (pymunk, at the friction corners)",
+    )
     p.set_defaults(run=_cmd_bench)
 
     p = sub.add_parser(
@@ -457,6 +483,50 @@ def _cmd_export(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    import json
+
+    from jawopt.simulate import SimulationOptions, simulate_corners
+
+    inst, result = _solved(args.file, args.design)
+    runs = simulate_corners(
+        result,
+        inst,
+        args.design - 1,
+        options=SimulationOptions(trajectory=args.trajectory is not None),
+    )
+    print(
+        f"{'μ_s':>7} {'μ_t':>7} {'verdict':>7} {'final °':>9} {'θ_d °':>7} {'penetr.':>9}"
+        "  phases (s)"
+    )
+    for r in runs:
+        phases = " ".join(f"{k} {v:.1f}" for k, v in r.phase_times.items())
+        print(
+            f"{r.mu_s:>7.3g} {r.mu_t:>7.3g} {'pass' if r.passed else 'FAIL':>7} "
+            f"{r.final_angle_deg:>9.2f} {r.target_deg:>7.2f} {r.peak_penetration:>9.3g}  {phases}"
+        )
+        if r.reason:
+            print(f"{'':>16}{r.reason}")
+    if args.trajectory is not None:
+        args.trajectory.write_text(
+            json.dumps(
+                [
+                    {
+                        "mu_s": r.mu_s,
+                        "mu_t": r.mu_t,
+                        "passed": r.passed,
+                        "columns": ["t", "theta_deg", "x_P", "z_P", "x_L", "x_R"],
+                        "rows": [list(row) for row in r.trajectory],
+                    }
+                    for r in runs
+                ]
+            ),
+            encoding="utf-8",
+        )
+        print(f"wrote {args.trajectory}")
+    return EXIT_OK
+
+
 def _cmd_serve(args: argparse.Namespace) -> int:
     from jawopt.web.app import serve
 
@@ -489,6 +559,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         f"{'lp':>10} {'hull':>10}  expected"
     )
     mismatches = 0
+    sims = [0, 0]  # designs simulated, passing every corner
     bar = sys.stderr.isatty()  # a progress bar on a terminal only
     for k, path in enumerate(files, 1):
         if bar:
@@ -530,7 +601,28 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             f"{verdicts[0]:>10} {verdicts[1]:>10}  {status}",
             flush=True,
         )
+        if args.simulate:
+            from jawopt.simulate import simulate_corners
+
+            for k, d in enumerate(result.designs):
+                runs = simulate_corners(result, inst, k)
+                sims[0] += 1
+                sims[1] += all(r.passed for r in runs)
+                worst = "; ".join(
+                    f"μ_s {r.mu_s:.3g}, μ_t {r.mu_t:.3g}: {r.reason}" for r in runs if not r.passed
+                )
+                corners = " ".join("pass" if r.passed else "FAIL" for r in runs)
+                print(
+                    f"    design {k + 1} ({d.objective:.4g}) simulated: {corners}"
+                    + (f" — {worst}" if worst else ""),
+                    flush=True,
+                )
     print(f"\n{len(files)} instances, {mismatches} mismatches")
+    if args.simulate:
+        print(
+            f"simulation: {sims[1]} of {sims[0]} designs the analysis accepts pass at every "
+            "friction corner"
+        )
     return EXIT_FOUND_PROBLEM if mismatches else EXIT_OK
 
 

@@ -1,0 +1,65 @@
+"""The rigid-body re-check of designs (pymunk): a hand-checked pass, a broken design, options."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from jawopt import load_instance
+from jawopt.design import design_jaws
+from jawopt.simulate import SimulationOptions, simulate_corners, simulate_design
+
+from .conftest import ROOT
+
+
+@pytest.fixture(scope="module")
+def hexagon():
+    inst = load_instance(ROOT / "instances" / "hexagon-regular.json")
+    return inst, design_jaws(inst, top=1)
+
+
+def test_hexagon_design_passes_at_full_table_friction(hexagon):
+    """The regular hexagon's best design (A′ at P, A on e_1 at 10.2, five right modules):
+    closing at μ_s = μ_t = tan 10° the part is pushed, topples, falls onto the left jaw's
+    faces and is held at θ_d = 45° (checked by hand in the animation and the trajectory)."""
+    inst, result = hexagon
+    f = inst.friction
+    run = simulate_design(
+        result, mu_s=f.mu_s_max, mu_t=f.mu_t_max, options=SimulationOptions(trajectory=True)
+    )
+    assert run.passed, run.reason
+    assert abs(run.final_angle_deg - 45.0) < 2.0
+    assert list(run.phase_times) == ["push", "topple", "dwell", "close", "hold"]
+    assert run.peak_penetration < 0.01 * result.report.part.scale
+    thetas = [row[1] for row in run.trajectory]
+    assert max(thetas) == pytest.approx(run.final_angle_deg, abs=2.0) and min(thetas) > -0.5
+
+
+def test_a_design_without_its_toppling_tip_fails(hexagon):
+    """Break the design: the right jaw loses its modules (toppling tip and faces).  The
+    bare right plate's corner still topples the part (it turns to about θ_d), but with no
+    right faces nothing holds it in the final grasp: the run must fail, saying so."""
+    inst, result = hexagon
+    d = result.designs[0]
+    broken = dataclasses.replace(result, designs=(dataclasses.replace(d, right=()),))
+    f = inst.friction
+    run = simulate_design(broken, mu_s=f.mu_s_max, mu_t=f.mu_t_max)
+    assert not run.passed
+    assert "do not both hold" in run.reason
+
+
+def test_corners_cover_the_friction_ranges(hexagon):
+    inst, result = hexagon
+    runs = simulate_corners(result, inst)
+    f = inst.friction
+    assert {(round(r.mu_s, 9), round(r.mu_t, 9)) for r in runs} == {
+        (round(0.05 * f.mu_s_max, 9), round(f.mu_t_min, 9)),
+        (round(f.mu_s_max, 9), round(f.mu_t_max, 9)),
+    }
+
+
+def test_no_design_is_refused():
+    inst = load_instance(ROOT / "instances" / "triangle-obtuse.json")
+    with pytest.raises(ValueError, match="no design to simulate"):
+        simulate_design(design_jaws(inst), mu_s=0.1, mu_t=0.1)
