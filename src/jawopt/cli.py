@@ -163,6 +163,26 @@ def _build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_simulate)
 
     p = sub.add_parser(
+        "existence",
+        help="map which triangles can be aligned at all (the full engine over a grid of apexes)",
+        description=(
+            "For triangles with the support edge from (0, 0) to (1, 0) and the apex on a grid "
+            "over the stable region, whether any design exists (the full engine at rotations "
+            "0.25, 0.5, 0.75 of the way from θ_t to θ_max), drawn against the Thales circle; "
+            "the grid's results are saved as JSON beside the picture. Runs on a process pool, "
+            "or on a Dask cluster with --scheduler."
+        ),
+    )
+    p.add_argument("shape", choices=["triangle"], help="the family mapped (triangle)")
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="MAP.png")
+    p.add_argument("--friction-deg", type=float, default=10.0, help="table and jaw cone half-angle")
+    p.add_argument("--grid", type=_positive_int, default=12, help="points per side (default 12)")
+    p.add_argument("--z-max", type=float, default=1.6, help="highest apex (default 1.6)")
+    p.add_argument("--workers", type=_positive_int, default=None, help="processes (default: CPUs)")
+    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="Dask scheduler")
+    p.set_defaults(run=_cmd_existence)
+
+    p = sub.add_parser(
         "serve",
         help="run the web CAD tool (a page and a JSON API) on this machine",
         description=(
@@ -524,6 +544,40 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             encoding="utf-8",
         )
         print(f"wrote {args.trajectory}")
+    return EXIT_OK
+
+
+def _cmd_existence(args: argparse.Namespace) -> int:
+    import json
+
+    from jawopt.existence import existence_map, plot_existence
+
+    if args.output.suffix.lower() not in (".png", ".svg", ".pdf"):
+        raise InstanceFormatError(
+            f"-o: expected a .png, .svg or .pdf file name, got {str(args.output)!r}"
+        )
+    if args.scheduler and not args.scheduler.startswith(("tcp://", "tls://", "inproc://")):
+        raise InstanceFormatError(
+            f"--scheduler: expected a Dask address such as tcp://host:8786, got {args.scheduler!r}"
+        )
+    try:
+        m = existence_map(
+            args.grid,
+            friction_deg=args.friction_deg,
+            z_max=args.z_max,
+            workers=args.workers,
+            scheduler=args.scheduler,
+        )
+    except ValueError as exc:
+        raise InstanceFormatError(str(exc)) from None
+    plot_existence(m, args.output)
+    data = args.output.with_suffix(".json")
+    data.write_text(json.dumps(m.to_dict(), ensure_ascii=False), encoding="utf-8")
+    print(
+        f"{int(m.feasible.sum())} of {m.feasible.size} apexes have a design "
+        f"(friction {m.friction_deg:g}°); {int((m.feasible & m.inside_thales).sum())} inside "
+        f"the Thales circle; wrote {args.output} and {data}"
+    )
     return EXIT_OK
 
 

@@ -1,0 +1,164 @@
+"""The existence map for triangles (MODEL.md §8): for which apex positions does any design exist?
+
+The support edge runs from (0, 0) to (1, 0); the apex (x₃, z₃) is put on a grid over the
+stable region (x₃ ∈ (−1, 2), z₃ > 0) and the **full engine** is run at several desired
+rotations between θ_t and θ_max (the angle at which the next edge lands); a point is
+feasible when any of them gives a design.  The Thales circle (x₃ − ½)² + z₃² = ¼ bounds
+the necessary condition: no apex strictly inside it can have a design.
+
+The grid runs on a process pool on one machine, or on a Dask cluster when given a
+scheduler address (the same function, mapped by ``distributed.Client``).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import math
+import os
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+__all__ = ["ExistenceMap", "existence_map", "existence_point", "plot_existence"]
+
+FRACTIONS = (0.25, 0.5, 0.75)  # desired rotations tried: θ_t + f (θ_max − θ_t)
+
+
+@dataclass(frozen=True)
+class ExistenceMap:
+    """Attributes
+    ----------
+    xs, zs : (X,), (Z,) float, the grid's apex coordinates
+    feasible : (Z, X) bool, a design exists at some tried rotation
+    inside_thales : (Z, X) bool, the apex lies strictly inside the Thales circle
+    reasons : (Z, X) object, why not (the engine's diagnosis at the middle rotation)
+    friction_deg : float, the table and jaw friction (cone half-angles)
+    fractions : tuple of float, the rotations tried
+    """
+
+    xs: np.ndarray
+    zs: np.ndarray
+    feasible: np.ndarray
+    inside_thales: np.ndarray
+    reasons: np.ndarray
+    friction_deg: float
+    fractions: tuple[float, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "format": "jawopt-existence-map",
+            "version": 1,
+            "friction_deg": self.friction_deg,
+            "fractions": list(self.fractions),
+            "x3": [float(x) for x in self.xs],
+            "z3": [float(z) for z in self.zs],
+            "feasible": self.feasible.astype(int).tolist(),
+            "inside_thales": self.inside_thales.astype(int).tolist(),
+            "reasons": self.reasons.tolist(),
+        }
+
+
+def existence_point(args: tuple[float, float, float, tuple[float, ...]]) -> tuple[bool, str]:
+    """Whether a triangle with apex (x₃, z₃) has a design at any tried rotation.
+
+    ``args`` = (x₃, z₃, friction_deg, fractions); a plain tuple so that process pools and
+    Dask workers can take it.
+    """
+    from jawopt.design import design_jaws
+    from jawopt.errors import JawoptError
+    from jawopt.instance import Friction, Instance
+
+    x3, z3, friction_deg, fractions = args
+    verts = ((0.0, 0.0), (1.0, 0.0), (float(x3), float(z3)))
+    friction = Friction.from_degrees(friction_deg, friction_deg, friction_deg)
+    try:
+        probe = Instance(vertices=verts, initial_edge=0, rotation_deg=1e-3, friction=friction)
+        placed = probe.placed
+    except JawoptError as exc:
+        return False, f"not a usable triangle: {exc}"
+    theta_t = math.pi / 2 - math.atan2(placed.com[1], placed.com[0])
+    theta_max = placed.exterior_angle(0)
+    if theta_t >= theta_max:
+        return False, "θ_t ≥ θ_max: the part falls back before its COM passes over the pivot"
+    why = ""
+    for f in sorted(fractions, key=lambda f: abs(f - 0.5)):
+        deg = math.degrees(theta_t + f * (theta_max - theta_t))
+        result = design_jaws(probe.replace(rotation_deg=deg), top=1)
+        if result.found:
+            return True, ""
+        why = why or result.diagnosis()
+    return False, why
+
+
+def existence_map(
+    grid: int = 12,
+    *,
+    friction_deg: float = 10.0,
+    z_max: float = 1.6,
+    fractions: tuple[float, ...] = FRACTIONS,
+    workers: int | None = None,
+    scheduler: str | None = None,
+) -> ExistenceMap:
+    """Run :func:`existence_point` over a grid×grid lattice of x₃ ∈ (−1, 2), z₃ ∈ (0, z_max].
+
+    ``scheduler`` (a Dask address such as ``tcp://host:8786``) maps the points on that
+    cluster; otherwise a process pool of ``workers`` (default: the CPU count) runs them.
+    """
+    if grid < 2:
+        raise ValueError(f"grid: expected at least 2 points per side, got {grid}")
+    if not (math.isfinite(friction_deg) and 0 <= friction_deg < 90):
+        raise ValueError(f"friction_deg: expected a cone half-angle in [0, 90), got {friction_deg}")
+    xs = np.linspace(-1.0, 2.0, grid + 2)[1:-1]  # strictly inside the stable band
+    zs = np.linspace(0.0, z_max, grid + 1)[1:]
+    points = [(float(x), float(z), float(friction_deg), tuple(fractions)) for z in zs for x in xs]
+    if scheduler:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise ValueError(
+                "scheduler: the Dask path needs dask[distributed] (pip install "
+                "'dask[distributed]'); without --scheduler a local process pool runs the grid"
+            ) from None
+
+        with Client(scheduler) as client:
+            out = client.gather(client.map(existence_point, points, pure=False))
+    elif workers == 1:
+        out = [existence_point(p) for p in points]
+    else:
+        n = workers or os.cpu_count() or 1
+        with concurrent.futures.ProcessPoolExecutor(max_workers=n) as pool:
+            out = list(pool.map(existence_point, points, chunksize=4))
+    feasible = np.array([ok for ok, _ in out], dtype=bool).reshape(len(zs), len(xs))
+    reasons = np.array([why for _, why in out], dtype=object).reshape(len(zs), len(xs))
+    X, Z = np.meshgrid(xs, zs)
+    inside = (X - 0.5) ** 2 + Z**2 < 0.25
+    return ExistenceMap(xs, zs, feasible, inside, reasons, float(friction_deg), tuple(fractions))
+
+
+def plot_existence(m: ExistenceMap, path: str | os.PathLike[str]) -> None:
+    """The map: feasible apexes, infeasible ones, the Thales circle and the support edge."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.5, 4.6), dpi=130)
+    X, Z = np.meshgrid(m.xs, m.zs)
+    ax.scatter(X[~m.feasible], Z[~m.feasible], s=14, c="#d0d5db", marker="s", label="no design")
+    ax.scatter(X[m.feasible], Z[m.feasible], s=18, c="#1f6feb", marker="s", label="a design exists")
+    t = np.linspace(0, math.pi, 200)
+    ax.plot(0.5 + 0.5 * np.cos(t), 0.5 * np.sin(t), color="#b42318", lw=1.5, label="Thales circle")
+    ax.plot([0, 1], [0, 0], color="#1d2733", lw=3, label="support edge")
+    ax.set_aspect("equal")
+    ax.set_xlabel("apex x₃")
+    ax.set_ylabel("apex z₃")
+    ax.set_title(
+        f"Triangles with a jaw design (friction {m.friction_deg:g}°, rotations "
+        f"{', '.join(f'{f:g}' for f in m.fractions)} of the way from θ_t to θ_max)",
+        fontsize=9,
+    )
+    ax.legend(loc="upper right", fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
