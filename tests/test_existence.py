@@ -37,11 +37,11 @@ def test_the_map_flags_its_circle_and_rejects_bad_grids():
 
 def test_dask_cluster_gives_the_same_map_as_the_local_run():
     distributed = pytest.importorskip("distributed")
-    local = existence_map(2, fractions=(0.5,), workers=1)
+    local = existence_map(3, z_max=0.6, fractions=(0.5,), workers=1)
     with distributed.LocalCluster(
         n_workers=1, threads_per_worker=1, processes=False, protocol="tcp", dashboard_address=None
     ) as cluster:
-        remote = existence_map(2, fractions=(0.5,), scheduler=cluster.scheduler_address)
+        remote = existence_map(3, z_max=0.6, fractions=(0.5,), scheduler=cluster.scheduler_address)
     assert cluster.scheduler_address.startswith("tcp://")
     assert (remote.feasible == local.feasible).all()
     assert (remote.reasons == local.reasons).all()

@@ -45,6 +45,21 @@ class ExistenceMap:
     friction_deg: float
     fractions: tuple[float, ...]
 
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> ExistenceMap:
+        """Read back :meth:`to_dict`'s data."""
+        if data.get("format") != "jawopt-existence-map":
+            raise ValueError(f"format: expected 'jawopt-existence-map', got {data.get('format')!r}")
+        return cls(
+            np.array(data["x3"], dtype=float),
+            np.array(data["z3"], dtype=float),
+            np.array(data["feasible"], dtype=bool),
+            np.array(data["inside_thales"], dtype=bool),
+            np.array(data["reasons"], dtype=object),
+            float(data["friction_deg"]),
+            tuple(data["fractions"]),
+        )
+
     def to_dict(self) -> dict[str, Any]:
         return {
             "format": "jawopt-existence-map",
@@ -158,7 +173,7 @@ def plot_existence(m: ExistenceMap, path: str | os.PathLike[str]) -> None:
         f"{', '.join(f'{f:g}' for f in m.fractions)} of the way from θ_t to θ_max)",
         fontsize=9,
     )
-    ax.legend(loc="upper right", fontsize=7)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=4, fontsize=7, frameon=False)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
