@@ -97,6 +97,16 @@ def load_instance_text(text: str | bytes, *, source: str = "<text>") -> Instance
     InvalidPartError, UnstablePoseError, InvalidRotationError, InvalidFrictionError
         The document is well-formed but describes an unusable problem.
     """
+    if isinstance(text, (bytes, bytearray)):
+        try:
+            text = bytes(text).decode("utf-8")
+        except UnicodeDecodeError as exc:
+            problem = f"(document): not UTF-8 text ({exc.reason} at byte {exc.start})"
+            raise InstanceFormatError(
+                f"{source}: not a valid jawopt instance:\n  {problem}; save the file as UTF-8 "
+                "JSON",
+                (problem,),
+            ) from None
     try:
         doc = InstanceDocument.model_validate_json(text)
     except ValidationError as exc:

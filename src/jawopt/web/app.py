@@ -18,9 +18,11 @@ from pathlib import Path
 from typing import Any
 
 from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, Field
+from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from jawopt.errors import (
     InstanceFormatError,
@@ -305,6 +307,22 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
     @app.exception_handler(ApiError)
     async def _api_error(request: Request, exc: ApiError):
         return _error(exc.status, exc.field, exc.message)
+
+    @app.exception_handler(RequestValidationError)
+    async def _invalid_request(request: Request, exc: RequestValidationError):
+        problems = []
+        for e in exc.errors():
+            loc = [str(p) for p in e.get("loc", ()) if p != "body"]
+            problems.append((".".join(loc) or "body", e.get("msg", "invalid")))
+        field = problems[0][0].split(".")[0] if problems else "body"
+        message = "; ".join(f"{where}: {msg}" for where, msg in problems) or "invalid request"
+        return _error(422, field, message)
+
+    @app.exception_handler(StarletteHTTPException)
+    async def _http_error(request: Request, exc: StarletteHTTPException):
+        return _error(
+            exc.status_code, "path", f"{request.method} {request.url.path}: {exc.detail}"
+        )
 
     @app.get("/", include_in_schema=False)
     async def index() -> FileResponse:

@@ -1,0 +1,215 @@
+"""Hardening: fuzzed instance documents and command lines, determinism across processes,
+and numerical edge cases (issue 9).  Every rejection must be a JawoptError with a message
+naming the field; no other exception may escape."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import hypothesis.strategies as st
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+
+from jawopt import load_instance
+from jawopt.cli import main
+from jawopt.design import design_jaws
+from jawopt.errors import JawoptError
+from jawopt.io import load_instance_text
+
+from .conftest import ROOT
+
+SQUARE = json.loads((ROOT / "instances" / "square.json").read_text(encoding="utf-8"))
+
+json_values = st.recursive(
+    st.none()
+    | st.booleans()
+    | st.integers(-(10**6), 10**6)
+    | st.floats(allow_nan=False)
+    | st.text(max_size=8),
+    lambda kids: (
+        st.lists(kids, max_size=5) | st.dictionaries(st.text(max_size=8), kids, max_size=5)
+    ),
+    max_leaves=20,
+)
+FIELDS = [
+    "vertices",
+    "initial_edge",
+    "rotation_deg",
+    "target_edge",
+    "epsilon",
+    "friction",
+    "com",
+    "format",
+    "version",
+    "units",
+    "target_direction",
+    "name",
+]
+
+
+def _check_load(text):
+    try:
+        load_instance_text(text)
+    except JawoptError as exc:
+        assert str(exc).strip()  # a message, never empty
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(json_values)
+def test_random_json_documents_are_rejected_cleanly(value):
+    _check_load(json.dumps(value))
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(st.sampled_from(FIELDS), json_values)
+def test_mutated_instances_are_loaded_or_rejected_cleanly(field, value):
+    doc = {**SQUARE, field: value}
+    _check_load(json.dumps(doc))
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(st.binary(max_size=200))
+def test_random_bytes_are_rejected_cleanly(data):
+    _check_load(data)
+
+
+@settings(
+    max_examples=60,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
+@given(
+    st.lists(
+        st.sampled_from(
+            [
+                "validate",
+                "poses",
+                "solve",
+                "topple",
+                "render",
+                "export",
+                "simulate",
+                "bench",
+                "--top",
+                "0",
+                "-1",
+                "x",
+                "--json",
+                "--closure",
+                "nope",
+                "--theta-deg",
+                "1e999",
+                "-o",
+                "out.txt",
+                "--design",
+                "99",
+                "--tip-margin",
+                "-3",
+                "missing.json",
+                "-",
+                str(ROOT / "instances" / "triangle-obtuse.json"),
+            ]
+        ),
+        max_size=6,
+    )
+)
+def test_random_command_lines_never_show_a_traceback(capsys, monkeypatch, tmp_path, argv):
+    import io
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(b"{not json")))
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's own usage errors
+        code = exc.code
+    out = capsys.readouterr()
+    assert code in (0, 1, 2), (argv, code)
+    assert "Traceback" not in out.err + out.out
+
+
+def test_solve_json_is_byte_identical_across_processes():
+    path = str(ROOT / "instances" / "pentagon-regular.json")
+    outs = [
+        subprocess.run(
+            [sys.executable, "-m", "jawopt", "solve", path, "--json"],
+            capture_output=True,
+            check=True,
+            env={**os.environ, "PYTHONHASHSEED": seed},
+        ).stdout
+        for seed in ("1", "2")
+    ]
+    assert outs[0] == outs[1] and b'"designs"' in outs[0]
+
+
+@pytest.mark.parametrize("factor", [1e-4, 1e4])
+def test_verdicts_do_not_change_with_the_units(factor):
+    inst = load_instance(ROOT / "instances" / "pentagon-regular.json")
+    base = design_jaws(inst, top=1)
+    scaled = design_jaws(
+        inst.replace(vertices=tuple(map(tuple, np.array(inst.vertices) * factor))), top=1
+    )
+    assert scaled.found == base.found
+    assert scaled.designs[0].objective == pytest.approx(
+        base.designs[0].objective * factor, rel=1e-6
+    )
+
+
+def test_many_sided_regular_polygon_and_tiny_rotation_are_answered():
+    from jawopt.generate import regular_polygon
+
+    verts = regular_polygon(40, radius=20.0)
+    inst = load_instance(ROOT / "instances" / "square.json").replace(
+        vertices=tuple(map(tuple, verts)), rotation_deg=0.5, expected=None
+    )
+    r = design_jaws(inst, top=1)
+    assert r.found or r.diagnosis()
+
+
+def test_rotation_at_the_geometric_limit_is_diagnosed_in_words():
+    inst = load_instance(ROOT / "instances" / "square.json").replace(rotation_deg=90.0)
+    r = design_jaws(inst, top=1)
+    assert not r.found and r.diagnosis()
+
+
+def test_epsilon_larger_than_an_edge_is_diagnosed():
+    inst = load_instance(ROOT / "instances" / "square.json").replace(epsilon=25.0)
+    r = design_jaws(inst, top=1)
+    assert not r.found and "ε" in r.diagnosis()
+
+
+@pytest.mark.parametrize("deg", [0.0, 60.0])
+def test_friction_zero_and_very_large_are_answered(deg):
+    from jawopt.instance import Friction
+
+    inst = load_instance(ROOT / "instances" / "pentagon-regular.json").replace(
+        friction=Friction.from_degrees(deg, deg, deg)
+    )
+    r = design_jaws(inst, top=1)
+    assert r.found or r.diagnosis()
+
+
+def test_com_on_the_edge_of_stability_is_rejected_with_the_field():
+    doc = {**SQUARE, "com": [0.0, 20.0]}  # above the pivot: at the stability limit
+    with pytest.raises(JawoptError, match=r"com|initial_edge"):
+        load_instance_text(json.dumps(doc))
+
+
+def test_nearly_collinear_vertex_is_dropped_with_a_warning():
+    doc = {**SQUARE, "vertices": [[0, 0], [20, 1e-12], [40, 0], [40, 40], [0, 40]]}
+    with pytest.warns(UserWarning):
+        inst = load_instance_text(json.dumps(doc))
+    assert inst.part.n == 4 and math.isclose(
+        inst.part.scale, load_instance_text(json.dumps(SQUARE)).part.scale
+    )
+
+
+def test_regression_invalid_utf8_bytes_raised_unicode_decode_error():
+    """Found by fuzzing: bytes that are not UTF-8 escaped as UnicodeDecodeError."""
+    with pytest.raises(JawoptError, match="not UTF-8"):
+        load_instance_text(b"\x80\x81{")
