@@ -197,3 +197,30 @@ def test_export_without_design_or_bad_format(client):
     assert client.post("/api/export", json={"instance": SQUARE, "format": "exe"}).status_code == 422
     r = client.post("/api/export", json={"instance": SQUARE, "format": "dxf", "design": 9})
     assert r.status_code == 422 and "rank from 1" in err(r)["message"]
+
+
+def test_streamed_body_limit_without_a_length():
+    def chunks():
+        for _ in range(20):
+            yield b" " * 100
+
+    with TestClient(create_app(ServerConfig(max_body_bytes=1000))) as c:
+        r = c.post("/api/part", content=chunks(), headers={"content-type": "application/json"})
+    assert r.status_code == 413 and "at most 1000 bytes" in err(r)["message"]
+
+
+def test_cors_is_closed_by_default(client):
+    r = client.options(
+        "/api/design",
+        headers={"Origin": "https://elsewhere.example", "Access-Control-Request-Method": "POST"},
+    )
+    assert "access-control-allow-origin" not in {k.lower() for k in r.headers}
+    r = client.get("/api/health", headers={"Origin": "https://elsewhere.example"})
+    assert "access-control-allow-origin" not in {k.lower() for k in r.headers}
+
+
+def test_serve_says_when_it_listens_beyond_this_machine():
+    from jawopt.web.app import listen_message
+
+    assert "reachable" not in listen_message("127.0.0.1", 8000)
+    assert "reachable from other machines" in listen_message("0.0.0.0", 8000)

@@ -8,8 +8,6 @@ files and the bundled example instances are served.
 
 from __future__ import annotations
 
-import asyncio
-import concurrent.futures
 import contextlib
 import json
 import math
@@ -33,6 +31,7 @@ from jawopt.errors import (
     UnstablePoseError,
 )
 from jawopt.io import load_instance_text
+from jawopt.web.solver import SolverBusy, SolverDied, SolverPool, SolverTimeout
 
 __all__ = ["ServerConfig", "create_app"]
 
@@ -49,8 +48,10 @@ class ServerConfig:
     max_body_bytes : int, largest request body accepted
     max_vertices : int, most outline vertices per part
     max_top : int, most designs per request
-    solve_timeout : float, seconds a design may take before the request gets a 504
-    workers : int, solver processes (concurrent solves); 0 runs solves in threads
+    solve_timeout : float, seconds a design may take before the request gets a 504 (its
+        process is killed)
+    workers : int, solves running at once, each in its own process
+    max_queue : int, solves waiting beyond those; more get a 503 at once
     examples : Path, folder of bundled instances served by /api/examples
     """
 
@@ -59,6 +60,7 @@ class ServerConfig:
     max_top: int = 20
     solve_timeout: float = 20.0
     workers: int = 2
+    max_queue: int = 16
     examples: Path = EXAMPLES
 
 
@@ -261,13 +263,15 @@ def _solve(doc: dict[str, Any], top: int, closure: str, options: dict[str, Any])
 
 def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
     """The FastAPI app (OpenAPI schema at /openapi.json, docs at /docs)."""
-    pool: dict[str, Any] = {}
+    solver = SolverPool(
+        concurrent=max(config.workers, 1), queue=config.max_queue, timeout=config.solve_timeout
+    )
 
     @contextlib.asynccontextmanager
     async def lifespan(_app):
         yield
-        if "pool" in pool:  # the solver processes end with the server
-            pool.pop("pool").shutdown(wait=False, cancel_futures=True)
+        for proc in list(solver.running.values()):  # the solves end with the server
+            proc.kill()
 
     app = FastAPI(
         title="jawopt",
@@ -276,33 +280,27 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
         version=_version(),
         lifespan=lifespan,
     )
+    app.state.solver = solver
 
-    def executor():
-        if "pool" not in pool:
-            pool["pool"] = (
-                concurrent.futures.ProcessPoolExecutor(max_workers=config.workers)
-                if config.workers > 0
-                else concurrent.futures.ThreadPoolExecutor(max_workers=2)
-            )
-        return pool["pool"]
+    async def solve(request: Request, what: str, fn, *args):
+        """Run a solve in its own process; the limits become 503/504 answers in words."""
+        try:
+            return await solver.run(fn, *args, disconnected=request.is_disconnected)
+        except SolverBusy as exc:
+            raise ApiError(503, what, f"{what}: the server is busy: {exc}") from None
+        except SolverTimeout:
+            raise ApiError(
+                504,
+                what,
+                f"{what}: no answer within the server's limit of {config.solve_timeout:g} s; "
+                "try a part with fewer vertices, or run jawopt locally",
+            ) from None
+        except SolverDied as exc:
+            raise ApiError(503, what, f"{what}: {exc}; please try again") from None
 
-    @app.middleware("http")
-    async def limits_and_headers(request: Request, call_next):
-        length = request.headers.get("content-length")
-        if length is not None and (not length.isdigit() or int(length) > config.max_body_bytes):
-            return _error(
-                413,
-                "body",
-                f"request body: at most {config.max_body_bytes} bytes, got {length}; send one "
-                "instance at a time",
-            )
-        response = await call_next(request)
-        response.headers["Content-Security-Policy"] = (
-            "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
-            "connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'"
-        )
-        response.headers["X-Content-Type-Options"] = "nosniff"
-        return response
+    # a plain ASGI middleware (not BaseHTTPMiddleware, which hides a client's disconnect
+    # from the endpoint, so an abandoned solve would run on to its time limit)
+    app.add_middleware(_LimitsAndHeaders, max_body=config.max_body_bytes)
 
     @app.exception_handler(ApiError)
     async def _api_error(request: Request, exc: ApiError):
@@ -320,9 +318,7 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
 
     @app.exception_handler(StarletteHTTPException)
     async def _http_error(request: Request, exc: StarletteHTTPException):
-        return _error(
-            exc.status_code, "path", f"{request.method} {request.url.path}: {exc.detail}"
-        )
+        return _error(exc.status_code, "path", f"{request.method} {request.url.path}: {exc.detail}")
 
     @app.get("/", include_in_schema=False)
     async def index() -> FileResponse:
@@ -342,6 +338,7 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
                 "max_top": config.max_top,
                 "solve_timeout_s": config.solve_timeout,
                 "workers": config.workers,
+                "max_queue": config.max_queue,
             },
         }
 
@@ -372,7 +369,7 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
         return _part_info(req, config)
 
     @app.post("/api/design")
-    async def design(req: DesignRequest) -> dict[str, Any]:
+    async def design(req: DesignRequest, request: Request) -> dict[str, Any]:
         """Design jaws: the ranked designs with their drawings, or the diagnosis."""
         if req.top > config.max_top:
             raise ApiError(
@@ -380,33 +377,18 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
             )
         _instance(req.instance, config)
         _design_options(req.options)
-        loop = asyncio.get_running_loop()
-        future = loop.run_in_executor(
-            executor(), _solve, req.instance, req.top, req.closure, req.options
+        return await solve(
+            request, "design", _solve, req.instance, req.top, req.closure, req.options
         )
-        try:
-            return await asyncio.wait_for(future, timeout=config.solve_timeout)
-        except TimeoutError:
-            raise ApiError(
-                504,
-                "design",
-                f"design: no answer within the server's limit of {config.solve_timeout:g} s; "
-                "try a part with fewer vertices, or run jawopt locally",
-            ) from None
-        except concurrent.futures.process.BrokenProcessPool:
-            pool.pop("pool", None)
-            raise ApiError(
-                503, "design", "design: the solver process stopped; please try again"
-            ) from None
 
     @app.post("/api/export")
-    async def export(req: ExportRequest) -> Response:
+    async def export(req: ExportRequest, request: Request) -> Response:
         """One design as a file: DXF profiles, STL solids, or the drawing (SVG, PNG)."""
         _instance(req.instance, config)
         _design_options(req.options)
-        loop = asyncio.get_running_loop()
-        future = loop.run_in_executor(
-            executor(),
+        data = await solve(
+            request,
+            "export",
             _export,
             req.instance,
             req.top,
@@ -415,14 +397,6 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
             req.design,
             req.format,
         )
-        try:
-            data = await asyncio.wait_for(future, timeout=config.solve_timeout)
-        except TimeoutError:
-            raise ApiError(
-                504,
-                "design",
-                f"export: no answer within the server's limit of {config.solve_timeout:g} s",
-            ) from None
         if isinstance(data, str):
             raise ApiError(422, "design", data)
         name = f"jawopt-design-{req.design}.{req.format}"
@@ -433,6 +407,67 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
         )
 
     return app
+
+
+_CSP = (
+    b"default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
+    b"connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'"
+)
+
+
+class _LimitsAndHeaders:
+    """The request-body limit (declared or streamed) and the security headers."""
+
+    def __init__(self, app, max_body: int):
+        self.app, self.max_body = app, max_body
+
+    async def __call__(self, scope, receive, send):
+        if scope["type"] != "http":
+            return await self.app(scope, receive, send)
+        headers = dict(scope.get("headers") or [])
+        length = headers.get(b"content-length")
+        if length is not None and (not length.isdigit() or int(length) > self.max_body):
+            return await self._too_large(scope, receive, send, length.decode("latin-1"))
+        seen = 0
+        started = rejected = False
+
+        async def counted_receive():
+            nonlocal seen, rejected
+            message = await receive()
+            if message["type"] == "http.request" and not rejected:
+                seen += len(message.get("body", b""))
+                if seen > self.max_body and not started:
+                    # answer 413 now; the app sees the client gone and its answer is dropped
+                    rejected = True
+                    await self._too_large(scope, receive, send, f"more than {self.max_body}")
+                    return {"type": "http.disconnect"}
+            return message
+
+        async def with_headers(message):
+            nonlocal started
+            if rejected:
+                return
+            if message["type"] == "http.response.start":
+                started = True
+                message = {
+                    **message,
+                    "headers": [
+                        *message.get("headers", []),
+                        (b"content-security-policy", _CSP),
+                        (b"x-content-type-options", b"nosniff"),
+                    ],
+                }
+            await send(message)
+
+        await self.app(scope, counted_receive, with_headers)
+
+    async def _too_large(self, scope, receive, send, got: str):
+        response = _error(
+            413,
+            "body",
+            f"request body: at most {self.max_body} bytes, got {got}; send one instance at a time",
+        )
+        await response(scope, receive, send)
 
 
 def _example_files(config: ServerConfig) -> dict[str, Path]:
@@ -452,14 +487,24 @@ def _version() -> str:
     return __version__
 
 
+def listen_message(host: str, port: int) -> str:
+    """What ``jawopt serve`` says when it starts: the URL, and a warning when the address
+    is reachable from other machines."""
+    line = f"jawopt serve: http://{host}:{port}/"
+    if host not in ("127.0.0.1", "localhost", "::1"):
+        line += (
+            f"\njawopt serve: listening on {host}, reachable from other machines (the default "
+            "is 127.0.0.1); there is no authentication"
+        )
+    return line
+
+
 def serve(host: str = "127.0.0.1", port: int = 8000, open_browser: bool = False) -> None:
     """Run the app under uvicorn (blocking)."""
     import uvicorn
 
     url = f"http://{host}:{port}/"
-    if host not in ("127.0.0.1", "localhost", "::1"):
-        print(f"jawopt serve: listening on {host} — reachable from other machines", flush=True)
-    print(f"jawopt serve: {url}", flush=True)
+    print(listen_message(host, port), flush=True)
     if open_browser:
         import threading
         import webbrowser

@@ -1,0 +1,78 @@
+"""Faults and limits of the solver processes: a killed worker, a client that goes away, a
+full queue.  Loopback only, bounded in time."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import threading
+import time
+
+from fastapi.testclient import TestClient
+
+from jawopt.web import ServerConfig, create_app
+
+from ..conftest import ROOT
+
+SLOW = json.loads((ROOT / "instances" / "random-32-gon-seed32.json").read_text(encoding="utf-8"))
+SQUARE = json.loads((ROOT / "instances" / "square.json").read_text(encoding="utf-8"))
+
+
+def _wait(predicate, timeout=20.0):
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        assert time.monotonic() < deadline, "condition not met in time"
+        time.sleep(0.02)
+
+
+def test_a_killed_worker_fails_its_request_and_the_server_keeps_serving():
+    app = create_app(ServerConfig(workers=2, solve_timeout=60))
+    solver = app.state.solver
+    with TestClient(app) as client:
+        out = {}
+        t = threading.Thread(
+            target=lambda: out.update(r=client.post("/api/design", json={"instance": SLOW}))
+        )
+        t.start()
+        _wait(lambda: solver.running)
+        os.kill(next(iter(solver.running)), signal.SIGKILL)
+        t.join(timeout=30)
+        r = out["r"]
+        assert r.status_code == 503
+        assert "stopped without an answer" in r.json()["error"]["message"]
+        assert client.post("/api/design", json={"instance": SQUARE}).status_code == 200
+    assert not solver.running
+
+
+def test_a_full_queue_answers_503_at_once():
+    app = create_app(ServerConfig(workers=1, max_queue=0, solve_timeout=60))
+    solver = app.state.solver
+    with TestClient(app) as client:
+        t = threading.Thread(target=lambda: client.post("/api/design", json={"instance": SLOW}))
+        t.start()
+        _wait(lambda: solver.running)
+        t0 = time.monotonic()
+        r = client.post("/api/design", json={"instance": SQUARE})
+        assert r.status_code == 503 and "busy" in r.json()["error"]["message"]
+        assert time.monotonic() - t0 < 2.0
+        for proc in list(solver.running.values()):
+            proc.kill()  # end the slow one quickly
+        t.join(timeout=30)
+
+
+def test_a_client_that_goes_away_frees_its_worker(server):
+    solver = server.server.config.app.state.solver
+    body = json.dumps({"instance": SLOW}).encode()
+    s = socket.create_connection(("127.0.0.1", server.port))
+    s.sendall(
+        b"POST /api/design HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+        + f"Content-Length: {len(body)}\r\n\r\n".encode()
+        + body
+    )
+    _wait(lambda: solver.running)
+    t0 = time.monotonic()
+    s.close()  # the client hangs up mid-solve (the 32-gon takes several seconds)
+    _wait(lambda: not solver.running, timeout=30)
+    assert time.monotonic() - t0 < 3.0, time.monotonic() - t0
