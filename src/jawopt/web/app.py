@@ -31,7 +31,7 @@ from jawopt.errors import (
     UnstablePoseError,
 )
 from jawopt.io import load_instance_text
-from jawopt.web.solver import SolverBusy, SolverDied, SolverPool, SolverTimeout
+from jawopt.web.solver import SolverBusy, SolverDied, SolverFailed, SolverPool, SolverTimeout
 
 __all__ = ["ServerConfig", "create_app"]
 
@@ -297,6 +297,10 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
             ) from None
         except SolverDied as exc:
             raise ApiError(503, what, f"{what}: {exc}; please try again") from None
+        except SolverFailed as exc:  # a bug in jawopt: said in words, never a bare 500
+            raise ApiError(
+                500, what, f"{what}: the solver failed ({exc}); please report it"
+            ) from None
 
     # a plain ASGI middleware (not BaseHTTPMiddleware, which hides a client's disconnect
     # from the endpoint, so an abandoned solve would run on to its time limit)

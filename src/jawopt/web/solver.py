@@ -14,9 +14,9 @@ import multiprocessing as mp
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["SolverBusy", "SolverDied", "SolverPool", "SolverTimeout"]
+__all__ = ["SolverBusy", "SolverDied", "SolverFailed", "SolverPool", "SolverTimeout"]
 
-_PRELOAD = ["jawopt.design", "jawopt.design.scene", "jawopt.exports", "jawopt.io"]
+_PRELOAD = ["jawopt.web.warm", "jawopt.exports", "jawopt.io"]
 
 
 class SolverBusy(Exception):
@@ -29,6 +29,10 @@ class SolverTimeout(Exception):
 
 class SolverDied(Exception):
     """The solver process ended without an answer."""
+
+
+class SolverFailed(Exception):
+    """The solve raised an exception (a bug: its type and message are kept)."""
 
 
 def _child(conn, fn, args) -> None:  # pragma: no cover - runs in the solver process
@@ -100,7 +104,7 @@ class SolverPool:
                     f"the solver process stopped without an answer (exit code {proc.exitcode})"
                 ) from None
             if not ok:
-                raise RuntimeError(value)
+                raise SolverFailed(value)
             return value
         finally:
             loop.remove_reader(parent.fileno())

@@ -1,0 +1,32 @@
+"""Imported by the solver's fork server: load every module a solve needs and fill the
+engine's caches (index plans of the cone tests, the LP set-up) once, so that each
+per-request solver process, forked from it, starts warm."""
+
+from __future__ import annotations
+
+import warnings
+
+
+def _warm() -> None:
+    import clarabel  # noqa: F401
+    import networkx  # noqa: F401
+    import scipy.sparse
+    import scipy.spatial  # noqa: F401
+
+    from jawopt.design import design_jaws
+    from jawopt.design.scene import design_scene
+    from jawopt.instance import Instance
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        inst = Instance(
+            vertices=((0.0, 0.0), (20.0, 0.0), (20.0, 40.0), (0.0, 40.0)),
+            initial_edge=0,
+            rotation_deg=58.0,
+        )
+        result = design_jaws(inst, top=1)
+        if result.designs:
+            design_scene(result, 0)
+
+
+_warm()
