@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import warnings
 
+__all__: list[str] = []
+
 
 def _warm() -> None:
     import clarabel  # noqa: F401
