@@ -396,6 +396,8 @@ def _cmd_solve(args: argparse.Namespace) -> int:
             f"{f'e_{d.pair[0]}/e_{d.pair[1]}':>15} {d.z_ap:>8.4g} "
             f"{f'{d.z_a:.4g} ± {d.tolerance:.3g}':>16}  {mods}"
         )
+        for note in d.notes:
+            print(f"{'':>6}note: {note}")
     return EXIT_OK
 
 

@@ -177,3 +177,14 @@ def test_best_profiles_respect_required_gap_and_count():
     assert best_profiles(segs, required=[segs[0]], max_modules=2, k=1)[0].length == 22
     gapped = best_profiles(segs, required=[segs[0]], min_gap=0.5, k=5)
     assert [p.length for p in gapped] == [19, 10]  # 10 -> 10 is closer than the gap
+
+
+def test_a_pushing_tip_on_the_pivot_vertex_is_noted():
+    """With ε = 0 the engine may put A′ on the pivot vertex (z_A′ = 0); the simulation
+    finds that fragile (docs/simulation.md), so the design says so; with ε > 0 it does not
+    arise."""
+    inst = _inst("pentagon-house")
+    d = design_jaws(inst, top=1).designs[0]
+    assert d.z_ap == 0 and any("pivot vertex" in n for n in d.notes)
+    off = design_jaws(inst.replace(epsilon=0.5), top=1).designs[0]
+    assert off.z_ap > 0 and not off.notes

@@ -118,6 +118,7 @@ class Design:
     tip_module : str, "flush on e_j" or "dedicated"
     x_final : (float, float), jaw tip positions in the pivot frame in the final grasp
     theta_end, theta_f : float, radians
+    notes : tuple of str, cautions about this design in words (for example a tip on a vertex)
     contacts : ((m, 2) float, (m, 2) float), the final grasp's contact points and inward
         normals (the two ends of every flush face, canonical frame at θ_d) that ``closure``
         was computed from
@@ -145,6 +146,7 @@ class Design:
     plates: tuple[float, float]
     contacts: tuple[np.ndarray, np.ndarray] = field(repr=False)
     motion: JawMotion = field(repr=False)
+    notes: tuple[str, ...] = ()
 
     @property
     def tolerance(self) -> float:
@@ -504,6 +506,13 @@ def _tip_finish(st: _TipSetup, top: int, closure_method: str):
     part, theta_d = report.part, report.theta_d
     z_ap, (x_left, x_right) = sample.z_ap, st.x_final
     tip_kind, plate_gap = st.tip_kind, st.plate_gap
+    notes: tuple[str, ...] = ()
+    if z_ap <= 1e-9 * part.scale:
+        notes = (
+            "the pushing tip sits on the pivot vertex (z_A′ = 0, allowed by ε = 0): the "
+            "rigid-body simulation finds such vertex-on-vertex pushes fragile; a clearance "
+            "ε > 0 keeps the tip on the edge",
+        )
     tip_setback = 0.0
     if tip_kind == "dedicated":
         tip_setback = _tip_setback(part, motion, x_right, theta_d, st.tip_z_lo, z_a)
@@ -541,6 +550,7 @@ def _tip_finish(st: _TipSetup, top: int, closure_method: str):
                         part, motion, (x_left, x_right), theta_d, lp, rp, tip_setback, plate_gap
                     ),
                     motion=motion,
+                    notes=notes,
                 )
             )
         for na, nb in ((a + 1, b), (a, b + 1)):

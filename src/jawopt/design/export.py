@@ -57,6 +57,7 @@ def _design(rank: int, d: Design) -> dict[str, Any]:
         "plates": [_num(d.plates[0]), _num(d.plates[1])],
         "theta_end_deg": _num(math.degrees(d.theta_end)),
         "theta_f_deg": _num(math.degrees(d.theta_f)),
+        "notes": list(d.notes),
     }
 
 

@@ -103,8 +103,7 @@ def load_instance_text(text: str | bytes, *, source: str = "<text>") -> Instance
         except UnicodeDecodeError as exc:
             problem = f"(document): not UTF-8 text ({exc.reason} at byte {exc.start})"
             raise InstanceFormatError(
-                f"{source}: not a valid jawopt instance:\n  {problem}; save the file as UTF-8 "
-                "JSON",
+                f"{source}: not a valid jawopt instance:\n  {problem}; save the file as UTF-8 JSON",
                 (problem,),
             ) from None
     try:

@@ -484,6 +484,7 @@ function showResult() {
     ["left jaw", d.left_jaw.map((m) => (m.kind === "tip" ? "tip" : `e_${m.edge} ${fmt(m.z_lo, 4)}–${fmt(m.z_hi, 4)}`)).join(", ")],
     ["right jaw", d.right_jaw.map((m) => (m.kind === "tip" ? `tip ${fmt(m.z_lo, 4)}–${fmt(m.z_hi, 4)}` : `e_${m.edge} ${fmt(m.z_lo, 4)}–${fmt(m.z_hi, 4)}`)).join(", ")],
     ["θ_f / θ_d", `${fmt(d.theta_f_deg, 4)}° / ${fmt(r.result.theta_d_deg, 4)}°`],
+    ...(d.notes || []).map((n) => ["note", n]),
   ];
   const body = $("design-table").tBodies[0];
   while (body.firstChild) body.removeChild(body.firstChild);
