@@ -213,3 +213,50 @@ def test_regression_invalid_utf8_bytes_raised_unicode_decode_error():
     """Found by fuzzing: bytes that are not UTF-8 escaped as UnicodeDecodeError."""
     with pytest.raises(JawoptError, match="not UTF-8"):
         load_instance_text(b"\x80\x81{")
+
+
+coords = st.floats(-1e4, 1e4) | st.sampled_from([math.nan, math.inf, -math.inf, 0.0, 1e-300])
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(st.lists(st.tuples(coords, coords), max_size=12), st.none() | st.tuples(coords, coords))
+def test_random_outlines_build_a_part_or_are_rejected_cleanly(vertices, com):
+    """The Python API's entry for parts: any list of points gives a Part or a JawoptError."""
+    import warnings
+
+    from jawopt import Part
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # dropped collinear vertices
+        try:
+            part = Part.from_vertices(vertices, com)
+        except JawoptError as exc:
+            assert str(exc)
+            return
+    assert part.n >= 3 and np.isfinite(part.vertices).all()
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(
+    st.integers(0, 12).flatmap(
+        lambda m: st.tuples(
+            st.lists(st.tuples(coords, coords), min_size=m, max_size=m),
+            st.lists(st.tuples(coords, coords), min_size=m, max_size=m),
+        )
+    ),
+    st.sampled_from(["lp", "hull", "lp-inradius"]),
+)
+def test_random_contact_sets_get_a_verdict_or_a_clean_error(contacts, method):
+    """The closure API: any contact set gets a status (closed, not closed, marginal) or a
+    JawoptError saying what is wrong with it; the backends never crash."""
+    from jawopt.closure import ClosureStatus, form_closure
+
+    points, normals = contacts
+    try:
+        r = form_closure(
+            np.array(points).reshape(-1, 2), np.array(normals).reshape(-1, 2), method=method
+        )
+    except JawoptError as exc:
+        assert str(exc)
+        return
+    assert r.status in set(ClosureStatus)

@@ -187,4 +187,18 @@ def test_a_pushing_tip_on_the_pivot_vertex_is_noted():
     d = design_jaws(inst, top=1).designs[0]
     assert d.z_ap == 0 and any("pivot vertex" in n for n in d.notes)
     off = design_jaws(inst.replace(epsilon=0.5), top=1).designs[0]
-    assert off.z_ap > 0 and not off.notes
+    assert off.z_ap > 0 and not any("pivot vertex" in n for n in off.notes)
+
+
+def test_a_tip_tolerance_below_the_margin_is_marked_marginal():
+    """Where a design's toppling tip sits closer than the tip margin to the end of its
+    feasible span, the design says so instead of passing silently."""
+    from jawopt.design import DesignOptions
+
+    r = design_jaws(_inst("pentagon-house"), top=3, options=DesignOptions(tip_margin=5.0))
+    assert r.designs
+    for d in r.designs:
+        assert d.tolerance < 5.0
+        assert any(n.startswith("marginal:") for n in d.notes)
+    default = design_jaws(_inst("pentagon-house"), top=1).designs[0]
+    assert not any(n.startswith("marginal:") for n in default.notes)

@@ -19,6 +19,7 @@ toppling-tip tolerance.
 
 from __future__ import annotations
 
+import dataclasses
 import heapq
 import math
 from dataclasses import dataclass, field
@@ -216,7 +217,19 @@ def design_jaws(
             first[n] += found
     designs = [d for found in first.values() for d in found]
     margin = options.tip_margin if options.tip_margin is not None else 0.01 * report.part.scale
-    designs = _dedupe(designs)
+    designs = [
+        d
+        if d.tolerance >= margin * (1 - 1e-9)
+        else dataclasses.replace(
+            d,
+            notes=(
+                *d.notes,
+                f"marginal: the toppling tip's tolerance ({d.tolerance:.3g}) is below the tip "
+                f"margin ({margin:.3g}); no feasible span of this pair is twice as wide",
+            ),
+        )
+        for d in _dedupe(designs)
+    ]
     designs.sort(
         key=lambda d: (
             d.tolerance < margin * (1 - 1e-9),  # designs within the tip margin first
