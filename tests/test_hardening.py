@@ -260,3 +260,32 @@ def test_random_contact_sets_get_a_verdict_or_a_clean_error(contacts, method):
         assert str(exc)
         return
     assert r.status in set(ClosureStatus)
+
+
+@settings(max_examples=15, deadline=None, derandomize=True)
+@given(
+    st.integers(3, 9),
+    st.integers(0, 10**6),
+    st.floats(0.0, 40.0),
+    st.floats(0.0, 40.0),
+    st.floats(0.05, 0.95),
+    st.floats(0.0, 2.0),
+)
+def test_random_problems_through_the_whole_engine_get_an_answer(n, seed, mu_s, mu_t, frac, eps):
+    """The mechanics and design entry points on random parts, friction, rotations and
+    clearances: a ranked result or a diagnosis in words, never another exception."""
+    from jawopt.generate import random_instance
+    from jawopt.instance import Friction
+
+    try:
+        inst = random_instance(
+            n,
+            seed,
+            friction=Friction.from_degrees(mu_s, mu_t, mu_t + 5.0),
+            epsilon=eps,
+            rotation_fraction=frac,
+        )
+    except JawoptError:
+        return
+    r = design_jaws(inst, top=2)
+    assert r.found or r.diagnosis()
