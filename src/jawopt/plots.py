@@ -123,28 +123,26 @@ def plot_tip_intervals(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from jawopt.mechanics.functions import TipPair, pinch_sets, rolling_sets, wedge_sets
-    from jawopt.mechanics.intervals import Intervals
+    from jawopt.mechanics.feasible import feasible_sets_at
 
     sample = min(pair.samples, key=lambda s: abs(s.z_ap - z_ap)) if pair.samples else None
     th_end = sample.theta_end if sample else report.theta_d
     thetas = np.linspace(0.0, max(th_end - 1e-6, 0.0), samples)
-    mus = sorted({mu_t_min, mu_t_max, 0.5 * (mu_t_min + mu_t_max)})
-    rolls = [
-        rolling_sets(TipPair(report.part, pair.i, pair.j, mu_s_max, m), thetas, z_ap) for m in mus
-    ]
-    worst = TipPair(report.part, pair.i, pair.j, mu_s_max, mu_t_max)
-    wedges = wedge_sets(worst, thetas, z_ap)
-    pinches = pinch_sets(worst, thetas, z_ap)
+    sets = feasible_sets_at(
+        report.part,
+        pair.i,
+        pair.j,
+        thetas,
+        z_ap,
+        epsilon=epsilon,
+        mu_s_max=mu_s_max,
+        mu_t_min=mu_t_min,
+        mu_t_max=mu_t_max,
+    )
     fig, ax = plt.subplots(figsize=(7.5, 4.6), dpi=120)
     deg = np.degrees(thetas)
     width = (deg[1] - deg[0]) * 0.8 if len(deg) > 1 else 1.0
-    for k, t in enumerate(thetas):
-        lo, hi = edge_at(report.part, pair.j, float(t)).heights(epsilon)
-        f = Intervals.of((max(lo, 0.0), hi)) if hi >= max(lo, 0.0) else Intervals()
-        for r in rolls:
-            f = f.intersect(r[k])
-        f = f.subtract(wedges[k]).subtract(pinches[k])
+    for k, f in enumerate(sets):
         for a, b in f:
             ax.add_patch(
                 plt.Rectangle(

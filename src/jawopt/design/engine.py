@@ -199,12 +199,16 @@ def design_jaws(
     # first every feasible pair at its spans' ends and centres, then the full toppling-tip
     # grid for the pairs with the best designs so far (the search budget: see DesignOptions)
     first: dict[int, list[Design]] = {}
+    caches: dict[int, dict] = {}
     for n, pair in enumerate(report.pairs):
         key = (report.label(pair.i), report.label(pair.j))
         if not pair.feasible:
             reasons[key] = report.relabel(pair.reason)
             continue
-        found, why = _pair_designs(instance, report, pair, top, closure_method, options, grid=1)
+        caches[n] = {}  # the left jaw per z_A′ sample, shared by both passes
+        found, why = _pair_designs(
+            instance, report, pair, top, closure_method, options, grid=1, cache=caches[n]
+        )
         first[n] = found
         if not found:
             reasons[key] = report.relabel(why)
@@ -291,36 +295,39 @@ def tip_choices(pair: PairFeasibility, margin: float, grid: int = 8):
     return out
 
 
-def _pair_designs(instance, report, pair: PairFeasibility, top, closure_method, options, grid=None):
+def _pair_designs(
+    instance, report, pair: PairFeasibility, top, closure_method, options, grid=None, cache=None
+):
     """Designs of one tip pair: every tip choice is set up (jaw motion, candidate
     segments, the k best profiles of each jaw), then finished (profiles paired, form
     closure) in order of its bound — the sum of its two best profiles — until the next
-    bound cannot beat the ``top``-th design found."""
+    bound cannot beat the ``top``-th design found.  ``cache`` keeps the left jaw per z_A′
+    sample (see :func:`_tip_setup`) across calls for the same pair."""
     scale = report.part.scale
     margin = options.tip_margin if options.tip_margin is not None else 0.01 * scale
-    setups, why, cache = [], "", {}
+    setups, why = [], ""
+    cache = {} if cache is None else cache
     choices = tip_choices(pair, margin, options.tip_grid if grid is None else grid)
     # the left jaw depends on z_A′ alone: rank the samples by their best left profile and
     # search the toppling tip's grid on the two best, the spans' centres elsewhere
     lengths = {}
     for sample, z_a, _ in choices:
-        if sample.z_ap in lengths:
-            continue
-        motion = jaw_motion(
-            report.part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, report.theta_d
-        )
-        left = _left_setup(
-            instance,
-            report,
-            pair,
-            motion,
-            float(motion.x_left[-1]),
-            sample.z_ap,
-            _min_height(options, report.part.scale),
-            options,
-        )
-        cache[sample.z_ap] = left
-        lengths[sample.z_ap] = left[0][0].length if left[0] else -math.inf
+        if sample.z_ap not in cache:
+            motion = jaw_motion(
+                report.part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, report.theta_d
+            )
+            cache[sample.z_ap] = _left_setup(
+                instance,
+                report,
+                pair,
+                motion,
+                float(motion.x_left[-1]),
+                sample.z_ap,
+                _min_height(options, report.part.scale),
+                options,
+            )
+        profiles = cache[sample.z_ap][0]
+        lengths[sample.z_ap] = profiles[0].length if profiles else -math.inf
     searched = set(sorted(lengths, key=lambda z: -lengths[z])[:2])
     widest = max(choices, key=lambda c: (round(c[2][1] - c[2][0], 12), -c[0].z_ap))
     for sample, z_a, span in choices:

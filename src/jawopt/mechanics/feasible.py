@@ -33,6 +33,7 @@ feasible set; z_A′ on ``z_ap_samples`` heights spread over its candidate range
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -56,6 +57,7 @@ __all__ = [
     "FeasibilityOptions",
     "HeightSample",
     "PairFeasibility",
+    "feasible_sets_at",
     "feasible_tip_heights",
     "mu_t_values",
     "tip_heights_at",
@@ -364,87 +366,10 @@ def _height_samples(
     z_aps = [float(z) for z in z_aps]
     corners = sorted({(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])})
     limit = max(theta_d, tt) + math.radians(1)
-    roll_fn, wedge_fn, pinch_fn, _, rest_fn = _BACKENDS[options.backend]
-    worst = TipPair(part, i, j, mu_s_max, mus[-1])
-    rolls = [TipPair(part, i, j, mu_s_max, mt) for mt in mus]
-
-    def feasible_many(thetas, zs, groups=None) -> list[tuple[Intervals, str]]:
-        """The feasible z_A set at each (θ, z_A′), and the reason when it is empty.
-
-        With ``groups`` (one label per entry, entries of a group in θ order) a group's
-        entries after the first where its running intersection is empty are left out of
-        the wedge and pinch sets, the costly part (their result is that of the edge and
-        rolling checks alone, which the caller never reads past the empty one).
-        """
-        thetas = np.asarray(thetas, dtype=float)
-        zs = np.asarray(zs, dtype=float)
-        rolling = [roll_fn(pair, thetas, zs) for pair in rolls]
-        stage = []  # (set after the edge and rolling checks, reason if empty)
-        running: dict[int, Intervals] = {}
-        dead: set[int] = set()
-        todo = []
-        facing, e_lo, e_hi = _edge_states(part, j, thetas, epsilon)
-        for k, th in enumerate(thetas):
-            deg = math.degrees(float(th))
-            if not facing[k]:
-                stage.append((Intervals(), f"e_{j} stops facing the right jaw at θ = {deg:.2f}°"))
-            elif not e_hi[k] >= max(e_lo[k], 0.0):
-                stage.append(
-                    (Intervals(), f"e_{j} has no height ε from its vertices at θ = {deg:.2f}°")
-                )
-            else:
-                f = Intervals.of((max(float(e_lo[k]), 0.0), float(e_hi[k])))
-                for sets in rolling:
-                    f = f.intersect(sets[k])
-                stage.append(
-                    (
-                        f,
-                        ""
-                        if not f.empty
-                        else (
-                            f"rolling is impossible on e_{j} at θ = {deg:.2f}° "
-                            f"(z_A′ = {zs[k]:.4g}): H is above the edge"
-                        ),
-                    )
-                )
-            g = -1 if groups is None else int(groups[k])
-            if g in dead:
-                continue
-            if not stage[-1][0].empty:
-                todo.append(k)
-            if groups is not None:
-                running[g] = running.get(g, Intervals.of((-math.inf, math.inf))).intersect(
-                    stage[-1][0]
-                )
-                if running[g].empty:
-                    dead.add(g)
-        wedges, pinches = {}, {}
-        if todo:  # decided only where rolling is possible: the hull of each angle's set
-            bounds = ([stage[k][0].lo for k in todo], [stage[k][0].hi for k in todo])
-            wedges = dict(zip(todo, wedge_fn(worst, thetas[todo], zs[todo], bounds), strict=True))
-            rest = [k for k in todo if not stage[k][0].subtract(wedges[k]).empty]
-            if rest:
-                left = [stage[k][0].subtract(wedges[k]) for k in rest]
-                bounds = ([f.lo for f in left], [f.hi for f in left])
-                pinches = dict(
-                    zip(rest, pinch_fn(worst, thetas[rest], zs[rest], bounds), strict=True)
-                )
-        out = []
-        for k, (f, why) in enumerate(stage):
-            if f.empty or k not in wedges:
-                out.append((f, why))
-                continue
-            deg = math.degrees(float(thetas[k]))
-            f = f.subtract(wedges[k])
-            if f.empty:
-                out.append(
-                    (f, f"the tips wedge the part at every rolling height at θ = {deg:.2f}°")
-                )
-                continue
-            f = f.subtract(pinches.get(k, Intervals()))
-            why = f"the part could lift off the table at θ = {deg:.2f}°" if f.empty else ""
-            out.append((f, why))
-        return out
+    rest_fn = _BACKENDS[options.backend][4]
+    feasible_many = functools.partial(
+        _feasible_sets, part, i, j, epsilon, mu_s_max, tuple(mus), options
+    )
 
     results: dict[int, HeightSample] = {}
     # cheap first: most pairs fail at θ = 0, before the rest windows are worth scanning
@@ -527,6 +452,109 @@ def _height_samples(
         reason = "" if not running.empty else "refinement between samples closed the gap"
         results[n] = HeightSample(z_aps[n], running, th_f, th_end, reason)
     return tuple(results[n] for n in range(len(z_aps)))
+
+
+def _feasible_sets(
+    part, i, j, epsilon, mu_s_max, mus, options, thetas, zs, groups=None
+) -> list[tuple[Intervals, str]]:
+    """The feasible z_A set at each (θ, z_A′), and the reason when it is empty.
+
+    With ``groups`` (one label per entry, entries of a group in θ order) a group's
+    entries after the first where its running intersection is empty are left out of
+    the wedge and pinch sets, the costly part (their result is that of the edge and
+    rolling checks alone, which the caller never reads past the empty one).
+    """
+    roll_fn, wedge_fn, pinch_fn = _BACKENDS[options.backend][:3]
+    worst = TipPair(part, i, j, mu_s_max, mus[-1])
+    rolls = [TipPair(part, i, j, mu_s_max, mt) for mt in mus]
+    thetas = np.asarray(thetas, dtype=float)
+    zs = np.asarray(zs, dtype=float)
+    rolling = [roll_fn(pair, thetas, zs) for pair in rolls]
+    stage = []  # (set after the edge and rolling checks, reason if empty)
+    running: dict[int, Intervals] = {}
+    dead: set[int] = set()
+    todo = []
+    facing, e_lo, e_hi = _edge_states(part, j, thetas, epsilon)
+    for k, th in enumerate(thetas):
+        deg = math.degrees(float(th))
+        if not facing[k]:
+            stage.append((Intervals(), f"e_{j} stops facing the right jaw at θ = {deg:.2f}°"))
+        elif not e_hi[k] >= max(e_lo[k], 0.0):
+            stage.append(
+                (Intervals(), f"e_{j} has no height ε from its vertices at θ = {deg:.2f}°")
+            )
+        else:
+            f = Intervals.of((max(float(e_lo[k]), 0.0), float(e_hi[k])))
+            for sets in rolling:
+                f = f.intersect(sets[k])
+            stage.append(
+                (
+                    f,
+                    ""
+                    if not f.empty
+                    else (
+                        f"rolling is impossible on e_{j} at θ = {deg:.2f}° "
+                        f"(z_A′ = {zs[k]:.4g}): H is above the edge"
+                    ),
+                )
+            )
+        g = -1 if groups is None else int(groups[k])
+        if g in dead:
+            continue
+        if not stage[-1][0].empty:
+            todo.append(k)
+        if groups is not None:
+            running[g] = running.get(g, Intervals.of((-math.inf, math.inf))).intersect(stage[-1][0])
+            if running[g].empty:
+                dead.add(g)
+    wedges, pinches = {}, {}
+    if todo:  # decided only where rolling is possible: the hull of each angle's set
+        bounds = ([stage[k][0].lo for k in todo], [stage[k][0].hi for k in todo])
+        wedges = dict(zip(todo, wedge_fn(worst, thetas[todo], zs[todo], bounds), strict=True))
+        rest = [k for k in todo if not stage[k][0].subtract(wedges[k]).empty]
+        if rest:
+            left = [stage[k][0].subtract(wedges[k]) for k in rest]
+            bounds = ([f.lo for f in left], [f.hi for f in left])
+            pinches = dict(zip(rest, pinch_fn(worst, thetas[rest], zs[rest], bounds), strict=True))
+    out = []
+    for k, (f, why) in enumerate(stage):
+        if f.empty or k not in wedges:
+            out.append((f, why))
+            continue
+        deg = math.degrees(float(thetas[k]))
+        f = f.subtract(wedges[k])
+        if f.empty:
+            out.append((f, f"the tips wedge the part at every rolling height at θ = {deg:.2f}°"))
+            continue
+        f = f.subtract(pinches.get(k, Intervals()))
+        why = f"the part could lift off the table at θ = {deg:.2f}°" if f.empty else ""
+        out.append((f, why))
+    return out
+
+
+def feasible_sets_at(
+    part: Part,
+    i: int,
+    j: int,
+    thetas,
+    z_ap: float,
+    *,
+    epsilon: float = 0.0,
+    mu_s_max: float,
+    mu_t_min: float,
+    mu_t_max: float,
+    options: FeasibilityOptions = DEFAULT_OPTIONS,
+) -> list[Intervals]:
+    """The feasible toppling-tip heights at each angle for one pushing-tip height — the
+    per-angle sets the analysis intersects over the driven phase (condition 5): the usable
+    part of e_j, in the rolling set at every sampled jaw friction, outside the wedge and
+    pinch sets."""
+    mus = tuple(mu_t_values(mu_t_min, mu_t_max, options.mu_t_step))
+    thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
+    sets = _feasible_sets(
+        part, i, j, epsilon, mu_s_max, mus, options, thetas, np.full(len(thetas), z_ap)
+    )
+    return [f for f, _ in sets]
 
 
 def _refine(zoom, z_aps, feasible_many, points: int = 12, rounds: int = 2):
