@@ -12,22 +12,17 @@ from __future__ import annotations
 
 import argparse
 import concurrent.futures
-import json
-import socket
 import statistics
-import subprocess
 import sys
 import time
-import urllib.request
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+from _webserver import post_design, serve
 
 from jawopt.generate import random_instance
 from jawopt.io import dump_instance
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def main() -> None:
@@ -36,48 +31,13 @@ def main() -> None:
     ap.add_argument("--requests", type=int, default=64)
     ap.add_argument("--n", type=int, default=10, help="vertices of the generated parts")
     args = ap.parse_args()
-    port = free_port()
-    url = f"http://127.0.0.1:{port}"
-    server = subprocess.Popen(
-        [sys.executable, "-m", "jawopt", "serve", "--port", str(port)],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    try:
-        for _ in range(200):
-            try:
-                urllib.request.urlopen(url + "/api/health", timeout=1).read()
-                break
-            except OSError:
-                time.sleep(0.05)
-        bodies = [
-            json.dumps({"instance": json.loads(dump_instance(random_instance(args.n, seed=s)))})
-            for s in range(args.requests)
-        ]
-
-        def one(body: str) -> tuple[float, int]:
-            req = urllib.request.Request(
-                url + "/api/design",
-                data=body.encode(),
-                headers={"Content-Type": "application/json"},
-            )
-            t0 = time.perf_counter()
-            try:
-                with urllib.request.urlopen(req, timeout=120) as r:
-                    r.read()
-                    status = r.status
-            except urllib.error.HTTPError as e:
-                status = e.code
-            return time.perf_counter() - t0, status
-
-        one(bodies[0])  # warm the worker processes
+    bodies = [dump_instance(random_instance(args.n, seed=s)) for s in range(args.requests)]
+    with serve() as (_, url):
+        post_design(url, bodies[0])  # warm the solver fork server
         t0 = time.perf_counter()
         with concurrent.futures.ThreadPoolExecutor(args.clients) as pool:
-            results = list(pool.map(one, bodies))
+            results = list(pool.map(lambda b: post_design(url, b), bodies))
         wall = time.perf_counter() - t0
-    finally:
-        server.terminate()
-        server.wait(timeout=10)
     lat = sorted(r[0] for r in results)
     codes = sorted({r[1] for r in results})
     p95 = lat[min(len(lat) - 1, round(0.95 * (len(lat) - 1)))]

@@ -215,6 +215,29 @@ def test_regression_invalid_utf8_bytes_raised_unicode_decode_error():
         load_instance_text(b"\x80\x81{")
 
 
+@pytest.mark.parametrize("field", ["table_max", "jaw_min", "jaw_max", "jaw"])
+def test_regression_huge_friction_coefficient_exhausted_memory(field):
+    """Found by fuzzing the mechanics: a coefficient of 1e9 (no limit, unlike the 89° of an
+    angle) made the jaw-friction sampling allocate 75 GiB and crash with a traceback."""
+    doc = {k: v for k, v in SQUARE.items() if k != "friction"}
+    doc["friction"] = {"table_max": 0.2, "jaw_min": 0.1, "jaw_max": 0.3}
+    if field == "jaw":
+        doc["friction"] = {"table_max": 0.2, "jaw": 1e9}
+    else:
+        doc["friction"][field] = 1e9
+    with pytest.raises(JawoptError, match=f"friction.{field}: .*less than or equal to 57.289"):
+        load_instance_text(json.dumps(doc))
+
+
+def test_friction_coefficient_limit_is_that_of_the_angles():
+    from jawopt.instance import MAX_FRICTION_COEFFICIENT, Friction
+
+    assert math.isclose(MAX_FRICTION_COEFFICIENT, math.tan(math.radians(89)))
+    Friction.from_coefficients(0.2, 0.1, MAX_FRICTION_COEFFICIENT)  # the limit itself is fine
+    with pytest.raises(JawoptError, match=r"friction.jaw_max: a coefficient must be ≤ 57.29"):
+        Friction.from_coefficients(0.2, 0.1, 1e9)
+
+
 coords = st.floats(-1e4, 1e4) | st.sampled_from([math.nan, math.inf, -math.inf, 0.0, 1e-300])
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 __all__ = [
     "InstanceFormatError",
+    "InvalidArgumentError",
     "InvalidFrictionError",
     "InvalidInstanceError",
     "InvalidPartError",
@@ -24,6 +25,12 @@ __all__ = [
 
 class JawoptError(Exception):
     """Base class of every error jawopt raises on purpose."""
+
+
+class InvalidArgumentError(JawoptError, ValueError):
+    """An argument of a library function is outside its domain (an edge index that is not
+    the part's, an angle or height that is not a finite number, a negative friction
+    coefficient); the message names the argument, what it must be and what came."""
 
 
 class InvalidPartError(JawoptError, ValueError):

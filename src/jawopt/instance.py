@@ -17,9 +17,10 @@ from jawopt.part import Part
 from jawopt.poses import place_on_edge
 from jawopt.tolerances import DEFAULT_TOLERANCES, Tolerances
 
-__all__ = ["Friction", "Instance"]
+__all__ = ["Friction", "Instance", "MAX_FRICTION_COEFFICIENT"]
 
 _MAX_HALF_ANGLE_DEG = 89.0
+MAX_FRICTION_COEFFICIENT = math.tan(math.radians(_MAX_HALF_ANGLE_DEG))  # 57.29
 
 
 @dataclass(frozen=True)
@@ -63,6 +64,11 @@ class Friction:
                 raise InvalidFrictionError(
                     f"friction.{name}{suffix}: a cone half-angle must be ≤ {_MAX_HALF_ANGLE_DEG}°, "
                     f"got {value}"
+                )
+            if self.unit == "coefficient" and value > MAX_FRICTION_COEFFICIENT:
+                raise InvalidFrictionError(
+                    f"friction.{name}: a coefficient must be ≤ {MAX_FRICTION_COEFFICIENT:.4f} "
+                    f"(tan {_MAX_HALF_ANGLE_DEG:g}°, the same limit as for angles), got {value}"
                 )
         if self.jaw_max < self.jaw_min:
             raise InvalidFrictionError(

@@ -11,6 +11,8 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from jawopt.instance import MAX_FRICTION_COEFFICIENT
+
 __all__ = [
     "ExpectedModel",
     "FORMAT_NAME",
@@ -30,6 +32,10 @@ Index = Annotated[int, Field(strict=True, ge=0)]
 Point = tuple[Finite, Finite]
 
 
+# the same limit as for angles: tan 89°
+Coefficient = Annotated[NonNegative, Field(le=MAX_FRICTION_COEFFICIENT)]
+
+
 class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
@@ -39,13 +45,13 @@ class FrictionModel(_Model):
     degrees (``table_max_deg``); one unit for all three.  Default: 10° everywhere (the
     applet's default).  ``jaw`` / ``jaw_deg`` sets both jaw bounds to one value."""
 
-    table_max: NonNegative | None = None
+    table_max: Coefficient | None = None
     table_max_deg: Annotated[NonNegative, Field(le=89)] | None = None
-    jaw_min: NonNegative | None = None
+    jaw_min: Coefficient | None = None
     jaw_min_deg: Annotated[NonNegative, Field(le=89)] | None = None
-    jaw_max: NonNegative | None = None
+    jaw_max: Coefficient | None = None
     jaw_max_deg: Annotated[NonNegative, Field(le=89)] | None = None
-    jaw: NonNegative | None = None
+    jaw: Coefficient | None = None
     jaw_deg: Annotated[NonNegative, Field(le=89)] | None = None
 
     @model_validator(mode="after")

@@ -10,11 +10,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from jawopt.instance import Instance
+from jawopt.mechanics._checks import finite, finite_array
 from jawopt.mechanics.contacts import left_chain, right_chain, theta_t
 from jawopt.mechanics.feasible import (
     DEFAULT_OPTIONS,
     FeasibilityOptions,
     PairFeasibility,
+    check_problem,
     feasible_tip_heights,
     mu_t_values,
 )
@@ -156,7 +158,9 @@ def geometric_functions(
     -------
     H, J : (k,) float; H = +inf where no height rolls, J = −inf where no wedge exists.
     """
-    th = np.asarray(thetas, dtype=float)
+    check_problem(part, i, j, math.pi / 2, 0.0, mu_s_max, mu_t_min, mu_t_max)
+    th = finite_array(thetas, "thetas")
+    z_ap = finite(z_ap, "z_ap")
     mus = mu_t_values(mu_t_min, mu_t_max, mu_t_step)
     h = np.array(
         [

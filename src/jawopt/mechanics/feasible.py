@@ -39,6 +39,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from jawopt.errors import InvalidArgumentError
+from jawopt.mechanics._checks import edge_index, finite, friction, height, non_negative
 from jawopt.mechanics.contacts import edge_at, theta_t
 from jawopt.mechanics.functions import TipPair, pinch_sets, rolling_sets, wedge_sets
 from jawopt.mechanics.intervals import Intervals
@@ -57,6 +59,7 @@ __all__ = [
     "FeasibilityOptions",
     "HeightSample",
     "PairFeasibility",
+    "check_problem",
     "feasible_sets_at",
     "feasible_tip_heights",
     "mu_t_values",
@@ -228,6 +231,34 @@ def _edge_height_range(part: Part, k: int, thetas: np.ndarray, epsilon: float) -
     return Intervals.of((lo, hi)) if hi >= lo else Intervals()
 
 
+def check_problem(part, i, j, theta_d, epsilon, mu_s_max, mu_t_min, mu_t_max) -> None:
+    """Raise :class:`~jawopt.errors.InvalidArgumentError` unless the arguments describe a
+    toppling problem: a placed Part, two different edge indices, a finite θ_d > 0 and
+    non-negative finite ε and friction with μ_t,min <= μ_t,max."""
+    if not isinstance(part, Part):
+        raise InvalidArgumentError(
+            f"part: expected a jawopt Part (placed), got {type(part).__name__}; "
+            "take Instance.canonical"
+        )
+    hint = "Tip edges come from left_chain / right_chain of the placed part."
+    if edge_index(i, part.n, "i", hint) == edge_index(j, part.n, "j", hint):
+        raise InvalidArgumentError(f"i, j: the two tips need different edges, got e_{i} for both")
+    theta_d = finite(theta_d, "theta_d", "a finite angle in radians")
+    if not 0 < theta_d < math.pi:
+        raise InvalidArgumentError(
+            f"theta_d: expected a counter-clockwise rotation in radians, 0 < θ_d < π; got "
+            f"{theta_d!r} (a clockwise rotation is solved on the mirrored part: use "
+            "Instance.canonical)"
+        )
+    non_negative(epsilon, "epsilon")
+    friction(mu_s_max, "mu_s_max")
+    if friction(mu_t_min, "mu_t_min") > friction(mu_t_max, "mu_t_max"):
+        raise InvalidArgumentError(
+            f"mu_t_min, mu_t_max: expected mu_t_min <= mu_t_max, got {mu_t_min!r} > "
+            f"{mu_t_max!r}; swap them"
+        )
+
+
 def mu_t_values(mu_t_min: float, mu_t_max: float, step: float) -> list[float]:
     """The jaw-friction samples: both ends and the multiples of ``step`` between them."""
     inner = np.arange(math.floor(mu_t_min / step) + 1, math.ceil(mu_t_max / step)) * step
@@ -251,6 +282,7 @@ def feasible_tip_heights(
 
     See the module docstring for the conditions and the sampling.
     """
+    check_problem(part, i, j, theta_d, epsilon, mu_s_max, mu_t_min, mu_t_max)
     tt = theta_t(part)
     mus = mu_t_values(mu_t_min, mu_t_max, options.mu_t_step)
     if not _facing(part, i, 0.0, +1):
@@ -352,6 +384,8 @@ def tip_heights_at(
     options: FeasibilityOptions = DEFAULT_OPTIONS,
 ) -> HeightSample:
     """Feasible toppling-tip heights for one given pushing-tip height (conditions 4–5)."""
+    check_problem(part, i, j, theta_d, epsilon, mu_s_max, mu_t_min, mu_t_max)
+    z_ap = height(z_ap, part.scale, "z_ap")
     mus = mu_t_values(mu_t_min, mu_t_max, options.mu_t_step)
     return _height_samples(
         part, i, j, theta_d, [z_ap], epsilon, mu_s_max, mus, theta_t(part), options
@@ -549,6 +583,8 @@ def feasible_sets_at(
     per-angle sets the analysis intersects over the driven phase (condition 5): the usable
     part of e_j, in the rolling set at every sampled jaw friction, outside the wedge and
     pinch sets."""
+    check_problem(part, i, j, math.pi / 2, epsilon, mu_s_max, mu_t_min, mu_t_max)
+    z_ap = height(z_ap, part.scale, "z_ap")
     mus = tuple(mu_t_values(mu_t_min, mu_t_max, options.mu_t_step))
     thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
     sets = _feasible_sets(

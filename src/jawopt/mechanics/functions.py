@@ -27,6 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from jawopt.errors import InvalidArgumentError
+from jawopt.mechanics._checks import angle, edge_index, finite_array, friction, height, non_negative
 from jawopt.mechanics.cones import critical_values, in_cone, tangent, wrench
 from jawopt.mechanics.intervals import Intervals
 from jawopt.part import Part
@@ -68,6 +70,26 @@ class TipPair:
     v_l: float = 1.0
     v_r: float = 1.0
 
+    def __post_init__(self):
+        if not isinstance(self.part, Part):
+            raise InvalidArgumentError(
+                f"TipPair.part: expected a jawopt Part (placed), got {type(self.part).__name__}; "
+                "build one with Part.from_vertices or take Instance.canonical"
+            )
+        hint = "Tip edges come from left_chain / right_chain of the placed part."
+        i = edge_index(self.i, self.part.n, "TipPair.i", hint)
+        j = edge_index(self.j, self.part.n, "TipPair.j", hint)
+        if i == j:
+            raise InvalidArgumentError(
+                f"TipPair.i, TipPair.j: the two tips need different edges, got e_{i} for both"
+            )
+        friction(self.mu_s, "TipPair.mu_s")
+        friction(self.mu_t, "TipPair.mu_t")
+        if non_negative(self.v_l, "TipPair.v_l") + non_negative(self.v_r, "TipPair.v_r") <= 0:
+            raise InvalidArgumentError(
+                "TipPair.v_l, TipPair.v_r: at least one jaw must close (a speed > 0), got 0 and 0"
+            )
+
     @property
     def scale(self) -> float:
         return self.part.scale
@@ -107,8 +129,19 @@ def _rotate(p: NDArray[np.float64], c: NDArray[np.float64], s: NDArray[np.float6
 def _frames(pair: TipPair, thetas: NDArray[np.float64], z_ap) -> _Frames:
     """The tip frames at each angle (vectorised); ``z_ap`` is one height or one per angle."""
     part = pair.part
-    th = np.asarray(thetas, dtype=float)
-    z_ap = np.broadcast_to(np.asarray(z_ap, dtype=float), th.shape)
+    th = finite_array(thetas, "theta")
+    z_ap = finite_array(z_ap, "z_ap")
+    if th.size and np.abs(th).max() > np.pi:
+        raise InvalidArgumentError(
+            f"theta: expected angles in radians from -π to π, got {np.abs(th).max()!r}"
+        )
+    if z_ap.size and np.abs(z_ap).max() > 1e3 * part.scale:
+        height(float(np.abs(z_ap).max()), part.scale, "z_ap")
+    if z_ap.ndim > 1 or z_ap.size not in (1, th.size):
+        raise InvalidArgumentError(
+            f"z_ap: expected one height or one per angle ({th.size}), got shape {z_ap.shape}"
+        )
+    z_ap = np.broadcast_to(z_ap, th.shape)
     c, s = np.cos(th), np.sin(th)
     ia, ib = pair.i % part.n, (pair.i + 1) % part.n
     ja, jb = pair.j % part.n, (pair.j + 1) % part.n
@@ -255,7 +288,7 @@ _SLIDING = [0, 2, 3, 4]  # one column for P, both for A′ (it may stick), one f
 
 def rolling_sets(pair: TipPair, thetas, z_ap: float) -> list[Intervals]:
     """:func:`rolling_set` at many angles at once (one batched evaluation)."""
-    thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
+    thetas = np.atleast_1d(finite_array(thetas, "theta"))
     f = _frames(pair, thetas, z_ap)
     if f.count == 0:
         return [Intervals() for _ in thetas]
@@ -304,7 +337,7 @@ def _within(f: _Frames, within) -> _Frames:
 def _full_cone_sets(
     pair: TipPair, thetas, z_ap: float, *, wedge: bool, within=None
 ) -> list[Intervals]:
-    thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
+    thetas = np.atleast_1d(finite_array(thetas, "theta"))
     f = _frames(pair, thetas, z_ap)
     if within is not None:
         f = _within(f, within)
@@ -350,6 +383,7 @@ def rolling_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
 
     The whole edge is considered (no ε clearance); empty when A′ is not on e_i at z_A′.
     """
+    theta, z_ap = angle(theta, "theta"), height(z_ap, pair.scale, "z_ap")
     return rolling_sets(pair, [theta], z_ap)[0]
 
 
@@ -361,6 +395,7 @@ def wedge_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
     of the columns (w, 0) for P and A′ and (w, 1) for A (each cone edge n ± μt has unit
     normal component).
     """
+    theta, z_ap = angle(theta, "theta"), height(z_ap, pair.scale, "z_ap")
     return wedge_sets(pair, [theta], z_ap)[0]
 
 
@@ -370,6 +405,7 @@ def pinch_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
     The conservative liftoff screen of MODEL.md §4.1: where it is empty, P cannot leave
     the table in any tip slip state.
     """
+    theta, z_ap = angle(theta, "theta"), height(z_ap, pair.scale, "z_ap")
     return pinch_sets(pair, [theta], z_ap)[0]
 
 

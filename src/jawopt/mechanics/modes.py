@@ -23,6 +23,7 @@ from numpy.typing import NDArray
 from scipy import sparse
 
 from jawopt.errors import SolverError
+from jawopt.mechanics._checks import angle, height
 from jawopt.mechanics.cones import tangent
 from jawopt.mechanics.contacts import edge_at
 from jawopt.mechanics.functions import TipPair
@@ -307,6 +308,8 @@ def possible_modes(pair: TipPair, theta: float, z_ap: float, z_a: float) -> dict
     separating, tips maintained, not both sticking, gravity) and ``"pinch"`` (the
     conservative liftoff screen: full tip cones, no table, gravity).
     """
+    theta = angle(theta, "theta")
+    z_ap, z_a = height(z_ap, pair.scale, "z_ap"), height(z_a, pair.scale, "z_a")
     contacts = tip_contacts(pair, theta, z_ap, z_a)
     com = com_at(pair, theta)
     scale = pair.scale
@@ -343,6 +346,7 @@ def pinch_mode(contacts: Sequence[Contact], com, scale: float = 1.0) -> ModeResu
 
 def rest_possible(pair: TipPair, theta: float, z_ap: float) -> ModeResult:
     """Fall phase: can the part rest on P and A′ alone (full cones, gravity)?"""
+    theta, z_ap = angle(theta, "theta"), height(z_ap, pair.scale, "z_ap")
     ei = edge_at(pair.part, pair.i, theta)
     p_ap = ei.point_at_height(z_ap)
     contacts = [
@@ -360,6 +364,7 @@ def pushing_modes(pair: TipPair, z_ap: float) -> dict[str, ModeResult]:
     ``"premature rolling"``: v_1 separating, v_2 and A′ each stick or slide.
     ``"jamming"``: full cones, no gravity, N_A′ >= 1.
     """
+    z_ap = height(z_ap, pair.scale, "z_ap")
     part = pair.part
     ei = edge_at(part, pair.i, 0.0)
     p_ap = ei.point_at_height(z_ap)

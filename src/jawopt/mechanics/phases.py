@@ -18,6 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from jawopt.errors import InvalidArgumentError
+from jawopt.mechanics._checks import angle, finite, height
 from jawopt.mechanics.cones import cone_generators, in_cone, subset_critical_values, tangent, wrench
 from jawopt.mechanics.contacts import edge_at, theta_t
 from jawopt.mechanics.functions import TipPair
@@ -269,6 +271,10 @@ def rest_windows(
     on the benchmark instances).  ``predicate(pair, thetas, z_ap)`` defaults to the closed
     form :func:`rest_possible_fast`.
     """
+    z_ap = height(z_ap, pair.scale, "z_ap")
+    theta_hi = angle(theta_hi, "theta_hi", 0.0, math.pi)
+    if not finite(step, "step") > 0:
+        raise InvalidArgumentError(f"step: expected an angle step > 0 (radians), got {step!r}")
     return rest_windows_many([(pair, z_ap)], theta_hi, step, predicate)[0]
 
 
@@ -334,7 +340,12 @@ def rest_windows_many(
 
 
 def theta_f(pair: TipPair, z_ap: float, theta_hi: float | None = None) -> float:
-    """θ_f for one friction value: where the driven phase really ends (MODEL.md §3)."""
+    """θ_f for one friction value: where the driven phase really ends (MODEL.md §3).
+
+    Never before θ_t (until the centre of mass passes over P the part cannot fall ahead
+    of the jaw); ``theta_hi`` (default θ_max) ends the scan for the rest window above θ_t,
+    so θ_f = θ_t when ``theta_hi`` <= θ_t.
+    """
     hi = theta_hi if theta_hi is not None else pair.part.exterior_angle(0)
     return rest_windows(pair, z_ap, hi).theta_f
 

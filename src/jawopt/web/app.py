@@ -8,6 +8,7 @@ files and the bundled example instances are served.
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import json
 import math
@@ -269,6 +270,8 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
 
     @contextlib.asynccontextmanager
     async def lifespan(_app):
+        # the fork server (and its warm-up) starts before the first request is accepted
+        await asyncio.get_running_loop().run_in_executor(None, solver.start)
         yield
         for proc in list(solver.running.values()):  # the solves end with the server
             proc.kill()

@@ -44,6 +44,10 @@ def _child(conn, fn, args) -> None:  # pragma: no cover - runs in the solver pro
         conn.close()
 
 
+def _noop() -> None:  # pragma: no cover - runs in the solver process
+    pass
+
+
 class SolverPool:
     """Runs ``fn(*args)`` in a fresh process per call (see the module docstring)."""
 
@@ -54,6 +58,14 @@ class SolverPool:
         self._sem: asyncio.Semaphore | None = None
         self._waiting = 0
         self.running: dict[int, Any] = {}  # pid -> process, for tests and monitoring
+
+    def start(self) -> None:
+        """Start the fork server now and wait until it is warm (it imports and warms the
+        engine, see :mod:`jawopt.web.warm`, before it forks its first child), instead of
+        at the first request."""
+        proc = self._ctx.Process(target=_noop, daemon=True)
+        proc.start()
+        proc.join()
 
     async def run(self, fn: Callable[..., Any], *args, disconnected=None) -> Any:
         """The result of ``fn(*args)``; ``disconnected`` (an async callable) is polled and

@@ -1,6 +1,10 @@
 """Imported by the solver's fork server: load every module a solve needs and fill the
 engine's caches (index plans of the cone tests, the LP set-up) once, so that each
-per-request solver process, forked from it, starts warm."""
+per-request solver process, forked from it, starts warm.
+
+It also draws and exports the warm-up design in memory: matplotlib and ezdxf build their
+font caches on first use (and save them under ``~/.cache`` when there is none yet), so
+that happens here, once, when the server starts — never in a request."""
 
 from __future__ import annotations
 
@@ -29,6 +33,18 @@ def _warm() -> None:
         result = design_jaws(inst, top=1)
         if result.designs:
             design_scene(result, 0)
+            _warm_exports(result)
+
+
+def _warm_exports(result) -> None:
+    import io
+
+    from jawopt.exports import drawing, write_dxf, write_stl
+
+    write_dxf(result, io.StringIO(), design=0, instance_name="warm-up", units="mm")
+    write_stl(result, io.BytesIO(), design=0)
+    for fmt in ("png", "svg"):
+        drawing.render(result, io.BytesIO(), design=0, fmt=fmt)
 
 
 _warm()
