@@ -200,6 +200,7 @@ def design_jaws(
     # grid for the pairs with the best designs so far (the search budget: see DesignOptions)
     first: dict[int, list[Design]] = {}
     caches: dict[int, dict] = {}
+    memo = _Memo(report.part, report.theta_d, instance.friction, closure_method)
     for n, pair in enumerate(report.pairs):
         key = (report.label(pair.i), report.label(pair.j))
         if not pair.feasible:
@@ -207,7 +208,7 @@ def design_jaws(
             continue
         caches[n] = {}  # the left jaw per z_A′ sample, shared by both passes
         found, why = _pair_designs(
-            instance, report, pair, top, closure_method, options, grid=1, cache=caches[n]
+            instance, report, pair, top, memo, options, grid=1, cache=caches[n]
         )
         first[n] = found
         if not found:
@@ -215,9 +216,7 @@ def design_jaws(
     ranked = sorted(first, key=lambda n: -max((d.objective for d in first[n]), default=-1.0))
     for n in ranked[: options.grid_pairs]:
         if options.tip_grid > 1:
-            found, _ = _pair_designs(
-                instance, report, report.pairs[n], top, closure_method, options
-            )
+            found, _ = _pair_designs(instance, report, report.pairs[n], top, memo, options)
             first[n] += found
     designs = [d for found in first.values() for d in found]
     margin = options.tip_margin if options.tip_margin is not None else 0.01 * report.part.scale
@@ -296,7 +295,7 @@ def tip_choices(pair: PairFeasibility, margin: float, grid: int = 8):
 
 
 def _pair_designs(
-    instance, report, pair: PairFeasibility, top, closure_method, options, grid=None, cache=None
+    instance, report, pair: PairFeasibility, top, memo, options, grid=None, cache=None
 ):
     """Designs of one tip pair: every tip choice is set up (jaw motion, candidate
     segments, the k best profiles of each jaw), then finished (profiles paired, form
@@ -325,6 +324,7 @@ def _pair_designs(
                 sample.z_ap,
                 _min_height(options, report.part.scale),
                 options,
+                memo,
             )
         profiles = cache[sample.z_ap][0]
         lengths[sample.z_ap] = profiles[0].length if profiles else -math.inf
@@ -337,7 +337,7 @@ def _pair_designs(
                 continue
         elif sample.z_ap not in searched or centre:
             continue  # the grid pass: the first pass tried the centres
-        setup, reason = _tip_setup(instance, report, pair, sample, z_a, span, options, cache)
+        setup, reason = _tip_setup(instance, report, pair, sample, z_a, span, options, memo, cache)
         if setup is None:
             why = why or reason
         else:
@@ -349,7 +349,7 @@ def _pair_designs(
             kth = sorted((d.objective for d in designs), reverse=True)[top - 1]
             if st.bound < kth * (1 - 1e-9):
                 break
-        found, reason = _tip_finish(st, top, closure_method)
+        found, reason = _tip_finish(st, top, memo)
         designs += found
         why = why or reason
     return designs, ("" if designs else why)
@@ -377,7 +377,9 @@ class _TipSetup:
         return self.left_profiles[0].length + self.right_profiles[0].length
 
 
-def _tip_setup(instance, report, pair: PairFeasibility, sample, z_a, span, options, cache=None):
+def _tip_setup(
+    instance, report, pair: PairFeasibility, sample, z_a, span, options, memo, cache=None
+):
     """Set one tip choice up (see :class:`_TipSetup`), or (None, why it fails).
 
     ``cache`` (a dict, one per pair) keeps what depends on the pushing tip alone — the
@@ -409,7 +411,9 @@ def _tip_setup(instance, report, pair: PairFeasibility, sample, z_a, span, optio
                 "grasp (the right jaw would have to back away)"
             )
     if z_ap not in cache:
-        cache[z_ap] = _left_setup(instance, report, pair, motion, x_left, z_ap, min_h, options)
+        cache[z_ap] = _left_setup(
+            instance, report, pair, motion, x_left, z_ap, min_h, options, memo
+        )
     left_profiles, why, vertices = cache[z_ap]
     if left_profiles is None:
         return None, why
@@ -465,7 +469,7 @@ def _min_height(options, scale: float) -> float:
     return options.min_module_height if options.min_module_height is not None else 0.01 * scale
 
 
-def _left_setup(instance, report, pair, motion, x_left, z_ap, min_h, options):
+def _left_setup(instance, report, pair, motion, x_left, z_ap, min_h, options, memo):
     """The left jaw's k best profiles that carry the pushing module and pass the final
     push, or (None, why); with the part's vertices over the motion's angles."""
     part, theta_d, scale = report.part, report.theta_d, report.part.scale
@@ -496,24 +500,41 @@ def _left_setup(instance, report, pair, motion, x_left, z_ap, min_h, options):
     )
     if not profiles:
         return None, "no jaw profile fits the manufacturing limits", vertices
-    fr = instance.friction
-    pushes = [
-        final_push(
-            part,
-            theta_d,
-            *grasp_contacts(part, theta_d, lp, Profile((), 0.0)),
-            mu_s_max=fr.mu_s_max,
-            mu_t_min=fr.mu_t_min,
-            mu_t_max=fr.mu_t_max,
-        )
-        for lp in profiles
-    ]
+    pushes = [memo.final_push(lp) for lp in profiles]
     if all(pushes):
         return None, pushes[0], vertices
     return [lp for lp, why in zip(profiles, pushes, strict=True) if not why], "", vertices
 
 
-def _tip_finish(st: _TipSetup, top: int, closure_method: str):
+class _Memo:
+    """Answers shared by one design_jaws call: the same left profile recurs for many
+    tip heights (each about four times on generated 10-gons), so its final push is
+    computed once, keyed by the profile's segments exactly (the answer is that of
+    computing again).  Pairs of profiles hardly recur exactly (their segments' ends move
+    by ~1e-12 with the motion), so form closure is not memoised."""
+
+    def __init__(self, part, theta_d: float, friction, closure_method: str):
+        self.part, self.theta_d, self.friction = part, theta_d, friction
+        self.closure_method = closure_method
+        self._pushes: dict[tuple, str] = {}
+
+    def final_push(self, left: Profile) -> str:
+        """Why the left jaw's flush faces cannot make the final push ("" when they can)."""
+        key = left.segments
+        if key not in self._pushes:
+            fr = self.friction
+            self._pushes[key] = final_push(
+                self.part,
+                self.theta_d,
+                *grasp_contacts(self.part, self.theta_d, left, Profile((), 0.0)),
+                mu_s_max=fr.mu_s_max,
+                mu_t_min=fr.mu_t_min,
+                mu_t_max=fr.mu_t_max,
+            )
+        return self._pushes[key]
+
+
+def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
     """Pair one tip choice's profiles best-first; keep those in form closure."""
     report, pair, sample, z_a, span, motion = (
         st.report,
@@ -547,7 +568,7 @@ def _tip_finish(st: _TipSetup, top: int, closure_method: str):
         tried += 1
         lp, rp = left_profiles[a], right_profiles[b]
         contacts = grasp_contacts(part, theta_d, lp, rp)
-        closure = _closure(part, contacts, closure_method)
+        closure = _closure(part, contacts, memo.closure_method)
         last_closure = closure
         if closure.is_closed:
             out.append(
