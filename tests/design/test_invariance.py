@@ -115,7 +115,7 @@ def test_optimiser_matches_brute_force_over_tip_heights(name):
     toppling tip on a 17-point grid over each span (within the tip margin), each set up
     and finished like the engine's own choices (whose profile search is checked against
     every segment subset above).  The engine's best objective must be the grid's best."""
-    from jawopt.design.engine import DesignOptions, _tip_finish, _tip_setup
+    from jawopt.design.engine import DesignOptions, _Memo, _tip_finish, _tip_setup
 
     inst = load_instance(ROOT / "instances" / f"{name}.json")
     result = design_jaws(inst, top=1)
@@ -128,8 +128,11 @@ def test_optimiser_matches_brute_force_over_tip_heights(name):
                 if hi - lo < 2 * margin:
                     continue
                 for z in np.linspace(lo + margin, hi - margin, 17):
-                    st, _ = _tip_setup(inst, report, pair, sample, float(z), (lo, hi), options)
-                    found = _tip_finish(st, 1, "lp")[0] if st is not None else []
+                    memo = _Memo(report.part, report.theta_d, inst.friction, "lp")  # fresh
+                    st, _ = _tip_setup(
+                        inst, report, pair, sample, float(z), (lo, hi), options, memo
+                    )
+                    found = _tip_finish(st, 1, memo)[0] if st is not None else []
                     best = max([best, *(d.objective for d in found)])
     assert result.found
     assert result.designs[0].objective >= best * (1 - 1e-9)
