@@ -33,7 +33,7 @@ from jawopt.design.segments import CandidateSegment, candidate_segments, vertex_
 from jawopt.design.slices import part_slices, rotated_vertices
 from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport, analyse_toppling
-from jawopt.mechanics.contacts import edge_at
+from jawopt.mechanics.contacts import edge_at, edges_at
 from jawopt.mechanics.feasible import DEFAULT_OPTIONS, FeasibilityOptions, PairFeasibility
 from jawopt.mechanics.phases import final_push
 
@@ -664,13 +664,13 @@ def _plates(
         float(final[:, 0].max() - x_final[1]),
     )
     faces_l = [
-        edge_at(part, s.edge, theta_d).point_at_height(z)[0] - x_final[0]
+        edges_at(part, theta_d)[s.edge].point_at_height(z)[0] - x_final[0]
         for s in left.segments
         if s.edge >= 0
         for z in (s.z_lo, s.z_hi)
     ]
     faces_r = [
-        edge_at(part, s.edge, theta_d).point_at_height(z)[0] - x_final[1]
+        edges_at(part, theta_d)[s.edge].point_at_height(z)[0] - x_final[1]
         for s in right.segments
         if s.edge >= 0
         for z in (s.z_lo, s.z_hi)
@@ -689,7 +689,7 @@ def grasp_contacts(part, theta_d, left: Profile, right: Profile) -> tuple[np.nda
         if s.edge < 0 or s.length <= 0:
             continue
         ends = s.endpoints(part, theta_d)
-        n = edge_at(part, s.edge, theta_d).normal
+        n = edges_at(part, theta_d)[s.edge].normal
         points += [ends[0], ends[1]]
         normals += [n, n]
     return np.array(points).reshape(-1, 2), np.array(normals).reshape(-1, 2)

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from jawopt.design.motion import JawMotion
 from jawopt.design.slices import rotated_vertices
-from jawopt.mechanics.contacts import edge_at
+from jawopt.mechanics.contacts import edge_at, edges_at
 from jawopt.mechanics.intervals import Intervals
 from jawopt.part import Part
 
@@ -28,6 +28,7 @@ __all__ = [
     "candidate_segments",
     "facing_edges",
     "usable_heights",
+    "usable_heights_many",
     "vertex_tracks",
 ]
 
@@ -54,7 +55,7 @@ class CandidateSegment:
 
     def endpoints(self, part: Part, theta_d: float) -> NDArray[np.float64]:
         """The segment's two end points on the edge at θ_d, (2, 2)."""
-        e = edge_at(part, self.edge, theta_d)
+        e = edges_at(part, theta_d)[self.edge]
         return np.stack([e.point_at_height(self.z_lo), e.point_at_height(self.z_hi)])
 
 
@@ -94,43 +95,78 @@ def usable_heights(
     linearly between samples), so that a vertex cannot poke into a module between samples;
     ``tracks`` passes :func:`vertex_tracks` (same ``refine``) when many edges share them.
     """
-    e = edge_at(part, edge, theta_d)
-    lo, hi = e.heights(epsilon)
-    lo = max(lo, 0.0)
-    if hi <= lo:
-        return Intervals()
-    tol = _FACE_TOL * part.scale
+    return usable_heights_many(
+        part, [edge], side, motion, x_final, theta_d, epsilon, refine, tracks
+    )[0]
+
+
+def usable_heights_many(
+    part: Part,
+    edges,
+    side: int,
+    motion: JawMotion,
+    x_final: float,
+    theta_d: float,
+    epsilon: float,
+    refine: int = 16,
+    tracks=None,
+) -> list[Intervals]:
+    """:func:`usable_heights` of several edges for one jaw, evaluated together (the part's
+    edges at the motion's samples are gathered once for all faces)."""
     if tracks is None:
         tracks = vertex_tracks(part, motion, side, refine)
     _, jaw, verts = tracks  # (P,), (P, n, 2)
-    d = e.direction
-    c1 = d[0] / d[1]
-    c0 = e.a[0] - e.a[1] * c1 - x_final  # face in the jaw frame: x = c0 + c1 z
+    tol = _FACE_TOL * part.scale
+    faces = []  # (index in the answer, lo, hi, c0, c1)
+    out: list[Intervals] = [Intervals() for _ in edges]
+    for q, edge in enumerate(edges):
+        e = edge_at(part, edge, theta_d)
+        lo, hi = e.heights(epsilon)
+        lo = max(lo, 0.0)
+        if hi <= lo:
+            continue
+        d = e.direction
+        c1 = d[0] / d[1]
+        faces.append((q, lo, hi, e.a[0] - e.a[1] * c1 - x_final, c1))  # face: x = c0 + c1 z
+    if not faces:
+        return out
+    n = part.n
+    c0s = np.array([f[3] for f in faces])[:, None]
+    c1s = np.array([f[4] for f in faces])[:, None]
     # Between two motion samples a vertex's gap to the face changes by at most
     # (1 + |c1|) r Δθ + |ΔX| (r: its distance from P): intervals whose vertex gaps at the
     # samples stay above that bound cannot be violated at the refined angles inside them,
     # so only the others are refined (the result is that of refining everywhere).
-    coarse = verts[::refine], jaw[::refine]
-    gap = side * (c0 + c1 * coarse[0][..., 1] + coarse[1][:, None] - coarse[0][..., 0]) + tol
+    cv, cj = verts[::refine], jaw[::refine]
     r = np.hypot(part.vertices[:, 0], part.vertices[:, 1])
-    bound = (1 + abs(c1)) * np.diff(motion.thetas)[:, None] * r[None, :] + np.abs(
-        np.diff(coarse[1])
-    )[:, None]
-    near = np.minimum(gap[:-1], gap[1:]) < bound  # (T − 1, n): interval, vertex
-    # every part edge at the samples; inside an interval only the edges with a near end
-    n = part.n
-    near_edge = near | np.roll(near, -1, axis=1)  # edge k runs from vertex k to k + 1
-    q, k = np.nonzero(near_edge)
+    dth, dx = np.diff(motion.thetas)[:, None] * r[None, :], np.abs(np.diff(cj))[:, None]
+    # every part edge at the samples (the same rows for every face)
     samples = np.arange(0, len(jaw), refine)
-    rows = np.concatenate(
-        [np.repeat(samples, n), (q[:, None] * refine + np.arange(1, refine)[None, :]).ravel()]
-    )
-    edges = np.concatenate([np.tile(np.arange(n), len(samples)), np.repeat(k, refine - 1)])
-    a, b = verts[rows, edges], verts[rows, (edges + 1) % n]
-    jw = jaw[rows]
-    za, zb, xa, xb = a[..., 1], b[..., 1], a[..., 0], b[..., 0]
-    g0 = side * (c0 + c1 * za + jw - xa) + tol  # >= 0 where clear
-    g1 = side * (c0 + c1 * zb + jw - xb) + tol
+    s_rows, s_edges = np.repeat(samples, n), np.tile(np.arange(n), len(samples))
+    sa, sb, sjw = verts[s_rows, s_edges], verts[s_rows, (s_edges + 1) % n], jaw[s_rows]
+    sg0 = side * (c0s + c1s * sa[:, 1] + sjw - sa[:, 0]) + tol  # (F, rows)
+    sg1 = side * (c0s + c1s * sb[:, 1] + sjw - sb[:, 0]) + tol
+    for m, (q, lo, hi, c0, c1) in enumerate(faces):
+        gap = side * (c0 + c1 * cv[..., 1] + cj[:, None] - cv[..., 0]) + tol
+        bound = (1 + abs(c1)) * dth + dx
+        near = np.minimum(gap[:-1], gap[1:]) < bound  # (T − 1, n): interval, vertex
+        # inside an interval only the edges with a near end; edge k runs from vertex k to k + 1
+        near_edge = near | np.roll(near, -1, axis=1)
+        iq, k = np.nonzero(near_edge)
+        rows = (iq[:, None] * refine + np.arange(1, refine)[None, :]).ravel()
+        redges = np.repeat(k, refine - 1)
+        a, b, jw = verts[rows, redges], verts[rows, (redges + 1) % n], jaw[rows]
+        za = np.concatenate([sa[:, 1], a[..., 1]])
+        zb = np.concatenate([sb[:, 1], b[..., 1]])
+        g0 = np.concatenate([sg0[m], side * (c0 + c1 * a[..., 1] + jw - a[..., 0]) + tol])
+        g1 = np.concatenate([sg1[m], side * (c0 + c1 * b[..., 1] + jw - b[..., 0]) + tol])
+        out[q] = _clear_heights(lo, hi, za, zb, g0, g1)
+    return out
+
+
+def _clear_heights(lo, hi, za, zb, g0, g1) -> Intervals:
+    """[lo, hi] less the heights where a part edge (za → zb, gaps g0 → g1, >= 0 where
+    clear) crosses the face."""
     # along each part edge (t from 0 to 1) the gap is g0 + t (g1 - g0): violated where < 0
     with np.errstate(divide="ignore", invalid="ignore"):
         t_cross = np.clip(g0 / (g0 - g1), 0.0, 1.0)
@@ -194,12 +230,14 @@ def candidate_segments(
         if x_final is None:
             continue
         tracks = vertex_tracks(part, motion, side, vertices=vertices)
-        for k in facing_edges(part, theta_d, side):
+        ks = facing_edges(part, theta_d, side)
+        usable = usable_heights_many(
+            part, ks, side, motion, x_final, theta_d, epsilon, tracks=tracks
+        )
+        for k, heights in zip(ks, usable, strict=True):
             e = edge_at(part, k, theta_d)
             sin = abs(e.b[1] - e.a[1]) / e.length  # contact length per unit of height
-            for a, b in usable_heights(
-                part, k, side, motion, x_final, theta_d, epsilon, tracks=tracks
-            ):
+            for a, b in heights:
                 if b - a > max(min_height, 1e-9 * part.scale):
                     out.append(CandidateSegment(jaw, k, float(a), float(b), float((b - a) / sin)))
     return sorted(out, key=lambda s: (s.jaw, s.z_lo, s.edge))

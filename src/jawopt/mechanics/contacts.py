@@ -21,6 +21,7 @@ __all__ = [
     "Twist",
     "chain_contact",
     "edge_at",
+    "edges_at",
     "left_chain",
     "right_chain",
     "rolling_kinematics",
@@ -87,6 +88,26 @@ def edge_at(part: Part, k: int, theta: float) -> EdgeAtAngle:
         r @ part.inward_normals[k % part.n],
         float(part.edge_lengths[k % part.n]),
     )
+
+
+def edges_at(part: Part, theta: float) -> tuple[EdgeAtAngle, ...]:
+    """Every edge of the part at θ (``edge_at`` for k = 0 … n − 1), remembered for the last
+    few hundred (outline, θ): the design engine asks for the edges at θ_d thousands of
+    times.  The arrays are read-only (they are shared)."""
+    key = (part.vertices.tobytes(), float(theta))
+    out = _EDGES.get(key)
+    if out is None:
+        out = tuple(edge_at(part, k, theta) for k in range(part.n))
+        for e in out:
+            for a in (e.a, e.b, e.normal):
+                a.flags.writeable = False
+        if len(_EDGES) >= 256:
+            _EDGES.pop(next(iter(_EDGES)))  # the oldest
+        _EDGES[key] = out
+    return out
+
+
+_EDGES: dict[tuple[bytes, float], tuple[EdgeAtAngle, ...]] = {}
 
 
 def left_chain(part: Part, theta: float, margin: float = 1e-9) -> list[int]:
