@@ -111,8 +111,11 @@ def usable_heights_many(
     refine: int = 16,
     tracks=None,
 ) -> list[Intervals]:
-    """:func:`usable_heights` of several edges for one jaw, evaluated together (the part's
-    edges at the motion's samples are gathered once for all faces)."""
+    """:func:`usable_heights` of several edges for one jaw, sharing the vertex tracks.
+
+    A part edge's gap to the face is linear along it, so only the edges with a negative
+    gap at an end can cross the face; the others are dropped before the crossings are
+    solved (at the samples the edges' end gaps are the vertices' gaps, computed once)."""
     if tracks is None:
         tracks = vertex_tracks(part, motion, side, refine)
     _, jaw, verts = tracks  # (P,), (P, n, 2)
@@ -131,8 +134,6 @@ def usable_heights_many(
     if not faces:
         return out
     n = part.n
-    c0s = np.array([f[3] for f in faces])[:, None]
-    c1s = np.array([f[4] for f in faces])[:, None]
     # Between two motion samples a vertex's gap to the face changes by at most
     # (1 + |c1|) r Δθ + |ΔX| (r: its distance from P): intervals whose vertex gaps at the
     # samples stay above that bound cannot be violated at the refined angles inside them,
@@ -140,27 +141,33 @@ def usable_heights_many(
     cv, cj = verts[::refine], jaw[::refine]
     r = np.hypot(part.vertices[:, 0], part.vertices[:, 1])
     dth, dx = np.diff(motion.thetas)[:, None] * r[None, :], np.abs(np.diff(cj))[:, None]
-    # every part edge at the samples (the same rows for every face)
-    samples = np.arange(0, len(jaw), refine)
-    s_rows, s_edges = np.repeat(samples, n), np.tile(np.arange(n), len(samples))
-    sa, sb, sjw = verts[s_rows, s_edges], verts[s_rows, (s_edges + 1) % n], jaw[s_rows]
-    sg0 = side * (c0s + c1s * sa[:, 1] + sjw - sa[:, 0]) + tol  # (F, rows)
-    sg1 = side * (c0s + c1s * sb[:, 1] + sjw - sb[:, 0]) + tol
-    for m, (q, lo, hi, c0, c1) in enumerate(faces):
+    for q, lo, hi, c0, c1 in faces:
+        # the vertices' gaps at the samples (>= 0 where clear); part edge k runs from
+        # vertex k to k + 1, so its gaps at the samples are gap[:, k] and gap[:, k + 1]
         gap = side * (c0 + c1 * cv[..., 1] + cj[:, None] - cv[..., 0]) + tol
         bound = (1 + abs(c1)) * dth + dx
         near = np.minimum(gap[:-1], gap[1:]) < bound  # (T − 1, n): interval, vertex
-        # inside an interval only the edges with a near end; edge k runs from vertex k to k + 1
+        # inside an interval only the edges with a near end
         near_edge = near | np.roll(near, -1, axis=1)
         iq, k = np.nonzero(near_edge)
         rows = (iq[:, None] * refine + np.arange(1, refine)[None, :]).ravel()
         redges = np.repeat(k, refine - 1)
         a, b, jw = verts[rows, redges], verts[rows, (redges + 1) % n], jaw[rows]
-        za = np.concatenate([sa[:, 1], a[..., 1]])
-        zb = np.concatenate([sb[:, 1], b[..., 1]])
-        g0 = np.concatenate([sg0[m], side * (c0 + c1 * a[..., 1] + jw - a[..., 0]) + tol])
-        g1 = np.concatenate([sg1[m], side * (c0 + c1 * b[..., 1] + jw - b[..., 0]) + tol])
-        out[q] = _clear_heights(lo, hi, za, zb, g0, g1)
+        g0 = side * (c0 + c1 * a[..., 1] + jw - a[..., 0]) + tol
+        g1 = side * (c0 + c1 * b[..., 1] + jw - b[..., 0]) + tol
+        # only the edges with a negative gap at an end can cross the face
+        sg0, sg1 = gap.ravel(), np.roll(gap, -1, axis=1).ravel()
+        sbad, bad = (sg0 < 0) | (sg1 < 0), (g0 < 0) | (g1 < 0)
+        za = np.concatenate([cv[..., 1].ravel()[sbad], a[..., 1][bad]])
+        zb = np.concatenate([np.roll(cv[..., 1], -1, axis=1).ravel()[sbad], b[..., 1][bad]])
+        out[q] = _clear_heights(
+            lo,
+            hi,
+            za,
+            zb,
+            np.concatenate([sg0[sbad], g0[bad]]),
+            np.concatenate([sg1[sbad], g1[bad]]),
+        )
     return out
 
 
