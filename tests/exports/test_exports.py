@@ -168,3 +168,47 @@ def test_cli_export_writes_every_format(tmp_path):
     )
     assert bad.returncode == 2 and "expected a .dxf file name" in bad.stderr
     assert "Traceback" not in bad.stderr
+
+
+def test_regression_dxf_carried_the_time_of_writing_and_random_guids(solved):
+    """ezdxf stamps $TDCREATE/$TDUPDATE and random GUIDs into every file, so the same
+    design never gave the same bytes (found by the web cache test)."""
+    import io
+
+    _, result = solved
+    texts = []
+    for _ in range(2):
+        buf = io.StringIO()
+        write_dxf(result, buf, instance_name="x")
+        texts.append(buf.getvalue())
+    assert texts[0] == texts[1]
+    assert not ezdxf.options.write_fixed_meta_data_for_testing  # the option is restored
+    assert "$TDCREATE\n 40\n2451545.0\n" in texts[0]  # ezdxf's fixed date, 2000-01-01
+    assert "{00000000-0000-0000-0000-000000000000}" in texts[0]  # constant GUIDs
+
+
+def test_regression_stl_header_carried_the_time_of_writing(solved):
+    import io
+
+    _, result = solved
+    files = []
+    for _ in range(2):
+        buf = io.BytesIO()
+        write_stl(result, buf)
+        files.append(buf.getvalue())
+    assert files[0] == files[1]
+    assert files[0][:80] == b"jawopt jaws: jaws.stl".ljust(80)
+
+
+@pytest.mark.parametrize("fmt", ["svg", "pdf", "png"])
+def test_regression_drawings_carried_the_time_of_writing(solved, fmt):
+    """matplotlib writes the date into SVG/PDF metadata and salts SVG ids at random."""
+    import io
+
+    _, result = solved
+    files = []
+    for _ in range(2):
+        buf = io.BytesIO()
+        render(result, buf, fmt=fmt)
+        files.append(buf.getvalue())
+    assert files[0] == files[1]

@@ -6,6 +6,7 @@ Both use :func:`jawopt.exports.geometry.jaw_solids`: the user's frame at the fin
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import os
 from pathlib import Path
@@ -36,13 +37,36 @@ def write_dxf(
     Layers: ``JAW_L`` / ``JAW_R`` (each jaw's profile, plate and modules united, one closed
     polyline), ``PLATE_L`` / ``PLATE_R``, ``MODULES_L`` / ``MODULES_R`` (each module's
     trapezoid, closed), ``TITLE`` (a text: instance, design rank, units and — only when the
-    caller passes ``made`` — the date of making).
+    caller passes ``made`` — the date of making).  The same design gives the same bytes
+    (no time stamps or random GUIDs in the header).
     """
-    import ezdxf
 
     if not result.designs:
         raise ValueError("no design to export: " + result.diagnosis())
     left, right = jaw_solids(result, design, plate_thickness=plate_thickness)
+    with _fixed_metadata():
+        return _write_dxf(result, path, design, instance_name, units, made, left, right)
+
+
+@contextlib.contextmanager
+def _fixed_metadata():
+    """Reproducible files: ezdxf stamps the time of creating and writing ($TDCREATE,
+    $TDUPDATE, its own markers) and random GUIDs into the header, so the same design would
+    never give the same bytes; its fixed metadata (2000-01-01, constant GUIDs) is written
+    instead — the date of making, when given, is in the title."""
+    import ezdxf
+
+    before = ezdxf.options.write_fixed_meta_data_for_testing
+    ezdxf.options.write_fixed_meta_data_for_testing = True
+    try:
+        yield
+    finally:
+        ezdxf.options.write_fixed_meta_data_for_testing = before
+
+
+def _write_dxf(result, path, design, instance_name, units, made, left, right) -> int:
+    import ezdxf
+
     doc = ezdxf.new("R2010")
     doc.header["$INSUNITS"] = _INSUNITS.get(units, 0)
     msp = doc.modelspace()
@@ -150,4 +174,6 @@ def _stl(stl_mesh, tri: np.ndarray):
     m = stl_mesh.Mesh(np.zeros(len(tri), dtype=stl_mesh.Mesh.dtype))
     m.vectors[:] = tri
     m.update_normals()
+    # numpy-stl's header carries the time of writing; the same design gives the same bytes
+    m.get_header = lambda name: f"jawopt jaws: {Path(str(name)).name}"[:80].ljust(80)
     return m

@@ -184,8 +184,21 @@ def render(
         title=_title(result, design, theta_deg),
     )
     fig.tight_layout()
-    fig.savefig(path if hasattr(path, "write") else os.fspath(path), dpi=160, format=fmt)
+    _save(fig, path if hasattr(path, "write") else os.fspath(path), dpi=160, fmt=fmt)
     plt.close(fig)
+
+
+def _save(fig, target, *, dpi: int, fmt: str | None = None) -> None:
+    """Save without the time of writing or random ids (matplotlib puts a date into SVG and
+    PDF metadata and salts SVG ids at random): the same design gives the same bytes."""
+    import matplotlib
+
+    kind = fmt or os.path.splitext(str(target))[1].lstrip(".").lower()
+    metadata = {"Date": None} if kind in ("svg", "pdf") else None
+    if kind == "pdf":
+        metadata = {"CreationDate": None, "ModDate": None}
+    with matplotlib.rc_context({"svg.hashsalt": "jawopt"}):
+        fig.savefig(target, dpi=dpi, format=fmt, metadata=metadata)
 
 
 def render_strip(
@@ -212,7 +225,7 @@ def render_strip(
         ax.axis("off")
     fig.suptitle(_title(result, design, None), fontsize=10)
     fig.tight_layout()
-    fig.savefig(os.fspath(path), dpi=130)
+    _save(fig, os.fspath(path), dpi=130)
     plt.close(fig)
 
 

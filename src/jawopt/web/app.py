@@ -12,6 +12,7 @@ import asyncio
 import contextlib
 import json
 import math
+import pickle
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -32,6 +33,7 @@ from jawopt.errors import (
     UnstablePoseError,
 )
 from jawopt.io import load_instance_text
+from jawopt.web.cache import CachedResult, ResultCache, request_key
 from jawopt.web.solver import SolverBusy, SolverDied, SolverFailed, SolverPool, SolverTimeout
 
 __all__ = ["ServerConfig", "create_app"]
@@ -53,6 +55,8 @@ class ServerConfig:
         process is killed)
     workers : int, solves running at once, each in its own process
     max_queue : int, solves waiting beyond those; more get a 503 at once
+    cache_bytes : int, memory for recent design results (repeated designs and exports of
+        a cached design are not solved again; 0 disables)
     examples : Path, folder of bundled instances served by /api/examples
     """
 
@@ -62,6 +66,7 @@ class ServerConfig:
     solve_timeout: float = 20.0
     workers: int = 2
     max_queue: int = 16
+    cache_bytes: int = 16 * 2**20
     examples: Path = EXAMPLES
 
 
@@ -197,24 +202,32 @@ _MEDIA = {
 }
 
 
-def _export(doc, top, closure, options, rank: int, fmt: str) -> bytes | str:
-    """Runs in a worker: the design's file, in memory."""
+def _export(doc, top, closure, options, rank: int, fmt: str) -> tuple[bytes | str, bytes]:
+    """Runs in a worker: the design's file, in memory (or why there is none), and the
+    pickled result (for the cache)."""
+    inst, result = _design_result(doc, top, closure, options)
+    saved = pickle.dumps((inst.name, inst.units, result))
+    return _export_file(inst.name, inst.units, result, rank, fmt), saved
+
+
+def _export_cached(saved: bytes, rank: int, fmt: str) -> bytes | str:
+    """Runs in a worker: the file of a design from the cache (nothing is solved)."""
+    name, units, result = pickle.loads(saved)
+    return _export_file(name, units, result, rank, fmt)
+
+
+def _export_file(name, units, result, rank: int, fmt: str) -> bytes | str:
     import io
 
-    from jawopt.design import design_jaws
     from jawopt.exports import drawing, write_dxf, write_stl
 
-    inst = load_instance_text(json.dumps(doc), source="instance")
-    result = design_jaws(
-        inst, top=max(top, rank), closure_method=closure, options=_design_options(options)
-    )
     if not result.designs:
         return "no design: " + result.diagnosis()
     if rank > len(result.designs):
         return f"design: expected a rank from 1 to {len(result.designs)}, got {rank}"
     if fmt == "dxf":
         text = io.StringIO()
-        write_dxf(result, text, design=rank - 1, instance_name=inst.name, units=inst.units)
+        write_dxf(result, text, design=rank - 1, instance_name=name, units=units)
         return text.getvalue().encode("utf-8")
     buf = io.BytesIO()
     if fmt == "stl":
@@ -248,18 +261,35 @@ def _design_options(raw: dict[str, Any]):
         raise ApiError(422, "options", f"options: {exc}") from None
 
 
-def _solve(doc: dict[str, Any], top: int, closure: str, options: dict[str, Any]) -> dict[str, Any]:
-    """Runs in a worker: design jaws and the drawing of every design."""
-    from jawopt.design import design_jaws, result_to_dict
-    from jawopt.design.scene import design_scene, part_scene
+def _design_result(doc, top: int, closure: str, options):
+    from jawopt.design import design_jaws
 
     inst = load_instance_text(json.dumps(doc), source="instance")
-    result = design_jaws(inst, top=top, closure_method=closure, options=_design_options(options))
-    return {
+    return inst, design_jaws(
+        inst, top=top, closure_method=closure, options=_design_options(options)
+    )
+
+
+def _solve(doc: dict[str, Any], top: int, closure: str, options: dict[str, Any]) -> CachedResult:
+    """Runs in a worker: design jaws and the drawing of every design; the response body
+    and the pickled result (for the cache)."""
+    from jawopt.design import result_to_dict
+    from jawopt.design.scene import design_scene, part_scene
+
+    inst, result = _design_result(doc, top, closure, options)
+    body = {
         "result": result_to_dict(result, instance_name=inst.name),
         "part": part_scene(result),
         "scenes": [design_scene(result, k) for k in range(len(result.designs))],
     }
+    return CachedResult(_json_bytes(body), pickle.dumps((inst.name, inst.units, result)))
+
+
+def _json_bytes(body) -> bytes:
+    """The response body as FastAPI's JSONResponse writes it."""
+    return json.dumps(
+        body, ensure_ascii=False, allow_nan=False, indent=None, separators=(",", ":")
+    ).encode("utf-8")
 
 
 def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
@@ -284,6 +314,8 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
         lifespan=lifespan,
     )
     app.state.solver = solver
+    cache = ResultCache(config.cache_bytes)
+    app.state.cache = cache
 
     async def solve(request: Request, what: str, fn, *args):
         """Run a solve in its own process; the limits become 503/504 answers in words."""
@@ -346,7 +378,9 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
                 "solve_timeout_s": config.solve_timeout,
                 "workers": config.workers,
                 "max_queue": config.max_queue,
+                "cache_bytes": config.cache_bytes,
             },
+            "cache": cache.stats(),
         }
 
     @app.get("/api/examples")
@@ -375,8 +409,8 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
         origin), its θ_t and the rotation limits each way."""
         return _part_info(req, config)
 
-    @app.post("/api/design")
-    async def design(req: DesignRequest, request: Request) -> dict[str, Any]:
+    @app.post("/api/design", response_model=dict[str, Any])
+    async def design(req: DesignRequest, request: Request) -> Response:
         """Design jaws: the ranked designs with their drawings, or the diagnosis."""
         if req.top > config.max_top:
             raise ApiError(
@@ -384,26 +418,40 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
             )
         _instance(req.instance, config)
         _design_options(req.options)
-        return await solve(
-            request, "design", _solve, req.instance, req.top, req.closure, req.options
-        )
+        key = request_key(req.instance, req.top, req.closure, req.options)
+        item = cache.get(key)
+        if item is None or not item.response:  # (an export keeps the result alone)
+            item = await solve(
+                request, "design", _solve, req.instance, req.top, req.closure, req.options
+            )
+            cache.put(key, item)
+        return Response(content=item.response, media_type="application/json")
 
     @app.post("/api/export")
     async def export(req: ExportRequest, request: Request) -> Response:
         """One design as a file: DXF profiles, STL solids, or the drawing (SVG, PNG)."""
         _instance(req.instance, config)
         _design_options(req.options)
-        data = await solve(
-            request,
-            "export",
-            _export,
-            req.instance,
-            req.top,
-            req.closure,
-            req.options,
-            req.design,
-            req.format,
-        )
+        top = max(req.top, req.design)
+        key = request_key(req.instance, top, req.closure, req.options)
+        item = cache.get(key)
+        if item is not None:  # the design is known: only the file is made
+            data = await solve(
+                request, "export", _export_cached, item.result, req.design, req.format
+            )
+        else:
+            data, saved = await solve(
+                request,
+                "export",
+                _export,
+                req.instance,
+                top,
+                req.closure,
+                req.options,
+                req.design,
+                req.format,
+            )
+            cache.put(key, CachedResult(b"", saved))
         if isinstance(data, str):
             raise ApiError(422, "design", data)
         name = f"jawopt-design-{req.design}.{req.format}"
