@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 
@@ -312,3 +313,47 @@ def test_random_problems_through_the_whole_engine_get_an_answer(n, seed, mu_s, m
         return
     r = design_jaws(inst, top=2)
     assert r.found or r.diagnosis()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "words"),
+    [
+        ({"top": 0}, "top: expected a whole number of designs >= 1, got 0"),
+        ({"top": -1}, "top: expected a whole number"),
+        ({"top": 2.5}, "top: expected a whole number"),
+        ({"top": True}, "top: expected a whole number"),
+        ({"top": "3"}, "top: expected a whole number"),
+        ({"closure_method": "nope"}, "closure_method: expected one of"),
+        ({"closure_method": ["lp"]}, "closure_method: expected one of"),
+        ({"options": {"min_gap": 1}}, "options: expected a DesignOptions"),
+    ],
+)
+def test_regression_design_jaws_read_a_bad_top_as_no_design(kwargs, words):
+    """top=0 (or -1) came back as an empty result — "no design" — and top=2.5 raised a
+    bare TypeError from a slice; an unknown closure backend went unnoticed when no pair was
+    feasible. Each is now a JawoptError naming the argument."""
+    inst = load_instance(ROOT / "instances" / "triangle-obtuse.json")
+    with pytest.raises(JawoptError, match=re.escape(words)):
+        design_jaws(inst, **kwargs)
+
+
+def test_design_jaws_names_a_path_given_for_an_instance():
+    with pytest.raises(JawoptError, match="instance: expected a jawopt Instance, got str"):
+        design_jaws("instances/square.json")
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"tip_grid": 0}, "tip_grid"),
+        ({"max_modules": 2.5}, "max_modules"),
+        ({"grid_pairs": -1}, "grid_pairs"),
+        ({"min_gap": "1"}, "min_gap"),
+        ({"tip_margin": math.nan}, "tip_margin"),
+    ],
+)
+def test_design_options_name_the_bad_field(kwargs, field):
+    from jawopt.design import DesignOptions
+
+    with pytest.raises(JawoptError, match=f"^{field}: expected"):
+        DesignOptions(**kwargs)

@@ -22,15 +22,17 @@ from __future__ import annotations
 import dataclasses
 import heapq
 import math
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from jawopt.closure import ClosureResult, form_closure
+from jawopt.closure import METHODS, ClosureResult, form_closure
 from jawopt.design.graph import Profile, best_profiles
 from jawopt.design.motion import JawMotion, jaw_motion
 from jawopt.design.segments import CandidateSegment, candidate_segments, vertex_tracks
 from jawopt.design.slices import part_slices, rotated_vertices
+from jawopt.errors import InvalidArgumentError, UnknownMethodError
 from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport, analyse_toppling
 from jawopt.mechanics.contacts import edge_at, edges_at
@@ -45,6 +47,14 @@ __all__ = [
     "grasp_contacts",
     "tip_choices",
 ]
+
+
+def _real(v) -> bool:
+    return isinstance(v, numbers.Real) and not isinstance(v, bool)
+
+
+def _whole(v) -> bool:
+    return isinstance(v, numbers.Integral) and not isinstance(v, bool)
 
 
 @dataclass(frozen=True)
@@ -95,13 +105,13 @@ class DesignOptions:
             v = getattr(self, name)
             if v is None:
                 continue
-            if not (math.isfinite(v) and v >= 0):
-                raise ValueError(f"{name}: expected a length >= 0, got {v!r}")
-        if self.max_modules < 1 or self.profiles_per_jaw < 1 or self.tip_grid < 1:
-            raise ValueError(
-                "max_modules, profiles_per_jaw and tip_grid must be >= 1, got "
-                f"{self.max_modules}, {self.profiles_per_jaw}, {self.tip_grid}"
-            )
+            if not (_real(v) and math.isfinite(v) and v >= 0):
+                raise InvalidArgumentError(f"{name}: expected a length >= 0, got {v!r}")
+        for name in ("max_modules", "profiles_per_jaw", "tip_grid", "grid_pairs"):
+            v = getattr(self, name)
+            least = 0 if name == "grid_pairs" else 1
+            if not _whole(v) or v < least:
+                raise InvalidArgumentError(f"{name}: expected a whole number >= {least}, got {v!r}")
 
 
 @dataclass(frozen=True)
@@ -193,6 +203,21 @@ def design_jaws(
     options: DesignOptions = DesignOptions(),
 ) -> DesignResult:
     """Design jaws for an instance: the ``top`` best designs, or a diagnosis."""
+    if not isinstance(instance, Instance):
+        raise InvalidArgumentError(
+            f"instance: expected a jawopt Instance, got {type(instance).__name__}; load one "
+            "with jawopt.load_instance(path) or build it with jawopt.Instance(...)"
+        )
+    if not _whole(top) or top < 1:
+        raise InvalidArgumentError(f"top: expected a whole number of designs >= 1, got {top!r}")
+    if not isinstance(closure_method, str) or closure_method not in METHODS:
+        raise UnknownMethodError(
+            f"closure_method: expected one of {sorted(METHODS)}, got {closure_method!r}"
+        )
+    if not isinstance(options, DesignOptions):
+        raise InvalidArgumentError(
+            f"options: expected a DesignOptions, got {type(options).__name__}"
+        )
     report = analyse_toppling(instance, options.feasibility)
     designs: list[Design] = []
     reasons: dict[tuple[int, int], str] = {}
