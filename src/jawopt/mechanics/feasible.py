@@ -314,7 +314,7 @@ def feasible_tip_heights(
     safe = on_edge
     exclusions = []
     for mu_t in mus:
-        s, fails = _BACKENDS[options.backend][3](TipPair(part, i, j, mu_s_max, mu_t))
+        s, fails = _pushing(part, i, j, mu_s_max, mu_t, options.backend)
         for name, where in fails.items():
             cut = safe.intersect(where)
             if not cut.empty:
@@ -345,6 +345,61 @@ def feasible_tip_heights(
     if not any(not s.z_a.empty for s in samples):
         reason = samples[0].reason
     return PairFeasibility(i, j, safe, samples, reason, tuple(exclusions))
+
+
+# The pushing phase and the fall depend on the pushing edge e_i, never on e_j, so every
+# pair sharing e_i asks the same questions: their answers are remembered, keyed exactly
+# by what they depend on (the outline and COM, e_i, the friction values, the heights and
+# angles; the answers are those of computing again).
+_MEMO: dict[tuple, object] = {}
+_MEMO_SIZE = 4096
+
+
+def _remember(key: tuple, value):
+    if len(_MEMO) >= _MEMO_SIZE:
+        _MEMO.pop(next(iter(_MEMO)))  # the oldest
+    _MEMO[key] = value
+    return value
+
+
+def _part_key(part: Part) -> tuple[bytes, bytes]:
+    return part.vertices.tobytes(), part.com.tobytes()
+
+
+def _pushing(part: Part, i: int, j: int, mu_s: float, mu_t: float, backend: str):
+    """The pushing-safe set of e_i and its failures (``pushing_safe_set``), per e_i."""
+    key = ("push", backend, *_part_key(part), i, float(mu_s), float(mu_t))
+    if key not in _MEMO:
+        _remember(key, _BACKENDS[backend][3](TipPair(part, i, j, mu_s, mu_t)))
+    safe, fails = _MEMO[key]
+    return safe, dict(fails)
+
+
+def _rest_windows(jobs, theta_hi: float, options, rest_fn):
+    """``rest_windows_many`` with the answers of earlier jobs (same part, e_i, friction,
+    z_A′, limit and step) reused; the others are computed in one batched call."""
+    keys = [
+        (
+            "rest",
+            options.backend,
+            *_part_key(pair.part),
+            pair.i,
+            pair.mu_s,
+            pair.mu_t,
+            pair.v_l,
+            pair.v_r,
+            float(z),
+            theta_hi,
+            options.rest_step,
+        )
+        for pair, z in jobs
+    ]
+    todo = [q for q, k in enumerate(keys) if k not in _MEMO]
+    fresh = rest_windows_many([jobs[q] for q in todo], theta_hi, options.rest_step, rest_fn)
+    out = {q: w for q, w in zip(todo, fresh, strict=True)}
+    for q, k in enumerate(keys):
+        out[q] = _remember(k, out[q]) if q in out else _MEMO[k]
+    return [out[q] for q in range(len(jobs))]
 
 
 def _spread(safe: Intervals, count: int) -> list[float]:
@@ -414,7 +469,7 @@ def _height_samples(
         if n not in alive:
             results[n] = HeightSample(z_aps[n], firsts[n][0], tt, 0.0, firsts[n][1])
     jobs = [(TipPair(part, i, j, ms, mt), z_aps[n]) for n in alive for ms, mt in corners]
-    all_windows = rest_windows_many(jobs, min(limit, math.pi), options.rest_step, rest_fn)
+    all_windows = _rest_windows(jobs, min(limit, math.pi), options, rest_fn)
     for q, n in enumerate(alive):
         z_ap = z_aps[n]
         windows = all_windows[q * len(corners) : (q + 1) * len(corners)]
