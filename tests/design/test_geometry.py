@@ -103,3 +103,42 @@ def test_the_pushing_module_hinges_onto_its_edge():
     motion = jaw_motion(SQUARE, 3, 1, 0.05, 0.9, theta_end, theta_d)
     usable = usable_heights(SQUARE, 3, -1, motion, motion.x_left[-1], theta_d, 0.0)
     assert usable.contains(0.05) and usable.contains(0.3)
+
+
+def _refined_everywhere(part, edge, side, motion, x_final, theta_d, refine=16):
+    """usable_heights without the pruning: every part edge at every refined angle."""
+    from jawopt.design.segments import _FACE_TOL, _clear_heights, vertex_tracks
+
+    e = edge_at(part, edge, theta_d)
+    lo, hi = e.heights(0.0)
+    lo = max(lo, 0.0)
+    _, jaw, verts = vertex_tracks(part, motion, side, refine)
+    d = e.direction
+    c1 = d[0] / d[1]
+    c0 = e.a[0] - e.a[1] * c1 - x_final
+    a, b = verts, np.roll(verts, -1, axis=1)
+    tol = _FACE_TOL * part.scale
+    g0 = side * (c0 + c1 * a[..., 1] + jaw[:, None] - a[..., 0]) + tol
+    g1 = side * (c0 + c1 * b[..., 1] + jaw[:, None] - b[..., 0]) + tol
+    bad = (g0 < 0) | (g1 < 0)
+    return _clear_heights(lo, hi, a[..., 1][bad], b[..., 1][bad], g0[bad], g1[bad])
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_pruned_refinement_equals_refining_everywhere(seed):
+    """The Lipschitz bound that skips refined angles is sound: the usable heights equal
+    those of testing every part edge at every refined angle, on random parts, both jaws."""
+    from jawopt.design.segments import usable_heights_many
+    from jawopt.generate import random_instance
+    from jawopt.mechanics import left_chain, right_chain
+
+    inst = random_instance(7 + seed, seed=100 + seed)
+    part, theta_d = inst.canonical, inst.theta_d
+    i, j = left_chain(part, 0.0)[0], right_chain(part, 0.0)[-1]
+    lo, hi = edge_at(part, i, 0.0).heights(0.0)
+    motion = jaw_motion(part, i, j, 0.5 * (lo + hi), 0.3 * part.scale, theta_d, theta_d)
+    for side, x_final in ((-1, motion.x_left[-1]), (1, motion.x_right[-1])):
+        edges = facing_edges(part, theta_d, side)
+        got = usable_heights_many(part, edges, side, motion, x_final, theta_d, 0.0)
+        for k, heights in zip(edges, got, strict=True):
+            assert heights == _refined_everywhere(part, k, side, motion, x_final, theta_d)

@@ -134,10 +134,13 @@ def usable_heights_many(
     if not faces:
         return out
     n = part.n
-    # Between two motion samples a vertex's gap to the face changes by at most
-    # (1 + |c1|) r Δθ + |ΔX| (r: its distance from P): intervals whose vertex gaps at the
-    # samples stay above that bound cannot be violated at the refined angles inside them,
-    # so only the others are refined (the result is that of refining everywhere).
+    # Between two motion samples a vertex (at distance r from P) moves along an arc of
+    # length r Δθ and the jaw linearly by ΔX, and its gap side·(c0 + c1 z + X − x) is
+    # linear in the vertex's position with gradient norm √(1 + c1²): over the interval the
+    # gap is Lipschitz in the fraction s ∈ [0, 1] with L = √(1 + c1²) r Δθ + |ΔX|, so it
+    # stays >= max(g0 − L s, g1 − L (1 − s)) >= (g0 + g1 − L) / 2.  Intervals with
+    # g0 + g1 >= L cannot be violated at the refined angles inside them, so only the others
+    # are refined (the result is that of refining everywhere).
     cv, cj = verts[::refine], jaw[::refine]
     r = np.hypot(part.vertices[:, 0], part.vertices[:, 1])
     dth, dx = np.diff(motion.thetas)[:, None] * r[None, :], np.abs(np.diff(cj))[:, None]
@@ -145,8 +148,8 @@ def usable_heights_many(
         # the vertices' gaps at the samples (>= 0 where clear); part edge k runs from
         # vertex k to k + 1, so its gaps at the samples are gap[:, k] and gap[:, k + 1]
         gap = side * (c0 + c1 * cv[..., 1] + cj[:, None] - cv[..., 0]) + tol
-        bound = (1 + abs(c1)) * dth + dx
-        near = np.minimum(gap[:-1], gap[1:]) < bound  # (T − 1, n): interval, vertex
+        bound = np.hypot(1.0, c1) * dth + dx
+        near = gap[:-1] + gap[1:] < bound  # (T − 1, n): interval, vertex
         # inside an interval only the edges with a near end
         near_edge = near | np.roll(near, -1, axis=1)
         iq, k = np.nonzero(near_edge)
