@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from jawopt.design.engine import Design, DesignResult
-from jawopt.mechanics.analysis import _thales_value
+from jawopt.mechanics.analysis import thales_value
 from jawopt.mechanics.contacts import edge_at
 
 __all__ = ["design_scene", "part_scene"]
@@ -50,7 +50,7 @@ def part_scene(result: DesignResult) -> dict[str, Any]:
         out["thales"] = {
             "center": [_r(length / 2), 0.0],
             "radius": _r(length / 2),
-            "apex_inside": bool(_thales_value(part) < 0),
+            "apex_inside": bool(thales_value(part) < 0),
         }
     return out
 

@@ -16,6 +16,7 @@ import numpy as np
 
 from jawopt.design.engine import DesignResult
 from jawopt.design.scene import design_scene, part_scene
+from jawopt.geometry.transforms import rotation_matrix
 
 __all__ = ["draw_frame", "frame_at", "render", "render_gif", "render_strip"]
 
@@ -48,10 +49,7 @@ def frame_at(scene: dict[str, Any], theta_deg: float | None) -> dict[str, Any]:
 
 
 def _rot(points, deg):
-    t = math.radians(deg)
-    c, s = math.cos(t), math.sin(t)
-    p = np.asarray(points, dtype=float)
-    return np.column_stack([c * p[:, 0] - s * p[:, 1], s * p[:, 0] + c * p[:, 1]])
+    return np.asarray(points, dtype=float) @ rotation_matrix(math.radians(deg)).T
 
 
 def draw_frame(

@@ -23,7 +23,7 @@ from jawopt.mechanics.feasible import (
 from jawopt.mechanics.functions import TipPair, jamming_height, rolling_height
 from jawopt.part import Part
 
-__all__ = ["ToppleReport", "analyse_toppling", "geometric_functions"]
+__all__ = ["ToppleReport", "analyse_toppling", "geometric_functions", "thales_value"]
 
 
 @dataclass(frozen=True)
@@ -58,7 +58,7 @@ class ToppleReport:
         if not self.pairs:
             return "no edge pair faces the two jaws at θ = 0"
         if self.part.n == 3:
-            thales = _thales_value(self.part)
+            thales = thales_value(self.part)
             if thales < 0:
                 return (
                     "the apex lies inside the Thales circle over the support edge "
@@ -87,8 +87,9 @@ class ToppleReport:
         return re.sub(r"\be_(\d+)\b", lambda m: f"e_{self.label(int(m.group(1)))}", text)
 
 
-def _thales_value(part: Part) -> float:
-    """(x₃ − ½)² + z₃² − ¼ for the apex of a placed triangle, support edge scaled to unit."""
+def thales_value(part: Part) -> float:
+    """(x₃ − ½)² + z₃² − ¼ for the apex of a placed triangle, support edge scaled to unit:
+    negative when the apex is inside the Thales circle over the support edge (MODEL §8)."""
     length = float(part.vertices[1][0])
     x3, z3 = part.vertices[2] / length
     return float((x3 - 0.5) ** 2 + z3**2 - 0.25)
