@@ -31,6 +31,7 @@ def main() -> None:
     ap.add_argument("--minutes", type=float, default=3.0)
     ap.add_argument("--clients", type=int, default=8)
     ap.add_argument("--n", type=int, default=8)
+    ap.add_argument("--cache-mib", type=float, default=None, help="the server's result cache")
     args = ap.parse_args()
     lat: list[tuple[float, float, int]] = []  # (finish time, latency, status)
     stop = time.monotonic() + 60 * args.minutes
@@ -44,7 +45,8 @@ def main() -> None:
             dt, status = post_design(url, dump_instance(random_instance(args.n, seed=s)))
             lat.append((time.monotonic(), dt, status))
 
-    with serve() as (server, url):
+    extra = () if args.cache_mib is None else ("--cache-mib", str(args.cache_mib))
+    with serve(*extra) as (server, url):
         start = time.monotonic()
         snaps = [(0.0, process_stats(server.pid))]
         threads = [threading.Thread(target=client, args=(url,)) for _ in range(args.clients)]

@@ -193,6 +193,12 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
     p.add_argument("--port", type=_positive_int, default=8000, help="port (default 8000)")
     p.add_argument("--open", action="store_true", help="open the page in a browser")
+    p.add_argument(
+        "--cache-mib",
+        type=_length,
+        default=16.0,
+        help="memory for recent design results, MiB (default 16; 0 disables)",
+    )
     p.set_defaults(run=_cmd_serve)
 
     p = sub.add_parser(
@@ -586,7 +592,7 @@ def _cmd_existence(args: argparse.Namespace) -> int:
 def _cmd_serve(args: argparse.Namespace) -> int:
     from jawopt.web.app import serve
 
-    serve(args.host, args.port, open_browser=args.open)
+    serve(args.host, args.port, open_browser=args.open, cache_bytes=int(args.cache_mib * 2**20))
     return EXIT_OK
 
 

@@ -224,3 +224,16 @@ def test_serve_says_when_it_listens_beyond_this_machine():
 
     assert "reachable" not in listen_message("127.0.0.1", 8000)
     assert "reachable from other machines" in listen_message("0.0.0.0", 8000)
+
+
+def test_serve_passes_the_cache_size_and_refuses_a_negative_one(monkeypatch, capsys):
+    import jawopt.web.app as web
+    from jawopt.cli import main
+
+    seen = {}
+    monkeypatch.setattr(web, "serve", lambda host, port, **kw: seen.update(kw, host=host))
+    assert main(["serve", "--cache-mib", "0"]) == 0
+    assert seen == {"host": "127.0.0.1", "open_browser": False, "cache_bytes": 0}
+    with pytest.raises(SystemExit) as exit_:
+        main(["serve", "--cache-mib", "-1"])
+    assert exit_.value.code == 2 and "expected a length" in capsys.readouterr().err

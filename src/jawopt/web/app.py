@@ -554,7 +554,12 @@ def listen_message(host: str, port: int) -> str:
     return line
 
 
-def serve(host: str = "127.0.0.1", port: int = 8000, open_browser: bool = False) -> None:
+def serve(
+    host: str = "127.0.0.1",
+    port: int = 8000,
+    open_browser: bool = False,
+    cache_bytes: int = ServerConfig.cache_bytes,
+) -> None:
     """Run the app under uvicorn (blocking)."""
     import uvicorn
 
@@ -565,4 +570,5 @@ def serve(host: str = "127.0.0.1", port: int = 8000, open_browser: bool = False)
         import webbrowser
 
         threading.Timer(1.0, lambda: webbrowser.open(url)).start()
-    uvicorn.run(create_app(), host=host, port=port, log_level="warning")
+    app = create_app(ServerConfig(cache_bytes=cache_bytes))
+    uvicorn.run(app, host=host, port=port, log_level="warning")
