@@ -376,3 +376,28 @@ def test_nearly_vertical_or_horizontal_edges_keep_the_verdict(where, tilt):
     assert got.found, got.diagnosis()
     assert got.designs[0].pair == exact.pair
     assert got.designs[0].objective == pytest.approx(exact.objective, rel=1e-6)
+
+
+def test_regression_the_server_kept_every_instance_name_it_was_sent():
+    """Found by tracing the soak's memory: pydantic keeps JSON strings in a process-wide
+    cache, so every unique instance name and description validated by the server stayed
+    in memory (~2 strings per request, up to 16 384).  Only field names are cached now."""
+    import gc
+    import tracemalloc
+
+    from jawopt.io.schema import InstanceDocument
+
+    doc = {k: v for k, v in SQUARE.items() if k != "expected"}
+    texts = [json.dumps(dict(doc, name=f"p{k:06d}", description=f"d{k:06d}")) for k in range(5000)]
+    InstanceDocument.model_validate_json(texts[0])
+    gc.collect()
+    tracemalloc.start()
+    try:
+        before = tracemalloc.get_traced_memory()[0]
+        for text in texts[1:]:
+            InstanceDocument.model_validate_json(text)
+        gc.collect()
+        kept = tracemalloc.get_traced_memory()[0] - before
+    finally:
+        tracemalloc.stop()
+    assert kept < 50_000, f"{kept} bytes kept after validating 5000 named instances"

@@ -37,7 +37,10 @@ Coefficient = Annotated[NonNegative, Field(le=MAX_FRICTION_COEFFICIENT)]
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # cache_strings="keys": pydantic keeps JSON strings in a process-wide cache (16 384
+    # entries); the values here (names, descriptions) come from users and rarely repeat,
+    # so only the field names — a fixed set — are cached (a server keeps no user strings)
+    model_config = ConfigDict(extra="forbid", frozen=True, cache_strings="keys")
 
 
 class FrictionModel(_Model):
