@@ -16,7 +16,7 @@ from jawopt.mechanics.feasible import (
     DEFAULT_OPTIONS,
     FeasibilityOptions,
     PairFeasibility,
-    check_problem,
+    check_tips,
     feasible_tip_heights,
     mu_t_values,
 )
@@ -159,7 +159,7 @@ def geometric_functions(
     -------
     H, J : (k,) float; H = +inf where no height rolls, J = −inf where no wedge exists.
     """
-    check_problem(part, i, j, math.pi / 2, 0.0, mu_s_max, mu_t_min, mu_t_max)
+    check_tips(part, i, j, 0.0, mu_s_max, mu_t_min, mu_t_max)
     th = finite_array(thetas, "thetas")
     z_ap = finite(z_ap, "z_ap")
     mus = mu_t_values(mu_t_min, mu_t_max, mu_t_step)

@@ -60,6 +60,7 @@ __all__ = [
     "HeightSample",
     "PairFeasibility",
     "check_problem",
+    "check_tips",
     "feasible_sets_at",
     "feasible_tip_heights",
     "mu_t_values",
@@ -233,8 +234,21 @@ def _edge_height_range(part: Part, k: int, thetas: np.ndarray, epsilon: float) -
 
 def check_problem(part, i, j, theta_d, epsilon, mu_s_max, mu_t_min, mu_t_max) -> None:
     """Raise :class:`~jawopt.errors.InvalidArgumentError` unless the arguments describe a
-    toppling problem: a placed Part, two different edge indices, a finite θ_d > 0 and
-    non-negative finite ε and friction with μ_t,min <= μ_t,max."""
+    toppling problem: :func:`check_tips` and a finite 0 < θ_d < π."""
+    check_tips(part, i, j, epsilon, mu_s_max, mu_t_min, mu_t_max)
+    theta_d = finite(theta_d, "theta_d", "a finite angle in radians")
+    if not 0 < theta_d < math.pi:
+        raise InvalidArgumentError(
+            f"theta_d: expected a counter-clockwise rotation in radians, 0 < θ_d < π; got "
+            f"{theta_d!r} (a clockwise rotation is solved on the mirrored part: use "
+            "Instance.canonical)"
+        )
+
+
+def check_tips(part, i, j, epsilon, mu_s_max, mu_t_min, mu_t_max) -> None:
+    """Raise :class:`~jawopt.errors.InvalidArgumentError` unless the arguments describe a
+    tip pair: a placed Part, two different edge indices, non-negative finite ε and
+    friction with μ_t,min <= μ_t,max (for the callers without a rotation)."""
     if not isinstance(part, Part):
         raise InvalidArgumentError(
             f"part: expected a jawopt Part (placed), got {type(part).__name__}; "
@@ -243,13 +257,6 @@ def check_problem(part, i, j, theta_d, epsilon, mu_s_max, mu_t_min, mu_t_max) ->
     hint = "Tip edges come from left_chain / right_chain of the placed part."
     if edge_index(i, part.n, "i", hint) == edge_index(j, part.n, "j", hint):
         raise InvalidArgumentError(f"i, j: the two tips need different edges, got e_{i} for both")
-    theta_d = finite(theta_d, "theta_d", "a finite angle in radians")
-    if not 0 < theta_d < math.pi:
-        raise InvalidArgumentError(
-            f"theta_d: expected a counter-clockwise rotation in radians, 0 < θ_d < π; got "
-            f"{theta_d!r} (a clockwise rotation is solved on the mirrored part: use "
-            "Instance.canonical)"
-        )
     non_negative(epsilon, "epsilon")
     friction(mu_s_max, "mu_s_max")
     if friction(mu_t_min, "mu_t_min") > friction(mu_t_max, "mu_t_max"):
@@ -638,7 +645,7 @@ def feasible_sets_at(
     per-angle sets the analysis intersects over the driven phase (condition 5): the usable
     part of e_j, in the rolling set at every sampled jaw friction, outside the wedge and
     pinch sets."""
-    check_problem(part, i, j, math.pi / 2, epsilon, mu_s_max, mu_t_min, mu_t_max)
+    check_tips(part, i, j, epsilon, mu_s_max, mu_t_min, mu_t_max)
     z_ap = height(z_ap, part.scale, "z_ap")
     mus = tuple(mu_t_values(mu_t_min, mu_t_max, options.mu_t_step))
     thetas = np.atleast_1d(np.asarray(thetas, dtype=float))

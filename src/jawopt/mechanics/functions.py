@@ -131,12 +131,10 @@ def _frames(pair: TipPair, thetas: NDArray[np.float64], z_ap) -> _Frames:
     part = pair.part
     th = finite_array(thetas, "theta")
     z_ap = finite_array(z_ap, "z_ap")
-    if th.size and np.abs(th).max() > np.pi:
-        raise InvalidArgumentError(
-            f"theta: expected angles in radians from -π to π, got {np.abs(th).max()!r}"
-        )
-    if z_ap.size and np.abs(z_ap).max() > 1e3 * part.scale:
-        height(float(np.abs(z_ap).max()), part.scale, "z_ap")
+    if th.size:  # the farthest angle and height decide (the checks of the scalar case)
+        angle(float(th.flat[np.argmax(np.abs(th))]), "theta")
+    if z_ap.size:
+        height(float(z_ap.flat[np.argmax(np.abs(z_ap))]), part.scale, "z_ap")
     if z_ap.ndim > 1 or z_ap.size not in (1, th.size):
         raise InvalidArgumentError(
             f"z_ap: expected one height or one per angle ({th.size}), got shape {z_ap.shape}"
