@@ -535,13 +535,28 @@ class _Memo:
     """Answers shared by one design_jaws call: the same left profile recurs for many
     tip heights (each about four times on generated 10-gons), so its final push is
     computed once, keyed by the profile's segments exactly (the answer is that of
-    computing again).  Pairs of profiles hardly recur exactly (their segments' ends move
-    by ~1e-12 with the motion), so form closure is not memoised."""
+    computing again); so are each profile's contacts, which pairs share.  Pairs of
+    profiles hardly recur exactly (their segments' ends move by ~1e-12 with the motion),
+    so form closure is not memoised."""
 
     def __init__(self, part, theta_d: float, friction, closure_method: str):
         self.part, self.theta_d, self.friction = part, theta_d, friction
         self.closure_method = closure_method
         self._pushes: dict[tuple, str] = {}
+        self._faces: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+
+    def faces(self, profile: Profile) -> tuple[np.ndarray, np.ndarray]:
+        """The contacts of one jaw's flush faces (:func:`grasp_contacts` of that jaw alone):
+        a profile is paired with many of the other jaw's."""
+        key = profile.segments
+        if key not in self._faces:
+            self._faces[key] = grasp_contacts(self.part, self.theta_d, profile, Profile((), 0.0))
+        return self._faces[key]
+
+    def contacts(self, left: Profile, right: Profile) -> tuple[np.ndarray, np.ndarray]:
+        """:func:`grasp_contacts` of a pair of profiles, from each jaw's faces."""
+        (pl, nl), (pr, nr) = self.faces(left), self.faces(right)
+        return np.concatenate([pl, pr]), np.concatenate([nl, nr])
 
     def final_push(self, left: Profile) -> str:
         """Why the left jaw's flush faces cannot make the final push ("" when they can)."""
@@ -551,7 +566,7 @@ class _Memo:
             self._pushes[key] = final_push(
                 self.part,
                 self.theta_d,
-                *grasp_contacts(self.part, self.theta_d, left, Profile((), 0.0)),
+                *self.faces(left),
                 mu_s_max=fr.mu_s_max,
                 mu_t_min=fr.mu_t_min,
                 mu_t_max=fr.mu_t_max,
@@ -592,7 +607,7 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
         _, a, b = heapq.heappop(heap)
         tried += 1
         lp, rp = left_profiles[a], right_profiles[b]
-        contacts = grasp_contacts(part, theta_d, lp, rp)
+        contacts = memo.contacts(lp, rp)
         closure = _closure(part, contacts, memo.closure_method)
         last_closure = closure
         if closure.is_closed:
