@@ -37,7 +37,7 @@ from jawopt.mechanics import (
     tip_heights_at,
     wedge_set,
 )
-from jawopt.mechanics.functions import pinch_sets, rolling_sets, wedge_sets
+from jawopt.mechanics.functions import pinch_sets, rolling_sets, rolling_sets_many, wedge_sets
 from jawopt.mechanics.intervals import Intervals
 
 
@@ -96,6 +96,32 @@ def test_a_batched_call_answers_what_the_single_calls_answer(setup, fractions):
         (pinch_sets, pinch_set),
     ):
         assert many(pair, thetas, z_ap) == [one(pair, t, z_ap) for t in thetas]
+
+
+@fuzz(40)
+@given(
+    set_ups(),
+    st.lists(st.floats(0.0, 1.0), min_size=1, max_size=5),
+    st.lists(st.tuples(st.floats(0.0, 3.0), st.floats(0.0, 3.0)), min_size=1, max_size=4),
+)
+def test_rolling_sets_of_several_frictions_answer_what_each_answers(setup, fractions, mus):
+    """One batched call over friction set-ups (the analysis asks every sampled jaw
+    friction at once) equals a call per set-up, exactly."""
+    pair, _, z_ap = setup
+    thetas = [f * pair.part.exterior_angle(0) for f in fractions]
+    pairs = [TipPair(pair.part, pair.i, pair.j, ms, mt) for ms, mt in mus]
+    assert rolling_sets_many(pairs, thetas, z_ap) == [rolling_sets(p, thetas, z_ap) for p in pairs]
+
+
+def test_rolling_sets_of_several_frictions_refuse_other_tips():
+    part = random_instance(6, seed=3).canonical
+    i, (j, k) = left_chain(part, 0.0)[0], right_chain(part, 0.0)[:2]
+    with pytest.raises(InvalidArgumentError, match="differ only in mu_s and mu_t"):
+        rolling_sets_many(
+            [TipPair(part, i, j, 0.2, 0.3), TipPair(part, i, k, 0.2, 0.3)], [0.1], 0.0
+        )
+    with pytest.raises(InvalidArgumentError, match="non-empty list of TipPair"):
+        rolling_sets_many([], [0.1], 0.0)
 
 
 @fuzz(60)

@@ -42,7 +42,7 @@ import numpy as np
 from jawopt.errors import InvalidArgumentError
 from jawopt.mechanics._checks import edge_index, finite, friction, height, non_negative
 from jawopt.mechanics.contacts import edge_at, theta_t
-from jawopt.mechanics.functions import TipPair, pinch_sets, rolling_sets, wedge_sets
+from jawopt.mechanics.functions import TipPair, pinch_sets, rolling_sets_many, wedge_sets
 from jawopt.mechanics.intervals import Intervals
 from jawopt.mechanics.lp_sets import (
     lp_pinch_set,
@@ -80,11 +80,27 @@ def _each(fn):
     return many
 
 
-# per backend: batched rolling, wedge and pinch sets over angles, pushing-safe set, rest test
+def _each_friction(fn):
+    """A batched set function applied to several friction set-ups in turn."""
+
+    def many(pairs, thetas, z_ap):
+        return [fn(pair, thetas, z_ap) for pair in pairs]
+
+    return many
+
+
+# per backend: rolling sets over angles and friction set-ups, batched wedge and pinch sets
+# over angles, pushing-safe set, rest test
 _BACKENDS = {
-    "closed-form": (rolling_sets, wedge_sets, pinch_sets, pushing_safe_set, rest_possible_fast),
+    "closed-form": (
+        rolling_sets_many,
+        wedge_sets,
+        pinch_sets,
+        pushing_safe_set,
+        rest_possible_fast,
+    ),
     "lp": (
-        _each(lp_rolling_set),
+        _each_friction(_each(lp_rolling_set)),
         _each(lp_wedge_set),
         _each(lp_pinch_set),
         lp_pushing_safe_set,
@@ -565,7 +581,7 @@ def _feasible_sets(
     rolls = [TipPair(part, i, j, mu_s_max, mt) for mt in mus]
     thetas = np.asarray(thetas, dtype=float)
     zs = np.asarray(zs, dtype=float)
-    rolling = [roll_fn(pair, thetas, zs) for pair in rolls]
+    rolling = roll_fn(rolls, thetas, zs)
     stage = []  # (set after the edge and rolling checks, reason if empty)
     running: dict[int, Intervals] = {}
     dead: set[int] = set()

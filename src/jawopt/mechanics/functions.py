@@ -41,6 +41,7 @@ __all__ = [
     "rolling_height",
     "rolling_set",
     "rolling_sets",
+    "rolling_sets_many",
     "wedge_set",
     "wedge_sets",
 ]
@@ -106,6 +107,7 @@ class _Frames:
     sigma_ap : (V,) A′'s slip sign for ω > 0 (0 = sticking)
     k_ap : (V,) K2's k of A′; com_x : (V,) the COM's x
     lo, hi : (V,) e_j's height range; u, p0 : (V, 2) e_j's line as p0 + z u
+    mu_s, mu_t : (V,) the friction values of each frame's set-up
     """
 
     count: int
@@ -120,6 +122,8 @@ class _Frames:
     hi: NDArray[np.float64]
     u: NDArray[np.float64]
     p0: NDArray[np.float64]
+    mu_s: NDArray[np.float64]
+    mu_t: NDArray[np.float64]
 
 
 def _rotate(p: NDArray[np.float64], c: NDArray[np.float64], s: NDArray[np.float64]):
@@ -179,16 +183,32 @@ def _frames(pair: TipPair, thetas: NDArray[np.float64], z_ap) -> _Frames:
         hi,
         u,
         aj - aj[:, 1:2] * u,
+        np.full(len(where), float(pair.mu_s)),
+        np.full(len(where), float(pair.mu_t)),
     )
 
 
-def _gens(n: NDArray[np.float64], mu: float, sigma: NDArray[np.float64]):
-    """Two cone generators per row: both the sliding edge n − σμt when σ = ±1, the two cone
-    edges n ∓ μt when sticking (σ = 0).  (N, 2) each."""
+_FIELDS = ("where", "p_ap", "n_i", "n_j", "sigma_ap", "k_ap", "com_x", "lo", "hi", "u", "p0")
+
+
+def _with_friction(f: _Frames, pairs, count: int) -> _Frames:
+    """The frames repeated once per set-up in ``pairs`` (same part, tips and speeds; other
+    friction values), the copies' angles numbered on after the first's ``count``."""
+    reps = len(pairs)
+    fields = {name: np.concatenate([getattr(f, name)] * reps) for name in _FIELDS}
+    fields["where"] = np.concatenate([f.where + m * count for m in range(reps)])
+    mu_s = np.repeat([float(p.mu_s) for p in pairs], f.count)
+    mu_t = np.repeat([float(p.mu_t) for p in pairs], f.count)
+    return _Frames(f.count * reps, mu_s=mu_s, mu_t=mu_t, **fields)
+
+
+def _gens(n: NDArray[np.float64], mu: NDArray[np.float64], sigma: NDArray[np.float64]):
+    """Two cone generators per row (friction ``mu`` per row): both the sliding edge
+    n − σμt when σ = ±1, the two cone edges n ∓ μt when sticking (σ = 0).  (N, 2) each."""
     t = tangent(n)
     s1 = np.where(sigma == 0, 1.0, sigma)[:, None]
     s2 = np.where(sigma == 0, -1.0, sigma)[:, None]
-    return n - mu * s1 * t, n - mu * s2 * t
+    return n - mu[:, None] * s1 * t, n - mu[:, None] * s2 * t
 
 
 def _columns(pair: TipPair, f: _Frames, v, z, sig_p, sig_a, sig_ap, *, table: bool = True):
@@ -199,9 +219,9 @@ def _columns(pair: TipPair, f: _Frames, v, z, sig_p, sig_a, sig_ap, *, table: bo
     n_up = np.broadcast_to(_NORMAL_UP, (len(v), 2))
     blocks = []
     if table:
-        blocks += [wrench(g, np.zeros_like(g), sc) for g in _gens(n_up, pair.mu_s, sig_p)]
-    blocks += [wrench(g, f.p_ap[v], sc) for g in _gens(f.n_i[v], pair.mu_t, sig_ap)]
-    blocks += [wrench(g, p_a, sc) for g in _gens(f.n_j[v], pair.mu_t, sig_a)]
+        blocks += [wrench(g, np.zeros_like(g), sc) for g in _gens(n_up, f.mu_s[v], sig_p)]
+    blocks += [wrench(g, f.p_ap[v], sc) for g in _gens(f.n_i[v], f.mu_t[v], sig_ap)]
+    blocks += [wrench(g, p_a, sc) for g in _gens(f.n_j[v], f.mu_t[v], sig_a)]
     return np.stack(blocks, axis=-1)
 
 
@@ -286,10 +306,38 @@ _SLIDING = [0, 2, 3, 4]  # one column for P, both for A′ (it may stick), one f
 
 def rolling_sets(pair: TipPair, thetas, z_ap: float) -> list[Intervals]:
     """:func:`rolling_set` at many angles at once (one batched evaluation)."""
+    return rolling_sets_many([pair], thetas, z_ap)[0]
+
+
+def rolling_sets_many(pairs, thetas, z_ap: float) -> list[list[Intervals]]:
+    """:func:`rolling_sets` of several set-ups that differ only in their friction values
+    (same part, tips and jaw speeds), in one batched evaluation: the tip frames do not
+    depend on friction, so they are computed once."""
+    pairs = list(pairs)
+    if not pairs or not all(isinstance(p, TipPair) for p in pairs):
+        raise InvalidArgumentError(
+            f"pairs: expected a non-empty list of TipPair, got {pairs!r:.80}"
+        )
+    pair = pairs[0]
+    for other in pairs[1:]:
+        same = (
+            np.array_equal(other.part.vertices, pair.part.vertices)
+            and np.array_equal(other.part.com, pair.part.com)
+            and (other.i, other.j, other.v_l, other.v_r) == (pair.i, pair.j, pair.v_l, pair.v_r)
+        )
+        if not same:
+            raise InvalidArgumentError(
+                "pairs: expected set-ups that differ only in mu_s and mu_t, got "
+                f"e_{pair.i}/e_{pair.j} beside e_{other.i}/e_{other.j} (or another part or "
+                "jaw speeds); call rolling_sets for each"
+            )
     thetas = np.atleast_1d(finite_array(thetas, "theta"))
+    total = len(thetas)
     f = _frames(pair, thetas, z_ap)
     if f.count == 0:
-        return [Intervals() for _ in thetas]
+        return [[Intervals() for _ in thetas] for _ in pairs]
+    if len(pairs) > 1:
+        f = _with_friction(f, pairs, total)
     cuts = [_breakpoints(pair, f)]
     every = np.arange(f.count)
     b_all = _gravity_b(pair, f, every)
@@ -316,7 +364,8 @@ def rolling_sets(pair: TipPair, thetas, z_ap: float) -> list[Intervals]:
             ok[~sliding] = in_cone(b[~sliding], cols[~sliding])
         return omega_pos & ok
 
-    return _assemble(len(thetas), f, np.concatenate(cuts, axis=1), predicate)
+    sets = _assemble(total * len(pairs), f, np.concatenate(cuts, axis=1), predicate)
+    return [sets[m * total : (m + 1) * total] for m in range(len(pairs))]
 
 
 def _within(f: _Frames, within) -> _Frames:
@@ -329,7 +378,9 @@ def _within(f: _Frames, within) -> _Frames:
         name: getattr(f, name)[keep]
         for name in ("where", "p_ap", "n_i", "n_j", "sigma_ap", "k_ap", "com_x", "u", "p0")
     }
-    return _Frames(len(keep), lo=lo[keep], hi=hi[keep], **fields)
+    return _Frames(
+        len(keep), lo=lo[keep], hi=hi[keep], mu_s=f.mu_s[keep], mu_t=f.mu_t[keep], **fields
+    )
 
 
 def _full_cone_sets(
