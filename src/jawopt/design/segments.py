@@ -135,34 +135,48 @@ def usable_heights_many(
         return out
     n = part.n
     # Between two motion samples a vertex (at distance r from P) moves along an arc of
-    # length r Δθ and the jaw linearly by ΔX, and its gap side·(c0 + c1 z + X − x) is
-    # linear in the vertex's position with gradient norm √(1 + c1²): over the interval the
-    # gap is Lipschitz in the fraction s ∈ [0, 1] with L = √(1 + c1²) r Δθ + |ΔX|, so it
-    # stays >= max(g0 − L s, g1 − L (1 − s)) >= (g0 + g1 − L) / 2.  Intervals with
-    # g0 + g1 >= L cannot be violated at the refined angles inside them, so only the others
-    # are refined (the result is that of refining everywhere).
+    # angle Δθ and the jaw linearly, and the gap side·(c0 + c1 z + X − x) is linear in the
+    # vertex's position (gradient norm √(1 + c1²)) and in the jaw's: at a fraction s of the
+    # interval it differs from (1 − s) g0 + s g1 only by the arc's departure from its
+    # chord, at most the sagitta r (1 − cos(Δθ/2)) = 2 r sin²(Δθ/4).  So the gap stays
+    # >= min(g0, g1) − √(1 + c1²) · sagitta at every refined angle, and only the
+    # intervals where that can be negative are refined (the result is that of refining
+    # everywhere; twice the bound and 1e-12 of the part's scale cover rounding).  A part
+    # edge can only cut a face's heights [lo, hi] where its own heights reach them, and a
+    # vertex's height moves by at most r Δθ over an interval: edges out of reach of the
+    # face's heights are dropped too.
     cv, cj = verts[::refine], jaw[::refine]
     r = np.hypot(part.vertices[:, 0], part.vertices[:, 1])
-    dth, dx = np.diff(motion.thetas)[:, None] * r[None, :], np.abs(np.diff(cj))[:, None]
+    dth = np.diff(motion.thetas)
+    sag = 2.0 * r[None, :] * np.sin(0.25 * dth)[:, None] ** 2  # (T − 1, n)
+    slack = 1e-12 * part.scale
+    zc, zn = cv[..., 1], np.roll(cv[..., 1], -1, axis=1)  # edge k's end heights, (T, n)
+    ez_lo, ez_hi = np.minimum(zc, zn), np.maximum(zc, zn)
+    reach = (r.max() * dth)[:, None] + slack  # (T − 1, 1)
+    iz_lo = np.minimum(ez_lo[:-1], ez_lo[1:]) - reach  # (T − 1, n): interval, edge
+    iz_hi = np.maximum(ez_hi[:-1], ez_hi[1:]) + reach
+    sg_z0, sg_z1 = zc.ravel(), zn.ravel()
+    vx, vz = verts[..., 0].ravel(), verts[..., 1].ravel()  # (P n,): flat gathers are cheap
     for q, lo, hi, c0, c1 in faces:
         # the vertices' gaps at the samples (>= 0 where clear); part edge k runs from
         # vertex k to k + 1, so its gaps at the samples are gap[:, k] and gap[:, k + 1]
         gap = side * (c0 + c1 * cv[..., 1] + cj[:, None] - cv[..., 0]) + tol
-        bound = np.hypot(1.0, c1) * dth + dx
-        near = gap[:-1] + gap[1:] < bound  # (T − 1, n): interval, vertex
-        # inside an interval only the edges with a near end
-        near_edge = near | np.roll(near, -1, axis=1)
+        near = np.minimum(gap[:-1], gap[1:]) < 2.0 * np.hypot(1.0, c1) * sag + slack
+        # inside an interval only the edges with a near end that reach the face's heights
+        near_edge = (near | np.roll(near, -1, axis=1)) & (iz_hi >= lo) & (iz_lo <= hi)
         iq, k = np.nonzero(near_edge)
         rows = (iq[:, None] * refine + np.arange(1, refine)[None, :]).ravel()
         redges = np.repeat(k, refine - 1)
-        a, b, jw = verts[rows, redges], verts[rows, (redges + 1) % n], jaw[rows]
-        g0 = side * (c0 + c1 * a[..., 1] + jw - a[..., 0]) + tol
-        g1 = side * (c0 + c1 * b[..., 1] + jw - b[..., 0]) + tol
+        ia, ib, jw = rows * n + redges, rows * n + (redges + 1) % n, jaw[rows]
+        az, bz = vz[ia], vz[ib]
+        g0 = side * (c0 + c1 * az + jw - vx[ia]) + tol
+        g1 = side * (c0 + c1 * bz + jw - vx[ib]) + tol
         # only the edges with a negative gap at an end can cross the face
         sg0, sg1 = gap.ravel(), np.roll(gap, -1, axis=1).ravel()
-        sbad, bad = (sg0 < 0) | (sg1 < 0), (g0 < 0) | (g1 < 0)
-        za = np.concatenate([cv[..., 1].ravel()[sbad], a[..., 1][bad]])
-        zb = np.concatenate([np.roll(cv[..., 1], -1, axis=1).ravel()[sbad], b[..., 1][bad]])
+        reach_face = (ez_hi.ravel() >= lo - slack) & (ez_lo.ravel() <= hi + slack)
+        sbad, bad = ((sg0 < 0) | (sg1 < 0)) & reach_face, (g0 < 0) | (g1 < 0)
+        za = np.concatenate([sg_z0[sbad], az[bad]])
+        zb = np.concatenate([sg_z1[sbad], bz[bad]])
         out[q] = _clear_heights(
             lo,
             hi,
