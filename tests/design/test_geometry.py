@@ -126,7 +126,7 @@ def _refined_everywhere(part, edge, side, motion, x_final, theta_d, refine=16):
 
 @pytest.mark.parametrize("seed", range(6))
 def test_pruned_refinement_equals_refining_everywhere(seed):
-    """The Lipschitz bound that skips refined angles is sound: the usable heights equal
+    """The bounds that skip refined angles and edges are sound: the usable heights equal
     those of testing every part edge at every refined angle, on random parts, both jaws."""
     from jawopt.design.segments import usable_heights_many
     from jawopt.generate import random_instance
