@@ -6,12 +6,19 @@ Starts `jawopt serve` on a free loopback port (its default settings: solver work
 processes, time limit), sends ``--requests`` POST /api/design requests for generated
 10-gons (a different seed each) from ``--clients`` threads, and prints p50/p95 latency and
 throughput.  Target (issue 6): p95 <= 300 ms on the reference machine.
+
+First it prints what the engine alone needs: the CPU time of each design in this process
+(the same instances, ``--engine`` of them; 0 skips), and the CPU per design that the
+target allows.  With C closed-loop clients on W cores a request waits for about C/W − 1
+others, so p95 <= 300 ms needs roughly 300 ms · W / C of CPU per design (75 ms for 8
+clients on 2 cores); the CPU times vary less than the loaded latencies on a shared VM.
 """
 
 from __future__ import annotations
 
 import argparse
 import concurrent.futures
+import os
 import statistics
 import sys
 import time
@@ -21,8 +28,9 @@ sys.path.insert(0, str(Path(__file__).parent))
 
 from _webserver import post_design, serve
 
+from jawopt.design import design_jaws
 from jawopt.generate import random_instance
-from jawopt.io import dump_instance
+from jawopt.io import dump_instance, load_instance_text
 
 
 def main() -> None:
@@ -30,8 +38,11 @@ def main() -> None:
     ap.add_argument("--clients", type=int, default=8)
     ap.add_argument("--requests", type=int, default=64)
     ap.add_argument("--n", type=int, default=10, help="vertices of the generated parts")
+    ap.add_argument("--engine", type=int, default=16, help="designs timed in-process first")
     args = ap.parse_args()
     bodies = [dump_instance(random_instance(args.n, seed=s)) for s in range(args.requests)]
+    if args.engine:
+        engine_cpu(bodies[: args.engine], args.clients)
     with serve() as (_, url):
         post_design(url, bodies[0])  # warm the solver fork server
         t0 = time.perf_counter()
@@ -46,6 +57,26 @@ def main() -> None:
         f"p50 {statistics.median(lat) * 1e3:.0f} ms, p95 {p95 * 1e3:.0f} ms, "
         f"max {lat[-1] * 1e3:.0f} ms, throughput {args.requests / wall:.1f} designs/s, "
         f"HTTP statuses {codes} (target p95 <= 300 ms)"
+    )
+
+
+def engine_cpu(bodies, clients: int) -> None:
+    """CPU seconds of each design in this process, against the budget the target allows."""
+    instances = [load_instance_text(b) for b in bodies]
+    design_jaws(instances[0])  # imports and caches, as the server's warm-up does
+    cpu = []
+    for inst in instances:
+        t0 = time.process_time()
+        design_jaws(inst)
+        cpu.append(time.process_time() - t0)
+    cpu.sort()
+    cores = len(os.sched_getaffinity(0))
+    budget = 0.3 * cores / clients
+    print(
+        f"engine alone, {len(cpu)} designs: CPU mean {statistics.mean(cpu) * 1e3:.0f} ms, "
+        f"median {statistics.median(cpu) * 1e3:.0f} ms, max {cpu[-1] * 1e3:.0f} ms; "
+        f"p95 <= 300 ms at {clients} clients on {cores} cores needs about "
+        f"{budget * 1e3:.0f} ms per design"
     )
 
 
