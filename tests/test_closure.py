@@ -175,6 +175,20 @@ def test_backends_agree_away_from_the_tolerance_band(seed, m):
             assert hull.margin <= r.margin + 1e-7
 
 
+def test_regression_inradius_lp_stalled_when_the_origin_is_just_outside():
+    """Found by the agreement test above: the origin 2.2e-5 outside the hull made the
+    inradius LP (infeasible by a hair) stop at Clarabel's iteration limit, a SolverError;
+    the balance LP now decides, as the other backends do."""
+    pts = [[-0.00188346, 0.02104673], [0.44978856, -0.55122374]]
+    pts += [[-0.12632703, -0.23865646], [-0.50280493, 0.10004949]]
+    nrm = [[-0.99601972, -0.08913313], [0.77479201, 0.63221621]]
+    nrm += [[0.88381932, -0.46782839], [0.1951567, 0.98077207]]
+    for method in ("hull", "lp", "lp-inradius"):
+        r = form_closure(np.array(pts), np.array(nrm), method=method, center=(0.0, 0.0), length=1.0)
+        assert r.status is ClosureStatus.NOT_CLOSED, (method, r)
+        assert r.direction is not None
+
+
 def test_cvxpy_reference_matches_clarabel_direct():
     for seed in range(40):
         pts, nrm = _random_contacts(seed, 4 + seed % 9)

@@ -248,4 +248,23 @@ def inradius_clarabel(w: NDArray[np.float64], tol: Tolerances) -> ClosureResult:
             direction=_unit(t, w),
             reason="the origin is outside the wrench hull (no octahedron about it fits inside)",
         )
-    raise SolverError(f"Clarabel failed on the inradius LP: status {sol.status} (m = {m})")
+    # The inradius LP is infeasible whenever the origin is outside the hull, and Clarabel
+    # can stall on one that is only just infeasible (the origin ~1e-5 outside: found by
+    # the backend-agreement property test).  The balance LP is well posed there: when it
+    # finds the origin outside, that is the answer; otherwise the margin is unknown.
+    balance = closure_clarabel(w, tol)
+    if balance.status is ClosureStatus.NOT_CLOSED:
+        return ClosureResult(
+            ClosureStatus.NOT_CLOSED,
+            -np.inf,
+            "lp-inradius",
+            balance.rank,
+            direction=balance.direction,
+            reason="the origin is outside the wrench hull (decided by the balance LP: the "
+            f"inradius LP stopped with {sol.status}, as it can when the origin is just "
+            "outside)",
+        )
+    raise SolverError(
+        f"Clarabel failed on the inradius LP: status {sol.status} (m = {m}), and the balance "
+        f"LP's verdict is {balance.status.value!r}; use method 'lp' or 'hull' for this set"
+    )
