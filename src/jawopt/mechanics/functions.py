@@ -374,10 +374,7 @@ def _within(f: _Frames, within) -> _Frames:
     lo = np.maximum(f.lo, np.asarray(within[0], dtype=float)[f.where])
     hi = np.minimum(f.hi, np.asarray(within[1], dtype=float)[f.where])
     keep = np.flatnonzero(lo <= hi)
-    fields = {
-        name: getattr(f, name)[keep]
-        for name in ("where", "p_ap", "n_i", "n_j", "sigma_ap", "k_ap", "com_x", "u", "p0")
-    }
+    fields = {name: getattr(f, name)[keep] for name in _FIELDS if name not in ("lo", "hi")}
     return _Frames(
         len(keep), lo=lo[keep], hi=hi[keep], mu_s=f.mu_s[keep], mu_t=f.mu_t[keep], **fields
     )
