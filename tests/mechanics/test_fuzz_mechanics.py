@@ -37,7 +37,15 @@ from jawopt.mechanics import (
     tip_heights_at,
     wedge_set,
 )
-from jawopt.mechanics.functions import pinch_sets, rolling_sets, rolling_sets_many, wedge_sets
+from jawopt.mechanics.feasible import feasible_tip_heights_many
+from jawopt.mechanics.functions import (
+    pinch_sets,
+    pinch_sets_rows,
+    rolling_sets,
+    rolling_sets_rows,
+    wedge_sets,
+    wedge_sets_rows,
+)
 from jawopt.mechanics.intervals import Intervals
 
 
@@ -98,30 +106,71 @@ def test_a_batched_call_answers_what_the_single_calls_answer(setup, fractions):
         assert many(pair, thetas, z_ap) == [one(pair, t, z_ap) for t in thetas]
 
 
+@st.composite
+def row_set_ups(draw):
+    """Rows of (set-up, θ, z_A′) on one random part: tips, friction, angle and height
+    drawn per row (the shape of one batched stage of the analysis)."""
+    inst = random_instance(draw(st.integers(3, 9)), seed=draw(st.integers(0, 10**6)))
+    part = inst.canonical
+    lefts, rights = left_chain(part, 0.0), right_chain(part, 0.0)
+    rows = []
+    for _ in range(draw(st.integers(1, 8))):
+        i, j = draw(st.sampled_from(lefts)), draw(st.sampled_from(rights))
+        mu = st.floats(0.0, 3.0) | st.sampled_from([0.0, 1e-9])
+        lo, hi = edge_at(part, i, 0.0).heights()
+        theta = draw(st.floats(0.0, part.exterior_angle(0)))
+        rows.append((TipPair(part, i, j, draw(mu), draw(mu)), theta, draw(st.floats(lo, hi))))
+    return rows
+
+
 @fuzz(40)
-@given(
-    set_ups(),
-    st.lists(st.floats(0.0, 1.0), min_size=1, max_size=5),
-    st.lists(st.tuples(st.floats(0.0, 3.0), st.floats(0.0, 3.0)), min_size=1, max_size=4),
-)
-def test_rolling_sets_of_several_frictions_answer_what_each_answers(setup, fractions, mus):
-    """One batched call over friction set-ups (the analysis asks every sampled jaw
-    friction at once) equals a call per set-up, exactly."""
-    pair, _, z_ap = setup
-    thetas = [f * pair.part.exterior_angle(0) for f in fractions]
-    pairs = [TipPair(pair.part, pair.i, pair.j, ms, mt) for ms, mt in mus]
-    assert rolling_sets_many(pairs, thetas, z_ap) == [rolling_sets(p, thetas, z_ap) for p in pairs]
+@given(row_set_ups())
+def test_a_set_up_per_row_answers_what_each_row_alone_answers(rows):
+    """One batched call with a set-up per row (the analysis asks every tip pair, height,
+    angle and jaw friction of a stage at once) equals a call per row, exactly."""
+    pairs, thetas, zs = (list(col) for col in zip(*rows, strict=True))
+    for batched, single in (
+        (rolling_sets_rows, rolling_set),
+        (wedge_sets_rows, wedge_set),
+        (pinch_sets_rows, pinch_set),
+    ):
+        assert batched(pairs, thetas, zs) == [single(*row) for row in rows]
 
 
-def test_rolling_sets_of_several_frictions_refuse_other_tips():
-    part = random_instance(6, seed=3).canonical
-    i, (j, k) = left_chain(part, 0.0)[0], right_chain(part, 0.0)[:2]
-    with pytest.raises(InvalidArgumentError, match="differ only in mu_s and mu_t"):
-        rolling_sets_many(
-            [TipPair(part, i, j, 0.2, 0.3), TipPair(part, i, k, 0.2, 0.3)], [0.1], 0.0
+def test_a_set_up_per_row_must_share_the_part_and_speeds():
+    part, other = random_instance(6, seed=3).canonical, random_instance(6, seed=4).canonical
+    i, j = left_chain(part, 0.0)[0], right_chain(part, 0.0)[0]
+    k, m = left_chain(other, 0.0)[0], right_chain(other, 0.0)[0]
+    with pytest.raises(InvalidArgumentError, match="on one part with the same jaw speeds"):
+        rolling_sets_rows(
+            [TipPair(part, i, j, 0.2, 0.3), TipPair(other, k, m, 0.2, 0.3)], [0.1, 0.1], 0.0
         )
-    with pytest.raises(InvalidArgumentError, match="non-empty list of TipPair"):
-        rolling_sets_many([], [0.1], 0.0)
+    with pytest.raises(InvalidArgumentError, match="on one part with the same jaw speeds"):
+        wedge_sets_rows(
+            [TipPair(part, i, j, 0.2, 0.3), TipPair(part, i, j, 0.2, 0.3, v_l=0.5)], [0.1, 0.1], 0
+        )
+    with pytest.raises(InvalidArgumentError, match="one TipPair per angle"):
+        pinch_sets_rows([TipPair(part, i, j, 0.2, 0.3)], [0.1, 0.2], 0.0)
+    with pytest.raises(InvalidArgumentError, match="expected TipPair set-ups"):
+        rolling_sets_rows(["e_1"], [0.1], 0.0)
+
+
+@fuzz(15)
+@given(st.integers(3, 9), st.integers(0, 10**6), st.floats(0.0, 30.0), st.floats(0.0, 0.2))
+def test_all_pairs_at_once_answer_what_each_pair_alone_answers(n, seed, jaw_range, eps):
+    """The analysis's lockstep over every tip pair of a part gives each pair the answer
+    feasible_tip_heights gives it alone (samples, reasons and exclusions exactly)."""
+    inst = random_instance(n, seed=seed)
+    part, theta_d = inst.canonical, inst.theta_d
+    tips = [(i, j) for i in left_chain(part, 0.0) for j in right_chain(part, 0.0)]
+    kw = dict(
+        epsilon=eps * part.scale,
+        mu_s_max=0.2,
+        mu_t_min=0.1,
+        mu_t_max=0.1 + math.tan(math.radians(jaw_range)),
+    )
+    together = feasible_tip_heights_many(part, tips, theta_d, **kw)
+    assert together == [feasible_tip_heights(part, i, j, theta_d, **kw) for i, j in tips]
 
 
 @fuzz(60)

@@ -17,7 +17,7 @@ from jawopt.mechanics.feasible import (
     FeasibilityOptions,
     PairFeasibility,
     check_tips,
-    feasible_tip_heights,
+    feasible_tip_heights_many,
     mu_t_values,
 )
 from jawopt.mechanics.functions import TipPair, jamming_height, rolling_height
@@ -110,10 +110,9 @@ def analyse_toppling(
     lefts = left_chain(part, 0.0)
     rights = right_chain(part, 0.0)
     pairs = tuple(
-        feasible_tip_heights(
+        feasible_tip_heights_many(
             part,
-            i,
-            j,
+            [(i, j) for i in lefts for j in rights],
             theta_d,
             epsilon=instance.epsilon,
             mu_s_max=f.mu_s_max,
@@ -121,8 +120,6 @@ def analyse_toppling(
             mu_t_max=f.mu_t_max,
             options=options,
         )
-        for i in lefts
-        for j in rights
     )
     labels = {k: instance.part.input_edge(_to_part_edge(instance, k))[0] for k in range(part.n)}
     return ToppleReport(

@@ -42,7 +42,12 @@ import numpy as np
 from jawopt.errors import InvalidArgumentError
 from jawopt.mechanics._checks import edge_index, finite, friction, height, non_negative
 from jawopt.mechanics.contacts import edge_at, theta_t
-from jawopt.mechanics.functions import TipPair, pinch_sets, rolling_sets_many, wedge_sets
+from jawopt.mechanics.functions import (
+    TipPair,
+    pinch_sets_rows,
+    rolling_sets_rows,
+    wedge_sets_rows,
+)
 from jawopt.mechanics.intervals import Intervals
 from jawopt.mechanics.lp_sets import (
     lp_pinch_set,
@@ -63,46 +68,39 @@ __all__ = [
     "check_tips",
     "feasible_sets_at",
     "feasible_tip_heights",
+    "feasible_tip_heights_many",
     "mu_t_values",
     "tip_heights_at",
 ]
 
 
-def _each(fn):
-    """A per-angle set function applied over many angles (the LP reference has no batch);
-    ``z_ap`` is one height or one per angle."""
+def _rows(fn):
+    """A per-angle set function of the LP reference applied row by row (it has no batch):
+    row k is ``fn(pairs[k], thetas[k], z_ap[k])``; ``z_ap`` is one height or one per row."""
 
-    def many(pair, thetas, z_ap, within=None):  # the LP decides every height: no bounds
+    def many(pairs, thetas, z_ap, within=None):  # the LP decides every height: no bounds
         thetas = np.asarray(thetas, dtype=float)
         zs = np.broadcast_to(np.asarray(z_ap, dtype=float), thetas.shape)
-        return [fn(pair, float(t), float(z)) for t, z in zip(thetas, zs, strict=True)]
+        rows = zip(pairs, thetas, zs, strict=True)
+        return [fn(pair, float(t), float(z)) for pair, t, z in rows]
 
     return many
 
 
-def _each_friction(fn):
-    """A batched set function applied to several friction set-ups in turn."""
-
-    def many(pairs, thetas, z_ap):
-        return [fn(pair, thetas, z_ap) for pair in pairs]
-
-    return many
-
-
-# per backend: rolling sets over angles and friction set-ups, batched wedge and pinch sets
-# over angles, pushing-safe set, rest test
+# per backend: rolling, wedge and pinch sets with a set-up per row (batched), pushing-safe
+# set, rest test
 _BACKENDS = {
     "closed-form": (
-        rolling_sets_many,
-        wedge_sets,
-        pinch_sets,
+        rolling_sets_rows,
+        wedge_sets_rows,
+        pinch_sets_rows,
         pushing_safe_set,
         rest_possible_fast,
     ),
     "lp": (
-        _each_friction(_each(lp_rolling_set)),
-        _each(lp_wedge_set),
-        _each(lp_pinch_set),
+        _rows(lp_rolling_set),
+        _rows(lp_wedge_set),
+        _rows(lp_pinch_set),
         lp_pushing_safe_set,
         lp_rest_possible,
     ),
@@ -305,9 +303,69 @@ def feasible_tip_heights(
 
     See the module docstring for the conditions and the sampling.
     """
-    check_problem(part, i, j, theta_d, epsilon, mu_s_max, mu_t_min, mu_t_max)
+    return feasible_tip_heights_many(
+        part,
+        [(i, j)],
+        theta_d,
+        epsilon=epsilon,
+        mu_s_max=mu_s_max,
+        mu_t_min=mu_t_min,
+        mu_t_max=mu_t_max,
+        options=options,
+    )[0]
+
+
+def feasible_tip_heights_many(
+    part: Part,
+    tips,
+    theta_d: float,
+    *,
+    epsilon: float = 0.0,
+    mu_s_max: float,
+    mu_t_min: float,
+    mu_t_max: float,
+    options: FeasibilityOptions = DEFAULT_OPTIONS,
+) -> list[PairFeasibility]:
+    """:func:`feasible_tip_heights` of several tip-edge pairs ``tips`` = [(i, j), ...] of
+    one part, in lockstep: each stage of the height sampling (θ = 0, the grid, each zoom
+    round) is one batched evaluation over every pair's heights at once.  Each pair's answer
+    is the one a call for it alone gives."""
+    tips = list(tips)
+    for tip in tips:
+        if not isinstance(tip, tuple | list) or len(tip) != 2:
+            raise InvalidArgumentError(
+                f"tips: expected (i, j) pairs of edge indices, got {tip!r:.60}"
+            )
+        check_problem(part, tip[0], tip[1], theta_d, epsilon, mu_s_max, mu_t_min, mu_t_max)
+    tips = [(tip[0], tip[1]) for tip in tips]
     tt = theta_t(part)
     mus = mu_t_values(mu_t_min, mu_t_max, options.mu_t_step)
+    out: dict[int, PairFeasibility] = {}
+    pending = {}  # pair -> (candidate z_A′ set, exclusions, z_A′ samples)
+    for q, (i, j) in enumerate(tips):
+        first = _pushing_stage(part, i, j, theta_d, epsilon, mu_s_max, mus, options)
+        if isinstance(first, PairFeasibility):
+            out[q] = first
+        else:
+            pending[q] = first
+    items = [(q, z) for q, (_, _, zs) in pending.items() for z in zs]
+    samples = (
+        _height_samples(part, tips, items, theta_d, epsilon, mu_s_max, mus, tt, options)
+        if items
+        else ()
+    )
+    pos = 0
+    for q, (safe, exclusions, zs) in pending.items():
+        mine = samples[pos : pos + len(zs)]
+        pos += len(zs)
+        reason = "" if any(not s.z_a.empty for s in mine) else mine[0].reason
+        out[q] = PairFeasibility(*tips[q], safe, mine, reason, exclusions)
+    return [out[q] for q in range(len(tips))]
+
+
+def _pushing_stage(part, i, j, theta_d, epsilon, mu_s_max, mus, options):
+    """Conditions 1–3 for one pair: its PairFeasibility when they fail, otherwise (the
+    candidate z_A′ set, the exclusions in words, the z_A′ samples)."""
     if not _facing(part, i, 0.0, +1):
         return PairFeasibility(
             i, j, Intervals(), reason=f"e_{i} does not face the left jaw at θ = 0"
@@ -352,22 +410,7 @@ def feasible_tip_heights(
             f"{i} that stays on the edge: " + "; ".join(exclusions),
             exclusions=tuple(exclusions),
         )
-    samples = _height_samples(
-        part,
-        i,
-        j,
-        theta_d,
-        _spread(safe, options.z_ap_samples),
-        epsilon,
-        mu_s_max,
-        mus,
-        tt,
-        options,
-    )
-    reason = ""
-    if not any(not s.z_a.empty for s in samples):
-        reason = samples[0].reason
-    return PairFeasibility(i, j, safe, samples, reason, tuple(exclusions))
+    return safe, tuple(exclusions), _spread(safe, options.z_ap_samples)
 
 
 # The pushing phase and the fall depend on the pushing edge e_i, never on e_j, so every
@@ -400,7 +443,8 @@ def _pushing(part: Part, i: int, j: int, mu_s: float, mu_t: float, backend: str)
 
 def _rest_windows(jobs, theta_hi: float, options, rest_fn):
     """``rest_windows_many`` with the answers of earlier jobs (same part, e_i, friction,
-    z_A′, limit and step) reused; the others are computed in one batched call."""
+    z_A′, limit and step) reused; the others are computed in one batched call per pushing
+    edge (jobs asked twice, by pairs sharing e_i, once)."""
     keys = [
         (
             "rest",
@@ -417,12 +461,16 @@ def _rest_windows(jobs, theta_hi: float, options, rest_fn):
         )
         for pair, z in jobs
     ]
-    todo = [q for q, k in enumerate(keys) if k not in _MEMO]
-    fresh = rest_windows_many([jobs[q] for q in todo], theta_hi, options.rest_step, rest_fn)
-    out = {q: w for q, w in zip(todo, fresh, strict=True)}
-    for q, k in enumerate(keys):
-        out[q] = _remember(k, out[q]) if q in out else _MEMO[k]
-    return [out[q] for q in range(len(jobs))]
+    known = {k: _MEMO[k] for k in keys if k in _MEMO}
+    todo: dict[int, dict[tuple, tuple]] = {}  # e_i -> {key: job}, in the order first asked
+    for k, job in zip(keys, jobs, strict=True):
+        if k not in known:
+            todo.setdefault(job[0].i, {}).setdefault(k, job)
+    for group in todo.values():
+        fresh = rest_windows_many(list(group.values()), theta_hi, options.rest_step, rest_fn)
+        for k, w in zip(group, fresh, strict=True):
+            known[k] = _remember(k, w)
+    return [known[k] for k in keys]
 
 
 def _spread(safe: Intervals, count: int) -> list[float]:
@@ -466,32 +514,34 @@ def tip_heights_at(
     z_ap = height(z_ap, part.scale, "z_ap")
     mus = mu_t_values(mu_t_min, mu_t_max, options.mu_t_step)
     return _height_samples(
-        part, i, j, theta_d, [z_ap], epsilon, mu_s_max, mus, theta_t(part), options
+        part, [(i, j)], [(0, z_ap)], theta_d, epsilon, mu_s_max, mus, theta_t(part), options
     )[0]
 
 
 def _height_samples(
-    part, i, j, theta_d, z_aps, epsilon, mu_s_max, mus, tt, options
+    part, tips, items, theta_d, epsilon, mu_s_max, mus, tt, options
 ) -> tuple[HeightSample, ...]:
-    """Conditions 4–5 for several pushing-tip heights, evaluated in lockstep: every stage
-    (θ = 0, the grid, each zoom round) is one batched call over all heights at once."""
-    z_aps = [float(z) for z in z_aps]
+    """Conditions 4–5 for several (tip pair, pushing-tip height) ``items`` = [(index into
+    ``tips``, z_A′), ...], evaluated in lockstep: every stage (θ = 0, the grid, each zoom
+    round) is one batched call over all of them at once."""
+    qs = [int(q) for q, _ in items]
+    z_aps = [float(z) for _, z in items]
     corners = sorted({(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])})
     limit = max(theta_d, tt) + math.radians(1)
     rest_fn = _BACKENDS[options.backend][4]
     feasible_many = functools.partial(
-        _feasible_sets, part, i, j, epsilon, mu_s_max, tuple(mus), options
+        _feasible_sets, part, tuple(tips), epsilon, mu_s_max, tuple(mus), options
     )
 
     results: dict[int, HeightSample] = {}
     # cheap first: most pairs fail at θ = 0, before the rest windows are worth scanning
-    firsts = feasible_many(np.zeros(len(z_aps)), z_aps)
+    firsts = feasible_many(np.zeros(len(z_aps)), z_aps, qs)
     plans = {}  # index -> (θ_f, θ_end, grid)
     alive = [n for n in range(len(z_aps)) if not firsts[n][0].empty]
     for n in range(len(z_aps)):
         if n not in alive:
             results[n] = HeightSample(z_aps[n], firsts[n][0], tt, 0.0, firsts[n][1])
-    jobs = [(TipPair(part, i, j, ms, mt), z_aps[n]) for n in alive for ms, mt in corners]
+    jobs = [(TipPair(part, *tips[qs[n]], ms, mt), z_aps[n]) for n in alive for ms, mt in corners]
     all_windows = _rest_windows(jobs, min(limit, math.pi), options, rest_fn)
     for q, n in enumerate(alive):
         z_ap = z_aps[n]
@@ -528,7 +578,8 @@ def _height_samples(
     thetas = np.concatenate([plans[n][2][1:] for n in order]) if order else np.empty(0)
     zs = np.concatenate([np.full(len(plans[n][2]) - 1, z_aps[n]) for n in order]) if order else []
     groups = np.concatenate([np.full(len(plans[n][2]) - 1, n) for n in order]) if order else []
-    flat = feasible_many(thetas, zs, groups) if len(thetas) else []
+    which = np.asarray([qs[n] for n in groups], dtype=np.intp)
+    flat = feasible_many(thetas, zs, which, groups) if len(thetas) else []
     pos = 0
     zoom = {}  # index -> (grid, per-θ sets, running set)
     for n in order:
@@ -548,14 +599,15 @@ def _height_samples(
                     th_end,
                     why
                     or (
-                        f"no height of e_{j} works at all angles up to θ = {math.degrees(th):.2f}°"
+                        f"no height of e_{tips[qs[n]][1]} works at all angles up to "
+                        f"θ = {math.degrees(th):.2f}°"
                     ),
                 )
                 break
         else:
             zoom[n] = (grid, per_theta, running)
     refined = (
-        _refine(zoom, z_aps, feasible_many)
+        _refine(zoom, z_aps, qs, feasible_many)
         if options.refine
         else {n: r for n, (_, _, r) in zoom.items()}
     )
@@ -567,9 +619,10 @@ def _height_samples(
 
 
 def _feasible_sets(
-    part, i, j, epsilon, mu_s_max, mus, options, thetas, zs, groups=None
+    part, tips, epsilon, mu_s_max, mus, options, thetas, zs, which, groups=None
 ) -> list[tuple[Intervals, str]]:
-    """The feasible z_A set at each (θ, z_A′), and the reason when it is empty.
+    """The feasible z_A set at each (θ, z_A′) of tip pair ``tips[which[k]]``, and the
+    reason when it is empty.
 
     With ``groups`` (one label per entry, entries of a group in θ order) a group's
     entries after the first where its running intersection is empty are left out of
@@ -577,18 +630,28 @@ def _feasible_sets(
     rolling checks alone, which the caller never reads past the empty one).
     """
     roll_fn, wedge_fn, pinch_fn = _BACKENDS[options.backend][:3]
-    worst = TipPair(part, i, j, mu_s_max, mus[-1])
-    rolls = [TipPair(part, i, j, mu_s_max, mt) for mt in mus]
     thetas = np.asarray(thetas, dtype=float)
     zs = np.asarray(zs, dtype=float)
-    rolling = roll_fn(rolls, thetas, zs)
+    which = np.asarray(which, dtype=np.intp)
+    count = len(thetas)
+    worst = [TipPair(part, i, j, mu_s_max, mus[-1]) for i, j in tips]
+    # every sampled jaw friction in one evaluation: the rows once per value
+    rolls = [[TipPair(part, i, j, mu_s_max, mt) for i, j in tips] for mt in mus]
+    flat = roll_fn(
+        [row[q] for row in rolls for q in which], np.tile(thetas, len(mus)), np.tile(zs, len(mus))
+    )
+    rolling = [flat[m * count : (m + 1) * count] for m in range(len(mus))]
+    j_of = np.asarray([j for _, j in tips], dtype=np.intp)[which]
     stage = []  # (set after the edge and rolling checks, reason if empty)
     running: dict[int, Intervals] = {}
     dead: set[int] = set()
     todo = []
-    facing, e_lo, e_hi = _edge_states(part, j, thetas, epsilon)
+    facing, e_lo, e_hi = np.zeros(count, dtype=bool), np.empty(count), np.empty(count)
+    for j in np.unique(j_of):
+        rows = np.flatnonzero(j_of == j)
+        facing[rows], e_lo[rows], e_hi[rows] = _edge_states(part, int(j), thetas[rows], epsilon)
     for k, th in enumerate(thetas):
-        deg = math.degrees(float(th))
+        deg, j = math.degrees(float(th)), int(j_of[k])
         if not facing[k]:
             stage.append((Intervals(), f"e_{j} stops facing the right jaw at θ = {deg:.2f}°"))
         elif not e_hi[k] >= max(e_lo[k], 0.0):
@@ -622,12 +685,14 @@ def _feasible_sets(
     wedges, pinches = {}, {}
     if todo:  # decided only where rolling is possible: the hull of each angle's set
         bounds = ([stage[k][0].lo for k in todo], [stage[k][0].hi for k in todo])
-        wedges = dict(zip(todo, wedge_fn(worst, thetas[todo], zs[todo], bounds), strict=True))
+        tw = [worst[q] for q in which[todo]]
+        wedges = dict(zip(todo, wedge_fn(tw, thetas[todo], zs[todo], bounds), strict=True))
         rest = [k for k in todo if not stage[k][0].subtract(wedges[k]).empty]
         if rest:
             left = [stage[k][0].subtract(wedges[k]) for k in rest]
             bounds = ([f.lo for f in left], [f.hi for f in left])
-            pinches = dict(zip(rest, pinch_fn(worst, thetas[rest], zs[rest], bounds), strict=True))
+            tp = [worst[q] for q in which[rest]]
+            pinches = dict(zip(rest, pinch_fn(tp, thetas[rest], zs[rest], bounds), strict=True))
     out = []
     for k, (f, why) in enumerate(stage):
         if f.empty or k not in wedges:
@@ -666,12 +731,20 @@ def feasible_sets_at(
     mus = tuple(mu_t_values(mu_t_min, mu_t_max, options.mu_t_step))
     thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
     sets = _feasible_sets(
-        part, i, j, epsilon, mu_s_max, mus, options, thetas, np.full(len(thetas), z_ap)
+        part,
+        ((i, j),),
+        epsilon,
+        mu_s_max,
+        mus,
+        options,
+        thetas,
+        np.full(len(thetas), z_ap),
+        np.zeros(len(thetas), dtype=np.intp),
     )
     return [f for f, _ in sets]
 
 
-def _refine(zoom, z_aps, feasible_many, points: int = 12, rounds: int = 2):
+def _refine(zoom, z_aps, qs, feasible_many, points: int = 12, rounds: int = 2):
     """Zoom in on the angles that bind the ends of each height's running set.
 
     For each end, the sample where it binds (an interior maximum of the lower end, minimum
@@ -698,7 +771,8 @@ def _refine(zoom, z_aps, feasible_many, points: int = 12, rounds: int = 2):
             break
         ts = [np.linspace(a, b, points + 2)[1:-1] for _, _, a, b in brackets]
         zs = [np.full(points, z_aps[n]) for n, _, _, _ in brackets]
-        sets = [f for f, _ in feasible_many(np.concatenate(ts), np.concatenate(zs))]
+        which = np.repeat([qs[n] for n, _, _, _ in brackets], points)
+        sets = [f for f, _ in feasible_many(np.concatenate(ts), np.concatenate(zs), which)]
         nxt = []
         for q, (n, sign, _, _) in enumerate(brackets):
             mine = sets[q * points : (q + 1) * points]

@@ -38,12 +38,14 @@ __all__ = [
     "jamming_height",
     "pinch_set",
     "pinch_sets",
+    "pinch_sets_rows",
     "rolling_height",
     "rolling_set",
     "rolling_sets",
-    "rolling_sets_many",
+    "rolling_sets_rows",
     "wedge_set",
     "wedge_sets",
+    "wedge_sets_rows",
 ]
 
 _STICK_TOL = 1e-12
@@ -127,12 +129,67 @@ class _Frames:
 
 
 def _rotate(p: NDArray[np.float64], c: NDArray[np.float64], s: NDArray[np.float64]):
-    return np.column_stack([c * p[0] - s * p[1], s * p[0] + c * p[1]])
+    """Rows of points (N, 2), each rotated by its own angle (cosines c, sines s)."""
+    return np.column_stack([c * p[:, 0] - s * p[:, 1], s * p[:, 0] + c * p[:, 1]])
 
 
-def _frames(pair: TipPair, thetas: NDArray[np.float64], z_ap) -> _Frames:
-    """The tip frames at each angle (vectorised); ``z_ap`` is one height or one per angle."""
-    part = pair.part
+@dataclass(frozen=True)
+class _Setups:
+    """One set-up per row (see :func:`rolling_sets_rows`): the first one's part and jaw
+    speeds (shared by all), each row's tip edges and friction values."""
+
+    proto: TipPair
+    i: NDArray[np.intp]
+    j: NDArray[np.intp]
+    mu_s: NDArray[np.float64]
+    mu_t: NDArray[np.float64]
+
+
+def _setups(pairs, count: int) -> _Setups | None:
+    """The per-row set-ups, checked: one TipPair per row, all on the same part with the
+    same jaw speeds (None when there are no rows)."""
+    pairs = list(pairs) if isinstance(pairs, list | tuple) else pairs
+    if not isinstance(pairs, list) or len(pairs) != count:
+        got = f"{len(pairs)}" if isinstance(pairs, list) else type(pairs).__name__
+        raise InvalidArgumentError(
+            f"pairs: expected a list of one TipPair per angle ({count}), got {got}"
+        )
+    if count == 0:
+        return None
+    proto = pairs[0]
+    seen = {}
+    for p in pairs:
+        if id(p) in seen:
+            continue
+        seen[id(p)] = p
+        if not isinstance(p, TipPair):
+            raise InvalidArgumentError(
+                f"pairs: expected TipPair set-ups, got a {type(p).__name__}; build them with "
+                "TipPair(part, i, j, mu_s, mu_t)"
+            )
+        same_part = p.part is proto.part or (
+            np.array_equal(p.part.vertices, proto.part.vertices)
+            and np.array_equal(p.part.com, proto.part.com)
+        )
+        if not same_part or (p.v_l, p.v_r) != (proto.v_l, proto.v_r):
+            raise InvalidArgumentError(
+                "pairs: expected set-ups on one part with the same jaw speeds (tips and "
+                f"friction may differ), got e_{proto.i}/e_{proto.j} beside e_{p.i}/e_{p.j} on "
+                "another part or with other speeds; call once per part"
+            )
+    return _Setups(
+        proto,
+        np.fromiter((p.i for p in pairs), np.intp, count),
+        np.fromiter((p.j for p in pairs), np.intp, count),
+        np.fromiter((p.mu_s for p in pairs), float, count),
+        np.fromiter((p.mu_t for p in pairs), float, count),
+    )
+
+
+def _frames(st: _Setups, thetas: NDArray[np.float64], z_ap) -> _Frames:
+    """The tip frames at each row's angle (vectorised); ``z_ap`` is one height or one per
+    angle."""
+    part = st.proto.part
     th = finite_array(thetas, "theta")
     z_ap = finite_array(z_ap, "z_ap")
     if th.size:  # the farthest angle and height decide (the checks of the scalar case)
@@ -145,8 +202,9 @@ def _frames(pair: TipPair, thetas: NDArray[np.float64], z_ap) -> _Frames:
         )
     z_ap = np.broadcast_to(z_ap, th.shape)
     c, s = np.cos(th), np.sin(th)
-    ia, ib = pair.i % part.n, (pair.i + 1) % part.n
-    ja, jb = pair.j % part.n, (pair.j + 1) % part.n
+    n = part.n
+    ia, ib = st.i % n, (st.i + 1) % n
+    ja, jb = st.j % n, (st.j + 1) % n
     ai, bi = _rotate(part.vertices[ia], c, s), _rotate(part.vertices[ib], c, s)
     aj, bj = _rotate(part.vertices[ja], c, s), _rotate(part.vertices[jb], c, s)
     n_i = _rotate(part.inward_normals[ia], c, s)
@@ -166,7 +224,7 @@ def _frames(pair: TipPair, thetas: NDArray[np.float64], z_ap) -> _Frames:
     p_ap = ai + ((z - ai[:, 1]) / dzi)[:, None] * (bi - ai)
     k_ap = p_ap[:, 1] - p_ap[:, 0] * n_i[:, 1] / n_i[:, 0]
     x_ap = p_ap[:, 0]
-    sigma = np.where(np.abs(x_ap) <= _STICK_TOL * pair.scale, 0.0, np.sign(x_ap / n_i[:, 0]))
+    sigma = np.where(np.abs(x_ap) <= _STICK_TOL * part.scale, 0.0, np.sign(x_ap / n_i[:, 0]))
     com_x = c * part.com[0] - s * part.com[1]
     lo, hi = np.minimum(aj[:, 1], bj[:, 1]), np.maximum(aj[:, 1], bj[:, 1])
     u = (bj - aj) / dzj[:, None]
@@ -183,23 +241,12 @@ def _frames(pair: TipPair, thetas: NDArray[np.float64], z_ap) -> _Frames:
         hi,
         u,
         aj - aj[:, 1:2] * u,
-        np.full(len(where), float(pair.mu_s)),
-        np.full(len(where), float(pair.mu_t)),
+        st.mu_s[where],
+        st.mu_t[where],
     )
 
 
 _FIELDS = ("where", "p_ap", "n_i", "n_j", "sigma_ap", "k_ap", "com_x", "lo", "hi", "u", "p0")
-
-
-def _with_friction(f: _Frames, pairs, count: int) -> _Frames:
-    """The frames repeated once per set-up in ``pairs`` (same part, tips and speeds; other
-    friction values), the copies' angles numbered on after the first's ``count``."""
-    reps = len(pairs)
-    fields = {name: np.concatenate([getattr(f, name)] * reps) for name in _FIELDS}
-    fields["where"] = np.concatenate([f.where + m * count for m in range(reps)])
-    mu_s = np.repeat([float(p.mu_s) for p in pairs], f.count)
-    mu_t = np.repeat([float(p.mu_t) for p in pairs], f.count)
-    return _Frames(f.count * reps, mu_s=mu_s, mu_t=mu_t, **fields)
 
 
 def _gens(n: NDArray[np.float64], mu: NDArray[np.float64], sigma: NDArray[np.float64]):
@@ -306,38 +353,26 @@ _SLIDING = [0, 2, 3, 4]  # one column for P, both for A′ (it may stick), one f
 
 def rolling_sets(pair: TipPair, thetas, z_ap: float) -> list[Intervals]:
     """:func:`rolling_set` at many angles at once (one batched evaluation)."""
-    return rolling_sets_many([pair], thetas, z_ap)[0]
-
-
-def rolling_sets_many(pairs, thetas, z_ap: float) -> list[list[Intervals]]:
-    """:func:`rolling_sets` of several set-ups that differ only in their friction values
-    (same part, tips and jaw speeds), in one batched evaluation: the tip frames do not
-    depend on friction, so they are computed once."""
-    pairs = list(pairs)
-    if not pairs or not all(isinstance(p, TipPair) for p in pairs):
-        raise InvalidArgumentError(
-            f"pairs: expected a non-empty list of TipPair, got {pairs!r:.80}"
-        )
-    pair = pairs[0]
-    for other in pairs[1:]:
-        same = (
-            np.array_equal(other.part.vertices, pair.part.vertices)
-            and np.array_equal(other.part.com, pair.part.com)
-            and (other.i, other.j, other.v_l, other.v_r) == (pair.i, pair.j, pair.v_l, pair.v_r)
-        )
-        if not same:
-            raise InvalidArgumentError(
-                "pairs: expected set-ups that differ only in mu_s and mu_t, got "
-                f"e_{pair.i}/e_{pair.j} beside e_{other.i}/e_{other.j} (or another part or "
-                "jaw speeds); call rolling_sets for each"
-            )
     thetas = np.atleast_1d(finite_array(thetas, "theta"))
-    total = len(thetas)
-    f = _frames(pair, thetas, z_ap)
+    return rolling_sets_rows([pair] * len(thetas), thetas, z_ap)
+
+
+def rolling_sets_rows(pairs, thetas, z_ap) -> list[Intervals]:
+    """Row k: :func:`rolling_set` of ``pairs[k]`` at ``thetas[k]`` and ``z_ap`` (one height,
+    or one per row), all rows in one batched evaluation.
+
+    The set-ups may differ in their tip edges and friction values, not in the part or the
+    jaw speeds: the toppling analysis asks every tip pair, height, angle and sampled jaw
+    friction of a stage at once.  Each row's answer is the one a call for it alone gives.
+    """
+    thetas = np.atleast_1d(finite_array(thetas, "theta"))
+    st = _setups(pairs, len(thetas))
+    if st is None:
+        return []
+    pair = st.proto
+    f = _frames(st, thetas, z_ap)
     if f.count == 0:
-        return [[Intervals() for _ in thetas] for _ in pairs]
-    if len(pairs) > 1:
-        f = _with_friction(f, pairs, total)
+        return [Intervals() for _ in thetas]
     cuts = [_breakpoints(pair, f)]
     every = np.arange(f.count)
     b_all = _gravity_b(pair, f, every)
@@ -364,8 +399,7 @@ def rolling_sets_many(pairs, thetas, z_ap: float) -> list[list[Intervals]]:
             ok[~sliding] = in_cone(b[~sliding], cols[~sliding])
         return omega_pos & ok
 
-    sets = _assemble(total * len(pairs), f, np.concatenate(cuts, axis=1), predicate)
-    return [sets[m * total : (m + 1) * total] for m in range(len(pairs))]
+    return _assemble(len(thetas), f, np.concatenate(cuts, axis=1), predicate)
 
 
 def _within(f: _Frames, within) -> _Frames:
@@ -380,11 +414,13 @@ def _within(f: _Frames, within) -> _Frames:
     )
 
 
-def _full_cone_sets(
-    pair: TipPair, thetas, z_ap: float, *, wedge: bool, within=None
-) -> list[Intervals]:
+def _full_cone_sets(pairs, thetas, z_ap, *, wedge: bool, within=None) -> list[Intervals]:
     thetas = np.atleast_1d(finite_array(thetas, "theta"))
-    f = _frames(pair, thetas, z_ap)
+    st = _setups(pairs, len(thetas))
+    if st is None:
+        return []
+    pair = st.proto
+    f = _frames(st, thetas, z_ap)
     if within is not None:
         f = _within(f, within)
     if f.count == 0:
@@ -416,12 +452,24 @@ def wedge_sets(pair: TipPair, thetas, z_ap, within=None) -> list[Intervals]:
     """:func:`wedge_set` at many angles at once; with ``within`` = (lo, hi), one bound
     each per angle, only the heights between them are decided (the rest count as no
     wedge) — the caller needs the set only where rolling is possible."""
-    return _full_cone_sets(pair, thetas, z_ap, wedge=True, within=within)
+    thetas = np.atleast_1d(finite_array(thetas, "theta"))
+    return wedge_sets_rows([pair] * len(thetas), thetas, z_ap, within)
+
+
+def wedge_sets_rows(pairs, thetas, z_ap, within=None) -> list[Intervals]:
+    """:func:`wedge_sets` with a set-up per row (as :func:`rolling_sets_rows`)."""
+    return _full_cone_sets(pairs, thetas, z_ap, wedge=True, within=within)
 
 
 def pinch_sets(pair: TipPair, thetas, z_ap, within=None) -> list[Intervals]:
     """:func:`pinch_set` at many angles at once (``within`` as for :func:`wedge_sets`)."""
-    return _full_cone_sets(pair, thetas, z_ap, wedge=False, within=within)
+    thetas = np.atleast_1d(finite_array(thetas, "theta"))
+    return pinch_sets_rows([pair] * len(thetas), thetas, z_ap, within)
+
+
+def pinch_sets_rows(pairs, thetas, z_ap, within=None) -> list[Intervals]:
+    """:func:`pinch_sets` with a set-up per row (as :func:`rolling_sets_rows`)."""
+    return _full_cone_sets(pairs, thetas, z_ap, wedge=False, within=within)
 
 
 def rolling_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
