@@ -340,11 +340,16 @@ def _assemble(
     )
     ok_mid[fin_mid] = ok[: rows_mid.size]
     ok_pt[fin_pt] = ok[rows_mid.size :]
-    for k in range(f.count):
-        c = pts[k]
-        spans = [(c[q], c[q + 1]) for q in np.flatnonzero(ok_mid[k])]
-        spans += [(c[q], c[q]) for q in np.flatnonzero(ok_pt[k])]
-        out[int(f.where[k])] = Intervals.from_spans(spans)
+    rm, qm = np.nonzero(ok_mid)  # cells (row, q): [pts[q], pts[q + 1]]
+    rp, qp = np.nonzero(ok_pt)  # points: [pts[q], pts[q]]
+    sets = Intervals.many_from_spans(
+        f.count,
+        np.concatenate([rm, rp]),
+        np.concatenate([pts[rm, qm], pts[rp, qp]]),
+        np.concatenate([pts[rm, qm + 1], pts[rp, qp]]),
+    )
+    for w, found in zip(f.where.tolist(), sets, strict=True):
+        out[w] = found
     return out
 
 

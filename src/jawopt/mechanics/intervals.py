@@ -46,6 +46,33 @@ class Intervals:
                 merged.append([a, b])
         return cls(tuple((a, b) for a, b in merged))
 
+    @classmethod
+    def many_from_spans(cls, count: int, sets, lo, hi) -> list[Intervals]:
+        """``from_spans`` of ``count`` sets at once: span k, (lo[k], hi[k]), belongs to set
+        ``sets[k]``.  The same sets as one ``from_spans`` call each with its spans in the
+        given order, for many small sets at the cost of one sort.
+
+        >>> Intervals.many_from_spans(3, [2, 0, 2], [0.0, 5.0, 1.0], [2.0, 6.0, 3.0])
+        [Intervals(spans=((5.0, 6.0),)), Intervals(spans=()), Intervals(spans=((0.0, 3.0),))]
+        """
+        sets, lo, hi = np.asarray(sets), np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+        keep = hi >= lo
+        sets, lo, hi = sets[keep], lo[keep], hi[keep]
+        order = np.lexsort((hi, lo, sets))  # stable: ties keep their given order
+        rows, a, b = sets[order].tolist(), lo[order].tolist(), hi[order].tolist()
+        out = [cls()] * count
+        k, total = 0, len(rows)
+        while k < total:
+            row, merged = rows[k], []
+            while k < total and rows[k] == row:
+                if merged and a[k] <= merged[-1][1]:
+                    merged[-1][1] = max(merged[-1][1], b[k])
+                else:
+                    merged.append([a[k], b[k]])
+                k += 1
+            out[row] = cls(tuple((x, y) for x, y in merged))
+        return out
+
     @property
     def empty(self) -> bool:
         return not self.spans
