@@ -16,6 +16,7 @@ from jawopt.design.segments import facing_edges, usable_heights
 from jawopt.design.slices import part_slices, rotated_vertices
 from jawopt.generate import random_convex_polygon
 from jawopt.mechanics.contacts import edge_at
+from jawopt.mechanics.intervals import Intervals
 
 SQUARE = Part.from_vertices([(0, 0), (1, 0), (1, 1), (0, 1)])
 
@@ -106,8 +107,9 @@ def test_the_pushing_module_hinges_onto_its_edge():
 
 
 def _refined_everywhere(part, edge, side, motion, x_final, theta_d, refine=16):
-    """usable_heights without the pruning: every part edge at every refined angle."""
-    from jawopt.design.segments import _FACE_TOL, _clear_heights, vertex_tracks
+    """usable_heights by brute force, one face at a time: at every refined angle, every
+    part edge that crosses the face removes the heights where it lies beyond it."""
+    from jawopt.design.segments import _FACE_TOL, vertex_tracks
 
     e = edge_at(part, edge, theta_d)
     lo, hi = e.heights(0.0)
@@ -116,18 +118,26 @@ def _refined_everywhere(part, edge, side, motion, x_final, theta_d, refine=16):
     d = e.direction
     c1 = d[0] / d[1]
     c0 = e.a[0] - e.a[1] * c1 - x_final
-    a, b = verts, np.roll(verts, -1, axis=1)
     tol = _FACE_TOL * part.scale
-    g0 = side * (c0 + c1 * a[..., 1] + jaw[:, None] - a[..., 0]) + tol
-    g1 = side * (c0 + c1 * b[..., 1] + jaw[:, None] - b[..., 0]) + tol
-    bad = (g0 < 0) | (g1 < 0)
-    return _clear_heights(lo, hi, a[..., 1][bad], b[..., 1][bad], g0[bad], g1[bad])
+    a, b = verts, np.roll(verts, -1, axis=1)  # every part edge at every refined angle
+    g0 = (side * (c0 + c1 * a[..., 1] + jaw[:, None] - a[..., 0]) + tol).ravel()
+    g1 = (side * (c0 + c1 * b[..., 1] + jaw[:, None] - b[..., 0]) + tol).ravel()
+    za, zb = a[..., 1].ravel(), b[..., 1].ravel()
+    spans = []
+    for m in np.flatnonzero((g0 < 0) | (g1 < 0)):
+        t = min(max(g0[m] / (g0[m] - g1[m]), 0.0), 1.0) if g0[m] != g1[m] else 0.0
+        t_lo, t_hi = (0.0 if g0[m] < 0 else t), (1.0 if g1[m] < 0 else t)
+        z1, z2 = za[m] + t_lo * (zb[m] - za[m]), za[m] + t_hi * (zb[m] - za[m])
+        if max(z1, z2) > lo and min(z1, z2) < hi:
+            spans.append((min(z1, z2), max(z1, z2)))
+    return Intervals.of((lo, hi)).subtract(Intervals.from_spans(spans))
 
 
 @pytest.mark.parametrize("seed", range(6))
 def test_pruned_refinement_equals_refining_everywhere(seed):
-    """The bounds that skip refined angles and edges are sound: the usable heights equal
-    those of testing every part edge at every refined angle, on random parts, both jaws."""
+    """The bounds that skip refined angles and edges are sound, and all faces of a jaw at
+    once answer what each face alone does: the usable heights equal a brute force over
+    every part edge at every refined angle, one face at a time, on random parts, both jaws."""
     from jawopt.design.segments import usable_heights_many
     from jawopt.generate import random_instance
     from jawopt.mechanics import left_chain, right_chain

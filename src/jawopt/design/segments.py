@@ -150,68 +150,73 @@ def usable_heights_many(
     dth = np.diff(motion.thetas)
     sag = 2.0 * r[None, :] * np.sin(0.25 * dth)[:, None] ** 2  # (T − 1, n)
     slack = 1e-12 * part.scale
-    zc, zn = cv[..., 1], np.roll(cv[..., 1], -1, axis=1)  # edge k's end heights, (T, n)
+    nxt = (np.arange(n) + 1) % n  # edge k runs from vertex k to vertex nxt[k]
+    zc, zn = cv[..., 1], cv[..., 1][:, nxt]  # edge k's end heights, (T, n)
     ez_lo, ez_hi = np.minimum(zc, zn), np.maximum(zc, zn)
     reach = (r.max() * dth)[:, None] + slack  # (T − 1, 1)
     iz_lo = np.minimum(ez_lo[:-1], ez_lo[1:]) - reach  # (T − 1, n): interval, edge
     iz_hi = np.maximum(ez_hi[:-1], ez_hi[1:]) + reach
-    sg_z0, sg_z1 = zc.ravel(), zn.ravel()
     vx, vz = verts[..., 0].ravel(), verts[..., 1].ravel()  # (P n,): flat gathers are cheap
-    for q, lo, hi, c0, c1 in faces:
-        # the vertices' gaps at the samples (>= 0 where clear); part edge k runs from
-        # vertex k to k + 1, so its gaps at the samples are gap[:, k] and gap[:, k + 1]
-        gap = side * (c0 + c1 * cv[..., 1] + cj[:, None] - cv[..., 0]) + tol
-        near = np.minimum(gap[:-1], gap[1:]) < 2.0 * np.hypot(1.0, c1) * sag + slack
-        # inside an interval only the edges with a near end that reach the face's heights
-        near_edge = (near | np.roll(near, -1, axis=1)) & (iz_hi >= lo) & (iz_lo <= hi)
-        iq, k = np.nonzero(near_edge)
-        rows = (iq[:, None] * refine + np.arange(1, refine)[None, :]).ravel()
-        redges = np.repeat(k, refine - 1)
-        ia, ib, jw = rows * n + redges, rows * n + (redges + 1) % n, jaw[rows]
-        az, bz = vz[ia], vz[ib]
-        g0 = side * (c0 + c1 * az + jw - vx[ia]) + tol
-        g1 = side * (c0 + c1 * bz + jw - vx[ib]) + tol
-        # only the edges with a negative gap at an end can cross the face
-        sg0, sg1 = gap.ravel(), np.roll(gap, -1, axis=1).ravel()
-        reach_face = (ez_hi.ravel() >= lo - slack) & (ez_lo.ravel() <= hi + slack)
-        sbad, bad = ((sg0 < 0) | (sg1 < 0)) & reach_face, (g0 < 0) | (g1 < 0)
-        za = np.concatenate([sg_z0[sbad], az[bad]])
-        zb = np.concatenate([sg_z1[sbad], bz[bad]])
-        out[q] = _clear_heights(
-            lo,
-            hi,
-            za,
-            zb,
-            np.concatenate([sg0[sbad], g0[bad]]),
-            np.concatenate([sg1[sbad], g1[bad]]),
-        )
-    return out
-
-
-def _clear_heights(lo, hi, za, zb, g0, g1) -> Intervals:
-    """[lo, hi] less the heights where a part edge (za → zb, gaps g0 → g1, >= 0 where
-    clear) crosses the face."""
+    # every face at once, (F, ...): the vertices' gaps at the samples (>= 0 where clear);
+    # part edge k's gaps at the samples are gap[..., k] and gap[..., nxt[k]]
+    qs = [face[0] for face in faces]
+    lo_f, hi_f, c0, c1 = (np.array([face[m] for face in faces]) for m in (1, 2, 3, 4))
+    gap = side * (c0[:, None, None] + c1[:, None, None] * cv[..., 1] + cj[:, None] - cv[..., 0])
+    gap = gap + tol
+    near = (
+        np.minimum(gap[:, :-1], gap[:, 1:]) < 2.0 * np.hypot(1.0, c1)[:, None, None] * sag + slack
+    )
+    # inside an interval only the edges with a near end that reach the face's heights
+    near_edge = (
+        (near | near[:, :, nxt])
+        & (iz_hi[None] >= lo_f[:, None, None])
+        & (iz_lo[None] <= hi_f[:, None, None])
+    )
+    fi, iq, k = np.nonzero(near_edge)
+    rows = (iq[:, None] * refine + np.arange(1, refine)[None, :]).ravel()
+    redges, rface = np.repeat(k, refine - 1), np.repeat(fi, refine - 1)
+    ia, ib, jw = rows * n + redges, rows * n + nxt[redges], jaw[rows]
+    az, bz = vz[ia], vz[ib]
+    g0 = side * (c0[rface] + c1[rface] * az + jw - vx[ia]) + tol
+    g1 = side * (c0[rface] + c1[rface] * bz + jw - vx[ib]) + tol
+    # only the edges with a negative gap at an end can cross the face
+    sg0, sg1 = gap.reshape(len(faces), -1), gap[:, :, nxt].reshape(len(faces), -1)
+    reach_face = (ez_hi.ravel()[None] >= (lo_f - slack)[:, None]) & (
+        ez_lo.ravel()[None] <= (hi_f + slack)[:, None]
+    )
+    sf, si = np.nonzero(((sg0 < 0) | (sg1 < 0)) & reach_face)
+    bad = (g0 < 0) | (g1 < 0)
+    face = np.concatenate([sf, rface[bad]])
+    za = np.concatenate([zc.ravel()[si], az[bad]])
+    zb = np.concatenate([zn.ravel()[si], bz[bad]])
+    g0 = np.concatenate([sg0[sf, si], g0[bad]])
+    g1 = np.concatenate([sg1[sf, si], g1[bad]])
     # along each part edge (t from 0 to 1) the gap is g0 + t (g1 - g0): violated where < 0
     with np.errstate(divide="ignore", invalid="ignore"):
         t_cross = np.clip(g0 / (g0 - g1), 0.0, 1.0)
-    t_lo = np.where(g0 < 0, 0.0, t_cross)
-    t_hi = np.where(g1 < 0, 1.0, t_cross)
-    bad = (g0 < 0) | (g1 < 0)
-    z1 = za + t_lo * (zb - za)
-    z2 = za + t_hi * (zb - za)
-    zlo_v, zhi_v = np.minimum(z1, z2)[bad], np.maximum(z1, z2)[bad]
-    keep = (zhi_v > lo) & (zlo_v < hi)
-    if not keep.any():
+    z1 = za + np.where(g0 < 0, 0.0, t_cross) * (zb - za)
+    z2 = za + np.where(g1 < 0, 1.0, t_cross) * (zb - za)
+    starts, ends = np.minimum(z1, z2), np.maximum(z1, z2)
+    keep = (ends > lo_f[face]) & (starts < hi_f[face])
+    face, starts, ends = face[keep], starts[keep], ends[keep]
+    order = np.lexsort((starts, face))  # by face, then by start
+    face, starts, ends = face[order], starts[order], ends[order]
+    bounds = np.searchsorted(face, np.arange(len(faces) + 1))
+    for f, q in enumerate(qs):
+        span = slice(bounds[f], bounds[f + 1])
+        out[q] = _clear(float(lo_f[f]), float(hi_f[f]), starts[span], ends[span])
+    return out
+
+
+def _clear(lo: float, hi: float, starts, ends) -> Intervals:
+    """[lo, hi] less the union of the spans [starts, ends] (starts ascending)."""
+    if starts.size == 0:
         return Intervals.of((lo, hi))
-    starts, ends = zlo_v[keep], zhi_v[keep]
-    order = np.argsort(starts)
-    starts, ends = starts[order], np.maximum.accumulate(ends[order])
+    ends = np.maximum.accumulate(ends)
     new_run = np.concatenate([[True], starts[1:] > ends[:-1]])
-    run_id = np.cumsum(new_run) - 1
     run_lo = starts[new_run]
-    run_hi = np.zeros(run_lo.size)
-    np.maximum.at(run_hi, run_id, ends)
-    run_hi = np.maximum(run_hi, run_lo)
+    # a run ends just before the next begins: its highest end is the running maximum there
+    run_hi = ends[np.concatenate([np.flatnonzero(new_run)[1:] - 1, [ends.size - 1]])]
     return Intervals.of((lo, hi)).subtract(Intervals.from_spans(zip(run_lo, run_hi, strict=True)))
 
 
