@@ -1,0 +1,23 @@
+"""The design engine's lazily filtered left profiles (final push decided on demand)."""
+
+from __future__ import annotations
+
+import pytest
+
+from jawopt.design.engine import _PassingProfiles
+
+
+def test_passing_profiles_decide_pushes_only_as_far_as_asked():
+    asked = []
+
+    def push(p):
+        asked.append(p)
+        return "" if p % 2 == 0 else "fails"
+
+    lazy = _PassingProfiles([1, 2, 3, 4, 6, 7], push)
+    assert lazy.has(0) and lazy[0] == 2 and asked == [1, 2]
+    assert lazy[1] == 4 and asked == [1, 2, 3, 4]
+    assert lazy.has(2) and not lazy.has(3) and asked == [1, 2, 3, 4, 6, 7]
+    assert [lazy[k] for k in range(3)] == [p for p in [1, 2, 3, 4, 6, 7] if not push(p)]
+    with pytest.raises(IndexError):
+        lazy[3]
