@@ -396,6 +396,7 @@ class _TipSetup:
     left_profiles: _PassingProfiles
     right_profiles: list[Profile]
     plate_gap: float
+    vertices: np.ndarray  # the part's vertices over the motion's refined angles
 
     @property
     def bound(self) -> float:
@@ -486,6 +487,7 @@ def _tip_setup(
         left_profiles,
         right_profiles,
         plate_gap,
+        vertices,
     )
     return setup, ""
 
@@ -623,7 +625,9 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
         )
     tip_setback = 0.0
     if tip_kind == "dedicated":
-        tip_setback = _tip_setback(part, motion, x_right, theta_d, st.tip_z_lo, z_a)
+        tip_setback = _tip_setback(
+            part, motion, x_right, theta_d, st.tip_z_lo, z_a, vertices=st.vertices
+        )
     left_profiles, right_profiles = st.left_profiles, st.right_profiles
     out = []
     tried = 0
@@ -674,7 +678,13 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
 
 
 def _tip_setback(
-    part, motion: JawMotion, x_final: float, theta_d: float, z_lo: float, z_a: float
+    part,
+    motion: JawMotion,
+    x_final: float,
+    theta_d: float,
+    z_lo: float,
+    z_a: float,
+    vertices=None,
 ) -> float:
     """The least setback s >= 0 of a dedicated tip module's lower face corner that keeps the
     module (face from A down to (s, z_lo) in the jaw frame) outside the part over the motion
@@ -682,7 +692,8 @@ def _tip_setback(
 
     The requirement x <= X(θ) + s (z_A − z)/(z_A − z_lo) is checked for the part's slices on
     a height grid at every sampled angle and for every vertex followed on a 16× finer grid
-    of angles (a vertex can poke into the module between samples).
+    of angles (a vertex can poke into the module between samples); ``vertices`` may pass
+    the part's vertices on that grid (see :func:`vertex_tracks`).
     """
     if z_a - z_lo <= 0:
         return 0.0
@@ -692,7 +703,7 @@ def _tip_setback(
     jaw = np.concatenate([motion.x_right, [x_final]])
     _, x_max = part_slices(part, thetas, zs)  # (T, Z)
     need = [((x_max - jaw[:, None]) * h / (z_a - zs)[None, :]).ravel()]
-    _, jaw_fine, verts = vertex_tracks(part, motion, +1)
+    _, jaw_fine, verts = vertex_tracks(part, motion, +1, vertices=vertices)
     final = rotated_vertices(part, [theta_d])
     for vv, jj in ((verts, jaw_fine[:, None]), (final, np.array([[x_final]]))):
         z = vv[..., 1]

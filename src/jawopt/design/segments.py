@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from jawopt.design.motion import JawMotion
 from jawopt.design.slices import rotated_vertices
-from jawopt.mechanics.contacts import edge_at, edges_at
+from jawopt.mechanics.contacts import edges_at
 from jawopt.mechanics.intervals import Intervals
 from jawopt.part import Part
 
@@ -63,8 +63,7 @@ def facing_edges(part: Part, theta: float, side: int, margin: float = 1e-6) -> l
     """Edges whose outward normal points toward the jaw on ``side`` (−1 left, +1 right) at θ,
     and that are not horizontal."""
     out = []
-    for k in range(part.n):
-        e = edge_at(part, k, theta)
+    for k, e in enumerate(edges_at(part, theta)):
         if -side * e.normal[0] > margin and abs(e.b[1] - e.a[1]) > 1e-12 * e.length:
             out.append(k)
     return out
@@ -122,8 +121,9 @@ def usable_heights_many(
     tol = _FACE_TOL * part.scale
     faces = []  # (index in the answer, lo, hi, c0, c1)
     out: list[Intervals] = [Intervals() for _ in edges]
+    table = edges_at(part, theta_d)
     for q, edge in enumerate(edges):
-        e = edge_at(part, edge, theta_d)
+        e = table[edge % part.n]
         lo, hi = e.heights(epsilon)
         lo = max(lo, 0.0)
         if hi <= lo:
@@ -264,7 +264,7 @@ def candidate_segments(
             part, ks, side, motion, x_final, theta_d, epsilon, tracks=tracks
         )
         for k, heights in zip(ks, usable, strict=True):
-            e = edge_at(part, k, theta_d)
+            e = edges_at(part, theta_d)[k]
             sin = abs(e.b[1] - e.a[1]) / e.length  # contact length per unit of height
             for a, b in heights:
                 if b - a > max(min_height, 1e-9 * part.scale):
