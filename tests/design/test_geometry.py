@@ -152,3 +152,16 @@ def test_pruned_refinement_equals_refining_everywhere(seed):
         got = usable_heights_many(part, edges, side, motion, x_final, theta_d, 0.0)
         for k, heights in zip(edges, got, strict=True):
             assert heights == _refined_everywhere(part, k, side, motion, x_final, theta_d)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_right_extent_alone_is_the_slices_x_max(seed):
+    from jawopt.design.slices import part_right_extent
+    from jawopt.generate import random_instance
+
+    part = random_instance(5 + seed, seed=seed).canonical
+    thetas = np.linspace(0.0, 1.2, 37)
+    heights = np.concatenate([np.linspace(-0.1, 1.1, 50) * part.scale, part.vertices[:, 1]])
+    x_min, x_max = part_slices(part, thetas, heights)
+    assert np.array_equal(part_right_extent(part, thetas, heights), x_max)
+    assert np.all(x_min[np.isfinite(x_min)] <= x_max[np.isfinite(x_min)])

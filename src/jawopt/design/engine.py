@@ -31,7 +31,7 @@ from jawopt.closure import METHODS, ClosureResult, form_closure
 from jawopt.design.graph import Profile, best_profiles
 from jawopt.design.motion import JawMotion, jaw_motion
 from jawopt.design.segments import CandidateSegment, candidate_segments, vertex_tracks
-from jawopt.design.slices import part_slices, rotated_vertices
+from jawopt.design.slices import part_right_extent, rotated_vertices
 from jawopt.errors import InvalidArgumentError, UnknownMethodError
 from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport, analyse_toppling
@@ -429,7 +429,7 @@ def _tip_setup(
     if flush_tip:
         x_right = float(motion.x_right[-1])
     else:
-        x_max = float(part_slices(part, [theta_d], [z_a])[1][0, 0])
+        x_max = float(part_right_extent(part, [theta_d], [z_a])[0, 0])
         x_right = x_max + clearance if math.isfinite(x_max) else float(motion.x_right[-1]) - scale
         if x_right > motion.x_right[-1] + 1e-12:
             return None, (
@@ -701,7 +701,7 @@ def _tip_setback(
     zs = np.linspace(z_lo, z_a, 41)[:-1]
     thetas = np.concatenate([motion.thetas, [theta_d]])
     jaw = np.concatenate([motion.x_right, [x_final]])
-    _, x_max = part_slices(part, thetas, zs)  # (T, Z)
+    x_max = part_right_extent(part, thetas, zs)  # (T, Z)
     need = [((x_max - jaw[:, None]) * h / (z_a - zs)[None, :]).ravel()]
     _, jaw_fine, verts = vertex_tracks(part, motion, +1, vertices=vertices)
     final = rotated_vertices(part, [theta_d])

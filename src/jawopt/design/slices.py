@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from jawopt.part import Part
 
-__all__ = ["part_slices", "rotated_vertices"]
+__all__ = ["part_right_extent", "part_slices", "rotated_vertices"]
 
 
 def rotated_vertices(part: Part, thetas: ArrayLike) -> NDArray[np.float64]:
@@ -38,6 +38,23 @@ def part_slices(
     -------
     x_min, x_max : (T, Z) float; +inf / −inf where the height misses the part at that angle.
     """
+    xs = _crossings(part, thetas, heights, vertices)
+    return _side(*xs, lower=True), _side(*xs, lower=False)
+
+
+def part_right_extent(
+    part: Part,
+    thetas: ArrayLike,
+    heights: ArrayLike,
+    vertices: NDArray[np.float64] | None = None,
+) -> NDArray[np.float64]:
+    """x_max of :func:`part_slices` alone (the work of one side), (T, Z)."""
+    return _side(*_crossings(part, thetas, heights, vertices), lower=False)
+
+
+def _crossings(part, thetas, heights, vertices):
+    """Per angle, edge and height: the edges' end x, where they cross the height, their x
+    there, and which are (nearly) horizontal at that height."""
     v = rotated_vertices(part, thetas) if vertices is None else vertices  # (T, n, 2)
     a, b = v, np.roll(v, -1, axis=1)
     z = np.asarray(heights, dtype=float)[None, None, :]  # (1, 1, Z)
@@ -49,10 +66,13 @@ def part_slices(
     lo, hi = np.minimum(az, bz), np.maximum(az, bz)
     crosses = (z >= lo) & (z <= hi) & steep
     x = a[..., 0:1] + t * (b[..., 0:1] - a[..., 0:1])
-    x_lo = np.where(crosses, x, np.inf)
-    x_hi = np.where(crosses, x, -np.inf)
-    # (nearly) horizontal edges at this height contribute both endpoints
     flat = ~steep & (np.abs(z - az) <= eps)
-    x_lo = np.where(flat, np.minimum(a[..., 0:1], b[..., 0:1]), x_lo)
-    x_hi = np.where(flat, np.maximum(a[..., 0:1], b[..., 0:1]), x_hi)
-    return x_lo.min(axis=1), x_hi.max(axis=1)
+    return a[..., 0:1], b[..., 0:1], crosses, x, flat
+
+
+def _side(ax, bx, crosses, x, flat, *, lower: bool) -> NDArray[np.float64]:
+    """The lowest (or highest) x at each angle and height; (nearly) horizontal edges at the
+    height contribute both end points."""
+    if lower:
+        return np.where(flat, np.minimum(ax, bx), np.where(crosses, x, np.inf)).min(axis=1)
+    return np.where(flat, np.maximum(ax, bx), np.where(crosses, x, -np.inf)).max(axis=1)
