@@ -246,7 +246,8 @@ def _frames(st: _Setups, thetas: NDArray[np.float64], z_ap) -> _Frames:
     )
 
 
-_FIELDS = ("where", "p_ap", "n_i", "n_j", "sigma_ap", "k_ap", "com_x", "lo", "hi", "u", "p0")
+# the frame fields _within carries over unchanged (it clips lo and hi, and keeps mu_s, mu_t)
+_KEPT = ("where", "p_ap", "n_i", "n_j", "sigma_ap", "k_ap", "com_x", "u", "p0")
 
 
 def _gens(n: NDArray[np.float64], mu: NDArray[np.float64], sigma: NDArray[np.float64]):
@@ -413,7 +414,7 @@ def _within(f: _Frames, within) -> _Frames:
     lo = np.maximum(f.lo, np.asarray(within[0], dtype=float)[f.where])
     hi = np.minimum(f.hi, np.asarray(within[1], dtype=float)[f.where])
     keep = np.flatnonzero(lo <= hi)
-    fields = {name: getattr(f, name)[keep] for name in _FIELDS if name not in ("lo", "hi")}
+    fields = {name: getattr(f, name)[keep] for name in _KEPT}
     return _Frames(
         len(keep), lo=lo[keep], hi=hi[keep], mu_s=f.mu_s[keep], mu_t=f.mu_t[keep], **fields
     )
