@@ -21,3 +21,19 @@ def test_passing_profiles_decide_pushes_only_as_far_as_asked():
     assert [lazy[k] for k in range(3)] == [p for p in [1, 2, 3, 4, 6, 7] if not push(p)]
     with pytest.raises(IndexError):
         lazy[3]
+
+
+def test_closure_from_each_jaws_columns_equals_closure_of_the_contacts(instance_paths):
+    """The engine builds a pair's wrench matrix from each jaw's cached columns; the
+    verdict and margin equal form_closure on the design's contacts."""
+    from jawopt import load_instance
+    from jawopt.closure import form_closure
+    from jawopt.design import design_jaws
+
+    inst = load_instance(next(p for p in instance_paths if p.stem == "pentagon-regular"))
+    result = design_jaws(inst, top=3)
+    assert result.designs
+    for d in result.designs:
+        points, normals = d.contacts
+        again = form_closure(points, normals, center=(0.0, 0.0), length=result.report.part.scale)
+        assert again.status is d.closure.status and again.margin == d.closure.margin

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from jawopt.closure import METHODS, ClosureResult, form_closure
+from jawopt.closure import METHODS, ClosureResult, form_closure, form_closure_wrench, wrench_matrix
 from jawopt.design.graph import Profile, best_profiles
 from jawopt.design.motion import JawMotion, jaw_motion
 from jawopt.design.segments import CandidateSegment, candidate_segments, vertex_tracks
@@ -573,6 +573,7 @@ class _Memo:
         self.closure_method = closure_method
         self._pushes: dict[tuple, str] = {}
         self._faces: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+        self._columns: dict[tuple, np.ndarray] = {}
 
     def faces(self, profile: Profile) -> tuple[np.ndarray, np.ndarray]:
         """The contacts of one jaw's flush faces (:func:`grasp_contacts` of that jaw alone):
@@ -581,6 +582,25 @@ class _Memo:
         if key not in self._faces:
             self._faces[key] = grasp_contacts(self.part, self.theta_d, profile, Profile((), 0.0))
         return self._faces[key]
+
+    def closure(self, left: Profile, right: Profile) -> ClosureResult:
+        """Form closure of a pair of profiles: :func:`_closure` of their contacts, from each
+        jaw's wrench columns (a contact's column depends on that contact alone)."""
+        wl, wr = self._wrenches(left), self._wrenches(right)
+        if wl.shape[1] + wr.shape[1] == 0:
+            return _closure(self.part, self.contacts(left, right), self.closure_method)
+        return form_closure_wrench(np.hstack([wl, wr]), method=self.closure_method)
+
+    def _wrenches(self, profile: Profile) -> np.ndarray:
+        key = profile.segments
+        if key not in self._columns:
+            points, normals = self.faces(profile)
+            self._columns[key] = (
+                wrench_matrix(points, normals, center=(0.0, 0.0), length=self.part.scale)
+                if len(points)
+                else np.zeros((3, 0))
+            )
+        return self._columns[key]
 
     def contacts(self, left: Profile, right: Profile) -> tuple[np.ndarray, np.ndarray]:
         """:func:`grasp_contacts` of a pair of profiles, from each jaw's faces."""
@@ -638,10 +658,10 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
         _, a, b = heapq.heappop(heap)
         tried += 1
         lp, rp = left_profiles[a], right_profiles[b]
-        contacts = memo.contacts(lp, rp)
-        closure = _closure(part, contacts, memo.closure_method)
+        closure = memo.closure(lp, rp)
         last_closure = closure
         if closure.is_closed:
+            contacts = memo.contacts(lp, rp)
             out.append(
                 Design(
                     objective=lp.length + rp.length,
