@@ -110,11 +110,13 @@ def usable_heights_many(
     refine: int = 16,
     tracks=None,
 ) -> list[Intervals]:
-    """:func:`usable_heights` of several edges for one jaw, sharing the vertex tracks.
+    """:func:`usable_heights` of several edges for one jaw, all faces in one array pass
+    over the shared vertex tracks.
 
-    A part edge's gap to the face is linear along it, so only the edges with a negative
-    gap at an end can cross the face; the others are dropped before the crossings are
-    solved (at the samples the edges' end gaps are the vertices' gaps, computed once)."""
+    A part edge's gap to a face is linear along it, so only the edges with a negative gap
+    at an end can cross the face; at the motion's samples the edges' end gaps are the
+    vertices' gaps (computed once per face), and only the refined angles and edges that
+    can add a crossing are evaluated (see the bounds below)."""
     if tracks is None:
         tracks = vertex_tracks(part, motion, side, refine)
     _, jaw, verts = tracks  # (P,), (P, n, 2)

@@ -246,6 +246,16 @@ def _frames(st: _Setups, thetas: NDArray[np.float64], z_ap) -> _Frames:
     )
 
 
+def _row_frames(pairs, thetas, z_ap):
+    """(angles, the first set-up, frames) of a call with a set-up per row, checked; the
+    set-up and frames are None when there are no rows."""
+    thetas = np.atleast_1d(finite_array(thetas, "theta"))
+    st = _setups(pairs, len(thetas))
+    if st is None:
+        return thetas, None, None
+    return thetas, st.proto, _frames(st, thetas, z_ap)
+
+
 # the frame fields _within carries over unchanged (it clips lo and hi, and keeps mu_s, mu_t)
 _KEPT = ("where", "p_ap", "n_i", "n_j", "sigma_ap", "k_ap", "com_x", "u", "p0")
 
@@ -371,12 +381,9 @@ def rolling_sets_rows(pairs, thetas, z_ap) -> list[Intervals]:
     jaw speeds: the toppling analysis asks every tip pair, height, angle and sampled jaw
     friction of a stage at once.  Each row's answer is the one a call for it alone gives.
     """
-    thetas = np.atleast_1d(finite_array(thetas, "theta"))
-    st = _setups(pairs, len(thetas))
-    if st is None:
+    thetas, pair, f = _row_frames(pairs, thetas, z_ap)
+    if f is None:
         return []
-    pair = st.proto
-    f = _frames(st, thetas, z_ap)
     if f.count == 0:
         return [Intervals() for _ in thetas]
     cuts = [_breakpoints(pair, f)]
@@ -421,12 +428,9 @@ def _within(f: _Frames, within) -> _Frames:
 
 
 def _full_cone_sets(pairs, thetas, z_ap, *, wedge: bool, within=None) -> list[Intervals]:
-    thetas = np.atleast_1d(finite_array(thetas, "theta"))
-    st = _setups(pairs, len(thetas))
-    if st is None:
+    thetas, pair, f = _row_frames(pairs, thetas, z_ap)
+    if f is None:
         return []
-    pair = st.proto
-    f = _frames(st, thetas, z_ap)
     if within is not None:
         f = _within(f, within)
     if f.count == 0:
