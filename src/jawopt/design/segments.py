@@ -116,7 +116,9 @@ def usable_heights_many(
     A part edge's gap to a face is linear along it, so only the edges with a negative gap
     at an end can cross the face; at the motion's samples the edges' end gaps are the
     vertices' gaps (computed once per face), and only the refined angles and edges that
-    can add a crossing are evaluated (see the bounds below)."""
+    can add a crossing are evaluated (see the bounds below): those that come near the
+    face, reach its heights and reach what the samples left clear of them (a refined
+    span inside the samples' removed heights removes nothing more)."""
     if tracks is None:
         tracks = vertex_tracks(part, motion, side, refine)
     _, jaw, verts = tracks  # (P,), (P, n, 2)
@@ -174,52 +176,93 @@ def usable_heights_many(
         & (iz_hi[None] >= lo_f[:, None, None])
         & (iz_lo[None] <= hi_f[:, None, None])
     )
+    # the motion's samples first: each face's heights clear at every sample, U0
+    sg0, sg1 = gap.reshape(len(faces), -1), gap[:, :, nxt].reshape(len(faces), -1)
+    reach_face = (ez_hi.ravel()[None] >= (lo_f - slack)[:, None]) & (
+        ez_lo.ravel()[None] <= (hi_f + slack)[:, None]
+    )
+    sf, si = np.nonzero(((sg0 < 0) | (sg1 < 0)) & reach_face)
+    s_face, s_lo, s_hi = _edge_spans(
+        sf, zc.ravel()[si], zn.ravel()[si], sg0[sf, si], sg1[sf, si], lo_f, hi_f
+    )
+    runs0 = _runs_all(len(faces), s_face, s_lo, s_hi)
+    clear0 = [_clear(float(lo_f[f]), float(hi_f[f]), runs0[f]) for f in range(len(faces))]
+    # a refined angle can only remove heights of U0 that its edge's heights reach; an
+    # interval and edge whose reach misses U0 adds nothing (U0 less its spans is U0)
     fi, iq, k = np.nonzero(near_edge)
+    hit = np.zeros(fi.size, dtype=bool)
+    for f, u0 in enumerate(clear0):
+        if u0.empty:
+            continue
+        mine = np.flatnonzero(fi == f)
+        u_lo = np.array([a for a, _ in u0.spans])
+        u_hi = np.array([b for _, b in u0.spans])
+        lo_e, hi_e = iz_lo[iq[mine], k[mine]], iz_hi[iq[mine], k[mine]]
+        first = np.searchsorted(u_hi, lo_e)  # the first of U0's spans ending at or above
+        hit[mine] = (first < u_lo.size) & (u_lo[np.minimum(first, u_lo.size - 1)] <= hi_e)
+    fi, iq, k = fi[hit], iq[hit], k[hit]
     rows = (iq[:, None] * refine + np.arange(1, refine)[None, :]).ravel()
     redges, rface = np.repeat(k, refine - 1), np.repeat(fi, refine - 1)
     ia, ib, jw = rows * n + redges, rows * n + nxt[redges], jaw[rows]
     az, bz = vz[ia], vz[ib]
     g0 = side * (c0[rface] + c1[rface] * az + jw - vx[ia]) + tol
     g1 = side * (c0[rface] + c1[rface] * bz + jw - vx[ib]) + tol
-    # only the edges with a negative gap at an end can cross the face
-    sg0, sg1 = gap.reshape(len(faces), -1), gap[:, :, nxt].reshape(len(faces), -1)
-    reach_face = (ez_hi.ravel()[None] >= (lo_f - slack)[:, None]) & (
-        ez_lo.ravel()[None] <= (hi_f + slack)[:, None]
-    )
-    sf, si = np.nonzero(((sg0 < 0) | (sg1 < 0)) & reach_face)
     bad = (g0 < 0) | (g1 < 0)
-    face = np.concatenate([sf, rface[bad]])
-    za = np.concatenate([zc.ravel()[si], az[bad]])
-    zb = np.concatenate([zn.ravel()[si], bz[bad]])
-    g0 = np.concatenate([sg0[sf, si], g0[bad]])
-    g1 = np.concatenate([sg1[sf, si], g1[bad]])
-    # along each part edge (t from 0 to 1) the gap is g0 + t (g1 - g0): violated where < 0
+    r_face, r_lo, r_hi = _edge_spans(rface[bad], az[bad], bz[bad], g0[bad], g1[bad], lo_f, hi_f)
+    # the union of all spans is that of the samples' runs and the refined spans
+    counts = [run[0].size for run in runs0]
+    runs = _runs_all(
+        len(faces),
+        np.concatenate([np.repeat(np.arange(len(faces)), counts), r_face]),
+        np.concatenate([*(run[0] for run in runs0), r_lo]),
+        np.concatenate([*(run[1] for run in runs0), r_hi]),
+    )
+    for f, q in enumerate(qs):
+        refined = runs[f][0].size != runs0[f][0].size or not (
+            np.array_equal(runs[f][0], runs0[f][0]) and np.array_equal(runs[f][1], runs0[f][1])
+        )
+        out[q] = _clear(float(lo_f[f]), float(hi_f[f]), runs[f]) if refined else clear0[f]
+    return out
+
+
+def _edge_spans(face, za, zb, g0, g1, lo_f, hi_f):
+    """The heights along part edges (from height za to zb) where the gap, linear from g0
+    to g1, is negative; only the spans that meet their face's heights (lo_f, hi_f)."""
     with np.errstate(divide="ignore", invalid="ignore"):
         t_cross = np.clip(g0 / (g0 - g1), 0.0, 1.0)
     z1 = za + np.where(g0 < 0, 0.0, t_cross) * (zb - za)
     z2 = za + np.where(g1 < 0, 1.0, t_cross) * (zb - za)
     starts, ends = np.minimum(z1, z2), np.maximum(z1, z2)
     keep = (ends > lo_f[face]) & (starts < hi_f[face])
-    face, starts, ends = face[keep], starts[keep], ends[keep]
+    return face[keep], starts[keep], ends[keep]
+
+
+def _runs_all(count: int, face, starts, ends) -> list[tuple[np.ndarray, np.ndarray]]:
+    """:func:`_runs` of each face f in range(count), of the spans with ``face == f``."""
     order = np.lexsort((starts, face))  # by face, then by start
     face, starts, ends = face[order], starts[order], ends[order]
-    bounds = np.searchsorted(face, np.arange(len(faces) + 1))
-    for f, q in enumerate(qs):
-        span = slice(bounds[f], bounds[f + 1])
-        out[q] = _clear(float(lo_f[f]), float(hi_f[f]), starts[span], ends[span])
-    return out
+    bounds = np.searchsorted(face, np.arange(count + 1))
+    return [
+        _runs(starts[bounds[f] : bounds[f + 1]], ends[bounds[f] : bounds[f + 1]])
+        for f in range(count)
+    ]
 
 
-def _clear(lo: float, hi: float, starts, ends) -> Intervals:
-    """[lo, hi] less the union of the spans [starts, ends] (starts ascending)."""
+def _runs(starts, ends) -> tuple[np.ndarray, np.ndarray]:
+    """The union of the spans [starts, ends] (starts ascending) as disjoint runs, in order
+    (spans that touch are one run); the runs' ends are the spans' own values."""
     if starts.size == 0:
-        return Intervals.of((lo, hi))
+        return starts, ends
     ends = np.maximum.accumulate(ends)
     new_run = np.concatenate([[True], starts[1:] > ends[:-1]])
-    run_lo = starts[new_run]
     # a run ends just before the next begins: its highest end is the running maximum there
-    run_hi = ends[np.concatenate([np.flatnonzero(new_run)[1:] - 1, [ends.size - 1]])]
-    return Intervals.of((lo, hi)).subtract(Intervals.from_spans(zip(run_lo, run_hi, strict=True)))
+    last = np.concatenate([np.flatnonzero(new_run)[1:] - 1, [ends.size - 1]])
+    return starts[new_run], ends[last]
+
+
+def _clear(lo: float, hi: float, runs: tuple[np.ndarray, np.ndarray]) -> Intervals:
+    """[lo, hi] less the union of the ``runs`` (see :func:`_runs`)."""
+    return Intervals.of((lo, hi)).subtract(Intervals.from_spans(zip(*runs, strict=True)))
 
 
 def vertex_tracks(part: Part, motion: JawMotion, side: int, refine: int = 16, vertices=None):
