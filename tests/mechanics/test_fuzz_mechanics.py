@@ -37,6 +37,7 @@ from jawopt.mechanics import (
     tip_heights_at,
     wedge_set,
 )
+from jawopt.mechanics import feasible as feasible_module
 from jawopt.mechanics.feasible import feasible_tip_heights_many
 from jawopt.mechanics.functions import (
     pinch_sets,
@@ -171,6 +172,24 @@ def test_all_pairs_at_once_answer_what_each_pair_alone_answers(n, seed, jaw_rang
     )
     together = feasible_tip_heights_many(part, tips, theta_d, **kw)
     assert together == [feasible_tip_heights(part, i, j, theta_d, **kw) for i, j in tips]
+
+
+@fuzz(10)
+@given(st.integers(3, 9), st.integers(0, 10**6), st.sampled_from([(1,), (1, 2), (4, 8)]))
+def test_the_grid_in_blocks_answers_what_the_whole_grid_at_once_answers(n, seed, blocks):
+    """Heights decided early drop out of the later blocks of the grid's angles; every
+    answer (samples, reasons, exclusions) is that of evaluating the whole grid at once."""
+    inst = random_instance(n, seed=seed)
+    part, theta_d = inst.canonical, inst.theta_d
+    tips = [(i, j) for i in left_chain(part, 0.0) for j in right_chain(part, 0.0)]
+    kw = dict(epsilon=0.0, mu_s_max=0.2, mu_t_min=0.1, mu_t_max=0.3)
+    answers = {}
+    for name, grid in (("blocks", (*blocks, 10**9)), ("whole", (10**9,))):
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setattr(feasible_module, "_GRID_BLOCKS", grid)
+            feasible_module._MEMO.clear()
+            answers[name] = feasible_tip_heights_many(part, tips, theta_d, **kw)
+    assert answers["blocks"] == answers["whole"]
 
 
 @fuzz(60)

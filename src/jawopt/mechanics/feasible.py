@@ -327,8 +327,9 @@ def feasible_tip_heights_many(
     options: FeasibilityOptions = DEFAULT_OPTIONS,
 ) -> list[PairFeasibility]:
     """:func:`feasible_tip_heights` of several tip-edge pairs ``tips`` = [(i, j), ...] of
-    one part, in lockstep: each stage of the height sampling (θ = 0, the grid, each zoom
-    round) is one batched evaluation over every pair's heights at once.  Each pair's answer
+    one part, in lockstep: each stage of the height sampling (θ = 0, each block of the
+    grid's angles, each zoom round) is one batched evaluation over every pair's heights
+    still alive.  Each pair's answer
     is the one a call for it alone gives."""
     tips = list(tips)
     for tip in tips:
@@ -522,8 +523,9 @@ def _height_samples(
     part, tips, items, theta_d, epsilon, mu_s_max, mus, tt, options
 ) -> tuple[HeightSample, ...]:
     """Conditions 4–5 for several (tip pair, pushing-tip height) ``items`` = [(index into
-    ``tips``, z_A′), ...], evaluated in lockstep: every stage (θ = 0, the grid, each zoom
-    round) is one batched call over all of them at once."""
+    ``tips``, z_A′), ...], evaluated in lockstep: every stage (θ = 0, each block of the
+    grid's angles, each zoom round) is one batched call over all of them at once; a height
+    whose running set is empty is evaluated no further (its answer is decided there)."""
     qs = [int(q) for q, _ in items]
     z_aps = [float(z) for _, z in items]
     corners = sorted({(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])})
@@ -573,39 +575,49 @@ def _height_samples(
         )
         plans[n] = (th_f, th_end, grid)
 
-    # the grids of every height in one call (θ = 0, always the first sample, is reused)
-    order = list(plans)
-    thetas = np.concatenate([plans[n][2][1:] for n in order]) if order else np.empty(0)
-    zs = np.concatenate([np.full(len(plans[n][2]) - 1, z_aps[n]) for n in order]) if order else []
-    groups = np.concatenate([np.full(len(plans[n][2]) - 1, n) for n in order]) if order else []
-    which = np.asarray([qs[n] for n in groups], dtype=np.intp)
-    flat = feasible_many(thetas, zs, which, groups) if len(thetas) else []
-    pos = 0
+    # the grids of every height, in blocks of angles: each block is one batched call over
+    # the heights still alive, so a height whose running set empties early is not
+    # evaluated past it (θ = 0, always the first sample, is reused)
     zoom = {}  # index -> (grid, per-θ sets, running set)
-    for n in order:
-        th_f, th_end, grid = plans[n]
-        at_grid = [firsts[n], *flat[pos : pos + len(grid) - 1]]
-        pos += len(grid) - 1
-        running = Intervals.of((-math.inf, math.inf))
-        per_theta = []
-        for th, (f, why) in zip(grid, at_grid, strict=True):
-            per_theta.append(f)
-            running = running.intersect(f)
-            if running.empty:
-                results[n] = HeightSample(
-                    z_aps[n],
-                    running,
-                    th_f,
-                    th_end,
-                    why
-                    or (
-                        f"no height of e_{tips[qs[n]][1]} works at all angles up to "
-                        f"θ = {math.degrees(th):.2f}°"
-                    ),
-                )
-                break
-        else:
-            zoom[n] = (grid, per_theta, running)
+    state = {n: ([firsts[n][0]], firsts[n][0]) for n in plans}  # per-θ sets, running set
+    start = 1
+    for size in _GRID_BLOCKS:
+        order = [n for n in plans if n in state and start < len(plans[n][2])]
+        if not order:
+            break
+        parts = [plans[n][2][start : start + size] for n in order]
+        thetas = np.concatenate(parts)
+        zs = np.concatenate([np.full(len(t), z_aps[n]) for n, t in zip(order, parts, strict=True)])
+        groups = np.concatenate([np.full(len(t), n) for n, t in zip(order, parts, strict=True)])
+        which = np.asarray([qs[n] for n in groups], dtype=np.intp)
+        flat = feasible_many(thetas, zs, which, groups)
+        pos = 0
+        for n, part_thetas in zip(order, parts, strict=True):
+            per_theta, running = state[n]
+            for th, (f, why) in zip(part_thetas, flat[pos : pos + len(part_thetas)], strict=True):
+                per_theta.append(f)
+                running = running.intersect(f)
+                if running.empty:
+                    th_f, th_end, _ = plans[n]
+                    results[n] = HeightSample(
+                        z_aps[n],
+                        running,
+                        th_f,
+                        th_end,
+                        why
+                        or (
+                            f"no height of e_{tips[qs[n]][1]} works at all angles up to "
+                            f"θ = {math.degrees(th):.2f}°"
+                        ),
+                    )
+                    del state[n]
+                    break
+            else:
+                state[n] = (per_theta, running)
+            pos += len(part_thetas)
+        start += size
+    for n, (per_theta, running) in state.items():
+        zoom[n] = (plans[n][2], per_theta, running)
     refined = (
         _refine(zoom, z_aps, qs, feasible_many)
         if options.refine
@@ -616,6 +628,10 @@ def _height_samples(
         reason = "" if not running.empty else "refinement between samples closed the gap"
         results[n] = HeightSample(z_aps[n], running, th_f, th_end, reason)
     return tuple(results[n] for n in range(len(z_aps)))
+
+
+# the grid's angles per batched call, in order (the last block takes the rest)
+_GRID_BLOCKS = (4, 8, 10**9)
 
 
 def _feasible_sets(
