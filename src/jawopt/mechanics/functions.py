@@ -386,19 +386,22 @@ def rolling_sets_rows(pairs, thetas, z_ap) -> list[Intervals]:
         return []
     if f.count == 0:
         return [Intervals() for _ in thetas]
-    cuts = [_breakpoints(pair, f)]
-    every = np.arange(f.count)
-    b_all = _gravity_b(pair, f, every)
-    for sp in (-1.0, 1.0):
-        for sa in (-1.0, 1.0):
-
-            def build(v, z, sp=sp, sa=sa):
-                cols = _columns(
-                    pair, f, v, z, np.full(len(v), sp), np.full(len(v), sa), f.sigma_ap[v]
-                )
-                return cols[:, :, _SLIDING]  # P and A slide: one cone edge each
-
-            cuts.append(critical_values(_sample_columns(f, 1, build), b_all, f.lo, f.hi))
+    # the sliding states' Cramer determinants, all four (σ_P, σ_A) sign pairs in one call:
+    # block m of the rows is sign pair m for every frame
+    count = f.count
+    signs = np.array([(sp, sa) for sp in (-1.0, 1.0) for sa in (-1.0, 1.0)])
+    v = np.tile(np.repeat(np.arange(count), 2), len(signs))  # two heights per frame
+    x = np.array([0.0, 1.0])
+    z = np.tile((f.lo[:, None] + x[None, :] * (f.hi - f.lo)[:, None]).ravel(), len(signs))
+    sp, sa = (np.repeat(signs[:, m], 2 * count) for m in (0, 1))
+    cols = _columns(pair, f, v, z, sp, sa, f.sigma_ap[v])[:, :, _SLIDING]
+    roots = critical_values(
+        cols.reshape(len(signs) * count, 2, *cols.shape[1:]),
+        np.tile(_gravity_b(pair, f, np.arange(count)), (len(signs), 1)),
+        np.tile(f.lo, len(signs)),
+        np.tile(f.hi, len(signs)),
+    ).reshape(len(signs), count, -1)
+    cuts = [_breakpoints(pair, f), *roots]
 
     def predicate(v, z):
         omega_pos, sig_p, sig_a = _rolling_signs(pair, f, v, z)
