@@ -165,3 +165,12 @@ def test_the_right_extent_alone_is_the_slices_x_max(seed):
     x_min, x_max = part_slices(part, thetas, heights)
     assert np.array_equal(part_right_extent(part, thetas, heights), x_max)
     assert np.all(x_min[np.isfinite(x_min)] <= x_max[np.isfinite(x_min)])
+    # thin bands (a tip module's), where only the edges reaching the band are evaluated;
+    # the square's horizontal edges at θ = 0 and at its vertices' heights included
+    for p in (part, SQUARE):
+        for z0 in np.concatenate([np.linspace(-0.1, 1.0, 12) * p.scale, p.vertices[:, 1]]):
+            band = np.linspace(z0, z0 + 0.05 * p.scale, 41)[:-1]
+            angles = np.concatenate([[0.0], thetas])
+            assert np.array_equal(
+                part_right_extent(p, angles, band), part_slices(p, angles, band)[1]
+            )

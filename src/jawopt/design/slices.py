@@ -48,8 +48,40 @@ def part_right_extent(
     heights: ArrayLike,
     vertices: NDArray[np.float64] | None = None,
 ) -> NDArray[np.float64]:
-    """x_max of :func:`part_slices` alone (the work of one side), (T, Z)."""
-    return _side(*_crossings(part, thetas, heights, vertices), lower=False)
+    """x_max of :func:`part_slices` alone, (T, Z).
+
+    Only the (angle, edge) pairs whose edge reaches the band of heights are evaluated (an
+    edge crosses a height only within its own heights, a horizontal one within 1e-12 of
+    the part's scale): a thin band, as for a tip module, meets a few edges per angle.
+    """
+    v = rotated_vertices(part, thetas) if vertices is None else vertices  # (T, n, 2)
+    z = np.asarray(heights, dtype=float).ravel()
+    out = np.full((v.shape[0], z.size), -np.inf)
+    if z.size == 0 or v.shape[0] == 0:
+        return out
+    n = v.shape[1]
+    eps = 1e-12 * part.scale  # edges flatter than this count as horizontal
+    nxt = (np.arange(n) + 1) % n
+    az_all, bz_all = v[..., 1], v[..., 1][:, nxt]
+    near = (np.maximum(az_all, bz_all) >= z.min() - eps) & (
+        np.minimum(az_all, bz_all) <= z.max() + eps
+    )
+    ti, ki = np.nonzero(near)  # ordered by angle
+    if ti.size == 0:
+        return out
+    ax, az = v[ti, ki, 0][:, None], v[ti, ki, 1][:, None]
+    bx, bz = v[ti, nxt[ki], 0][:, None], v[ti, nxt[ki], 1][:, None]
+    dz = bz - az
+    steep = np.abs(dz) > eps
+    t = (z[None, :] - az) / np.where(steep, dz, 1.0)
+    lo, hi = np.minimum(az, bz), np.maximum(az, bz)
+    crosses = (z[None, :] >= lo) & (z[None, :] <= hi) & steep
+    x = ax + t * (bx - ax)
+    flat = ~steep & (np.abs(z[None, :] - az) <= eps)
+    vals = np.where(flat, np.maximum(ax, bx), np.where(crosses, x, -np.inf))
+    first = np.flatnonzero(np.concatenate([[True], ti[1:] != ti[:-1]]))
+    out[ti[first]] = np.maximum.reduceat(vals, first, axis=0)
+    return out
 
 
 def _crossings(part, thetas, heights, vertices):
