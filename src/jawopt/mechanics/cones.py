@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import functools
 import itertools
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -106,7 +107,46 @@ def det(m: NDArray[np.float64]) -> NDArray[np.float64]:
 
 @functools.cache
 def _subsets(k: int, size: int) -> NDArray[np.intp]:
-    return np.array(list(itertools.combinations(range(k), size)), dtype=np.intp).reshape(-1, size)
+    """Every ``size``-subset of range(k), (C(k, size), size), in
+    :func:`itertools.combinations` order: each (size − 1)-subset, in order, extended by
+    every larger item in turn.
+
+    >>> bool(np.array_equal(_subsets(5, 3), list(itertools.combinations(range(5), 3))))
+    True
+    """
+    if size == 0:
+        return np.zeros((1, 0), dtype=np.intp)
+    prev = _subsets(k, size - 1)
+    last = prev[:, -1] if size > 1 else np.full(len(prev), -1, dtype=np.intp)
+    count = k - 1 - last  # the items above each prefix's last
+    rows = np.repeat(np.arange(len(prev)), count)
+    start = np.cumsum(count) - count
+    nxt = last[rows] + 1 + (np.arange(rows.size) - start[rows])
+    return np.concatenate([prev[rows], nxt[:, None]], axis=1).astype(np.intp)
+
+
+def _rank(combos: NDArray[np.intp], n: int) -> NDArray[np.intp]:
+    """The position of each increasing combination (rows of ``combos``, r items of
+    range(n)) in :func:`itertools.combinations` order: C(n, r) − 1 − Σ C(n − 1 − c_i,
+    r − i) (lexicographic rank by the combinatorial number system).
+
+    >>> subs = _subsets(6, 3)
+    >>> bool(np.array_equal(_rank(subs, 6), np.arange(len(subs))))
+    True
+    """
+    r = combos.shape[1]
+    table = np.array([[math.comb(m, q) for q in range(r + 1)] for m in range(n + 1)])
+    out = np.full(len(combos), math.comb(n, r) - 1, dtype=np.intp)
+    for i in range(r):
+        out -= table[n - 1 - combos[:, i], r - i]
+    return out
+
+
+def _drop_each(combos: NDArray[np.intp]) -> NDArray[np.intp]:
+    """(S, r, r − 1): each combination without its p-th item, for every p."""
+    r = combos.shape[1]
+    keep = np.array([[q for q in range(r) if q != p] for p in range(r)], dtype=np.intp)
+    return combos[:, keep]
 
 
 @functools.cache
@@ -118,15 +158,10 @@ def _minor_plan(ncols: int, d: int) -> tuple[tuple[NDArray[np.intp], NDArray[np.
     column T[p] and where T without T[p] sits in level r − 1 (Laplace along the top row).
     """
     plans = []
-    prev = {c: i for i, c in enumerate(itertools.combinations(range(ncols), 1))}
     for r in range(2, d + 1):
-        subs = list(itertools.combinations(range(ncols), r))
-        col = np.array(subs, dtype=np.intp).reshape(-1, r)
-        rest = np.array(
-            [[prev[t[:p] + t[p + 1 :]] for p in range(r)] for t in subs], dtype=np.intp
-        ).reshape(-1, r)
+        col = _subsets(ncols, r)
+        rest = _rank(_drop_each(col).reshape(-1, r - 1), ncols).reshape(-1, r)
         plans.append((col, rest))
-        prev = {t: i for i, t in enumerate(subs)}
     return tuple(plans)
 
 
@@ -150,12 +185,12 @@ def _cramer_plan(k: int, d: int) -> tuple[NDArray[np.intp], NDArray[np.intp], ND
     """For the augmented matrix [columns | b] (k + 1 columns): where each d-subset S of
     the columns sits among the subsets, and where S with its i-th column replaced by b
     sits, with the sign of moving b from place i to the end."""
-    pos = {t: n for n, t in enumerate(itertools.combinations(range(k + 1), d))}
-    subs = list(itertools.combinations(range(k), d))
-    base = np.array([pos[s] for s in subs], dtype=np.intp)
-    repl = np.array(
-        [[pos[s[:i] + s[i + 1 :] + (k,)] for i in range(d)] for s in subs], dtype=np.intp
-    ).reshape(-1, d)
+    subs = _subsets(k, d)
+    base = _rank(subs, k + 1)
+    replaced = np.concatenate(
+        [_drop_each(subs), np.full((len(subs), d, 1), k, dtype=np.intp)], axis=2
+    )  # S without its i-th column, then b (column k), still increasing
+    repl = _rank(replaced.reshape(-1, d), k + 1).reshape(-1, d)
     sign = np.array([(-1.0) ** (d - 1 - i) for i in range(d)])
     return base, repl, sign
 

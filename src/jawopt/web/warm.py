@@ -34,6 +34,26 @@ def _warm() -> None:
         if result.designs:
             design_scene(result, 0)
             _warm_exports(result)
+    _warm_cone_plans()
+
+
+def _warm_cone_plans() -> None:
+    """The index plans of the final push's two cone tests for every number of flush faces
+    the default options allow: a left jaw with F faces gives 4F face columns (two cone
+    edges at both ends of each face) beside P's, 2 + 4F columns in 4 rows (jamming) and
+    1 + 4F in 3 (sliding).  Built in a request they cost it up to ~10 ms (26 columns;
+    each request's process starts from the fork server's memory, so nothing built there
+    outlives it); built here they are shared by every solver process (about 4 MB)."""
+    import numpy as np
+
+    from jawopt.design import DesignOptions
+    from jawopt.mechanics.cones import in_cone
+
+    for faces in range(1, DesignOptions().max_modules + 1):
+        for rows, cols in ((4, 2 + 4 * faces), (3, 1 + 4 * faces)):
+            b = np.zeros((1, rows))
+            b[0, 0] = 1.0
+            in_cone(b, np.ones((1, rows, cols)))
 
 
 def _warm_exports(result) -> None:

@@ -1,0 +1,101 @@
+"""The closed-form cone test's index plans and its verdicts against an LP oracle."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+from scipy.optimize import linprog
+
+from jawopt.mechanics.cones import _cramer_plan, _minor_plan, _subsets, in_cone
+
+
+def _brute_minor_plan(ncols: int, d: int):
+    """The plans as first written: dictionaries of itertools.combinations positions."""
+    plans = []
+    prev = {c: i for i, c in enumerate(itertools.combinations(range(ncols), 1))}
+    for r in range(2, d + 1):
+        subs = list(itertools.combinations(range(ncols), r))
+        rest = [[prev[t[:p] + t[p + 1 :]] for p in range(r)] for t in subs]
+        plans.append((np.array(subs).reshape(-1, r), np.array(rest).reshape(-1, r)))
+        prev = {t: i for i, t in enumerate(subs)}
+    return plans
+
+
+def _brute_cramer_plan(k: int, d: int):
+    pos = {t: n for n, t in enumerate(itertools.combinations(range(k + 1), d))}
+    subs = list(itertools.combinations(range(k), d))
+    base = [pos[s] for s in subs]
+    repl = [[pos[s[:i] + s[i + 1 :] + (k,)] for i in range(d)] for s in subs]
+    return np.array(base), np.array(repl).reshape(-1, d)
+
+
+@pytest.mark.parametrize("d", [1, 2, 3, 4])
+def test_index_plans_equal_the_itertools_construction(d):
+    for k in range(d, 16):
+        base, repl, sign = _cramer_plan(k, d)
+        want_base, want_repl = _brute_cramer_plan(k, d)
+        assert np.array_equal(base, want_base) and np.array_equal(repl, want_repl)
+        assert np.array_equal(sign, [(-1.0) ** (d - 1 - i) for i in range(d)])
+        for (col, rest), (want_col, want_rest) in zip(
+            _minor_plan(k + 1, d), _brute_minor_plan(k + 1, d), strict=True
+        ):
+            assert np.array_equal(col, want_col) and np.array_equal(rest, want_rest)
+    for k in range(0, 10):
+        for size in range(1, k + 2):
+            want = np.array(list(itertools.combinations(range(k), size))).reshape(-1, size)
+            assert np.array_equal(_subsets(k, size), want)
+
+
+def _lp_distance(b, g) -> float:
+    """The L1 distance from b to the cone of the columns g (0 when inside): an LP."""
+    d, k = g.shape
+    c = np.concatenate([np.zeros(k), np.ones(2 * d)])
+    a_eq = np.hstack([g, -np.eye(d), np.eye(d)])
+    res = linprog(c, A_eq=a_eq, b_eq=b, bounds=[(0, None)] * (k + 2 * d), method="highs")
+    assert res.status == 0
+    return float(res.fun)
+
+
+def _lp_depth(b, g) -> float:
+    """The largest t <= 1 with b = g x and every x_i >= t (> 0 iff b is interior)."""
+    d, k = g.shape
+    c = np.concatenate([np.zeros(k), [-1.0]])
+    a_eq = np.hstack([g, np.zeros((d, 1))])
+    a_ub = np.hstack([-np.eye(k), np.ones((k, 1))])  # t - x_i <= 0
+    res = linprog(
+        c,
+        A_ub=a_ub,
+        b_ub=np.zeros(k),
+        A_eq=a_eq,
+        b_eq=b,
+        bounds=[(None, None)] * k + [(None, 1.0)],
+        method="highs",
+    )
+    return -float(res.fun) if res.status == 0 else -np.inf
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_cone_membership_agrees_with_an_lp_away_from_the_boundary(seed):
+    """Random 3- and 4-row problems (the final push's column counts among them): inside by
+    a margin (every coefficient >= 1e-4 in some representation) gives True, farther than
+    1e-4 outside gives False; the band between is the tolerance's and is skipped."""
+    rng = np.random.default_rng(seed)
+    checked = 0
+    for d in (3, 4):
+        for k in (d, d + 2, 1 + 4 * 3, 2 + 4 * 3):
+            cols = rng.normal(size=(30, d, k))
+            b = rng.normal(size=(30, d))
+            got = in_cone(b, cols)
+            for n in range(30):
+                g = cols[n] / np.linalg.norm(cols[n], axis=0)
+                unit = b[n] / np.linalg.norm(b[n])
+                if _lp_distance(unit, g) > 1e-4:
+                    assert not got[n], (d, k, n)
+                elif _lp_depth(unit, g) >= 1e-4:
+                    assert got[n], (d, k, n)
+                else:
+                    continue
+                checked += 1
+    assert checked > 200
