@@ -7,11 +7,12 @@ processes, time limit), sends ``--requests`` POST /api/design requests for gener
 10-gons (a different seed each) from ``--clients`` threads, and prints p50/p95 latency and
 throughput.  Target (issue 6): p95 <= 300 ms on the reference machine.
 
-First it prints what the engine alone needs: the CPU time of each design in this process
-(the same instances, ``--engine`` of them; 0 skips), and the CPU per design that the
-target allows.  With C closed-loop clients on W cores a request waits for about C/W − 1
-others, so p95 <= 300 ms needs roughly 300 ms · W / C of CPU per design (75 ms for 8
-clients on 2 cores); the CPU times vary less than the loaded latencies on a shared VM.
+First it prints what the engine alone needs: the CPU time of each design in a fresh
+process forked from a warmed one, as the server runs it (the same instances, ``--engine``
+of them; 0 skips), and the CPU per design that the target allows.  With C closed-loop
+clients on W cores a request waits for about C/W − 1 others, so p95 <= 300 ms needs
+roughly 300 ms · W / C of CPU per design (75 ms for 8 clients on 2 cores); the CPU times
+vary less than the loaded latencies on a shared VM.
 """
 
 from __future__ import annotations
@@ -61,23 +62,36 @@ def main() -> None:
 
 
 def engine_cpu(bodies, clients: int) -> None:
-    """CPU seconds of each design in this process, against the budget the target allows."""
+    """CPU seconds of each design, as the server runs it — in a fresh process forked from
+    one that imported what the solver's fork server imports (so nothing a request builds
+    outlives it) — against the budget the target allows."""
+    import jawopt.web.warm  # noqa: F401  (the fork server's warm-up)
+
     instances = [load_instance_text(b) for b in bodies]
-    design_jaws(instances[0])  # imports and caches, as the server's warm-up does
-    cpu = []
-    for inst in instances:
-        t0 = time.process_time()
-        design_jaws(inst)
-        cpu.append(time.process_time() - t0)
+    cpu = [_forked_cpu(inst) for inst in instances]
     cpu.sort()
     cores = len(os.sched_getaffinity(0))
     budget = 0.3 * cores / clients
     print(
-        f"engine alone, {len(cpu)} designs: CPU mean {statistics.mean(cpu) * 1e3:.0f} ms, "
-        f"median {statistics.median(cpu) * 1e3:.0f} ms, max {cpu[-1] * 1e3:.0f} ms; "
-        f"p95 <= 300 ms at {clients} clients on {cores} cores needs about "
-        f"{budget * 1e3:.0f} ms per design"
+        f"engine alone, {len(cpu)} designs (a fresh process each): CPU mean "
+        f"{statistics.mean(cpu) * 1e3:.0f} ms, median {statistics.median(cpu) * 1e3:.0f} ms, "
+        f"max {cpu[-1] * 1e3:.0f} ms; p95 <= 300 ms at {clients} clients on {cores} cores "
+        f"needs about {budget * 1e3:.0f} ms per design"
     )
+
+
+def _forked_cpu(instance) -> float:
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: one design, its CPU time to the parent
+        t0 = time.process_time()
+        design_jaws(instance)
+        os.write(write, repr(time.process_time() - t0).encode())
+        os._exit(0)
+    os.close(write)
+    os.waitpid(pid, 0)
+    with os.fdopen(read) as f:
+        return float(f.read())
 
 
 if __name__ == "__main__":
