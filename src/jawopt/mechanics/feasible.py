@@ -531,8 +531,14 @@ def _height_samples(
     corners = sorted({(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])})
     limit = max(theta_d, tt) + math.radians(1)
     rest_fn = _BACKENDS[options.backend][4]
+    # the tip set-ups every evaluation uses: the worst case (largest jaw friction) for the
+    # wedge and pinch sets, one per sampled jaw friction for rolling; built once
+    setups = (
+        [TipPair(part, i, j, mu_s_max, mus[-1]) for i, j in tips],
+        [[TipPair(part, i, j, mu_s_max, mt) for i, j in tips] for mt in mus],
+    )
     feasible_many = functools.partial(
-        _feasible_sets, part, tuple(tips), epsilon, mu_s_max, tuple(mus), options
+        _feasible_sets, part, tuple(tips), epsilon, mu_s_max, tuple(mus), options, setups=setups
     )
 
     results: dict[int, HeightSample] = {}
@@ -543,7 +549,12 @@ def _height_samples(
     for n in range(len(z_aps)):
         if n not in alive:
             results[n] = HeightSample(z_aps[n], firsts[n][0], tt, 0.0, firsts[n][1])
-    jobs = [(TipPair(part, *tips[qs[n]], ms, mt), z_aps[n]) for n in alive for ms, mt in corners]
+    corner_pairs = {
+        (q, ms, mt): TipPair(part, *tips[q], ms, mt)
+        for q in {qs[n] for n in alive}
+        for ms, mt in corners
+    }
+    jobs = [(corner_pairs[qs[n], ms, mt], z_aps[n]) for n in alive for ms, mt in corners]
     all_windows = _rest_windows(jobs, min(limit, math.pi), options, rest_fn)
     for q, n in enumerate(alive):
         z_ap = z_aps[n]
@@ -635,7 +646,7 @@ _GRID_BLOCKS = (4, 8, 10**9)
 
 
 def _feasible_sets(
-    part, tips, epsilon, mu_s_max, mus, options, thetas, zs, which, groups=None
+    part, tips, epsilon, mu_s_max, mus, options, thetas, zs, which, groups=None, setups=None
 ) -> list[tuple[Intervals, str]]:
     """The feasible z_A set at each (θ, z_A′) of tip pair ``tips[which[k]]``, and the
     reason when it is empty.
@@ -643,16 +654,22 @@ def _feasible_sets(
     With ``groups`` (one label per entry, entries of a group in θ order) a group's
     entries after the first where its running intersection is empty are left out of
     the wedge and pinch sets, the costly part (their result is that of the edge and
-    rolling checks alone, which the caller never reads past the empty one).
+    rolling checks alone, which the caller never reads past the empty one).  ``setups``
+    passes the tip set-ups built once by the caller: (per tip pair at the largest jaw
+    friction, per sampled jaw friction and tip pair).
     """
     roll_fn, wedge_fn, pinch_fn = _BACKENDS[options.backend][:3]
     thetas = np.asarray(thetas, dtype=float)
     zs = np.asarray(zs, dtype=float)
     which = np.asarray(which, dtype=np.intp)
     count = len(thetas)
-    worst = [TipPair(part, i, j, mu_s_max, mus[-1]) for i, j in tips]
+    if setups is None:
+        setups = (
+            [TipPair(part, i, j, mu_s_max, mus[-1]) for i, j in tips],
+            [[TipPair(part, i, j, mu_s_max, mt) for i, j in tips] for mt in mus],
+        )
+    worst, rolls = setups
     # every sampled jaw friction in one evaluation: the rows once per value
-    rolls = [[TipPair(part, i, j, mu_s_max, mt) for i, j in tips] for mt in mus]
     flat = roll_fn(
         [row[q] for row in rolls for q in which], np.tile(thetas, len(mus)), np.tile(zs, len(mus))
     )
