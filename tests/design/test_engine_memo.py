@@ -37,3 +37,24 @@ def test_closure_from_each_jaws_columns_equals_closure_of_the_contacts(instance_
         points, normals = d.contacts
         again = form_closure(points, normals, center=(0.0, 0.0), length=result.report.part.scale)
         assert again.status is d.closure.status and again.margin == d.closure.margin
+
+
+@pytest.mark.parametrize("seed", [0, 3, 7, 11])
+def test_bounded_set_up_designs_what_setting_every_choice_up_designs(seed):
+    """Tip choices and z_A′ samples are set up only when their upper bound (candidate
+    segments clear at the motion's samples) can still matter; with every bound infinite
+    every one is set up first, as before the bounds — same designs, same reasons, byte
+    for byte."""
+    import math
+
+    from jawopt.design import design_jaws, engine, result_to_json
+    from jawopt.generate import random_instance
+
+    inst = random_instance(10, seed=seed)
+    bounded = result_to_json(design_jaws(inst))
+    with pytest.MonkeyPatch.context() as mp:
+        tip, left = engine._tip_bound, engine._left_bound
+        mp.setattr(engine, "_tip_bound", lambda *a: (math.inf, tip(*a)[1]))
+        mp.setattr(engine, "_left_bound", lambda *a: (math.inf, left(*a)[1]))
+        every = result_to_json(design_jaws(inst))
+    assert bounded == every

@@ -30,7 +30,11 @@ import numpy as np
 from jawopt.closure import METHODS, ClosureResult, form_closure, form_closure_wrench, wrench_matrix
 from jawopt.design.graph import Profile, best_profiles
 from jawopt.design.motion import JawMotion, jaw_motion
-from jawopt.design.segments import CandidateSegment, candidate_segments, vertex_tracks
+from jawopt.design.segments import (
+    CandidateSegment,
+    JawCandidates,
+    vertex_tracks,
+)
 from jawopt.design.slices import part_right_extent, rotated_vertices
 from jawopt.errors import InvalidArgumentError, UnknownMethodError
 from jawopt.instance import Instance
@@ -322,39 +326,24 @@ def tip_choices(pair: PairFeasibility, margin: float, grid: int = 8):
 def _pair_designs(
     instance, report, pair: PairFeasibility, top, memo, options, grid=None, cache=None
 ):
-    """Designs of one tip pair: every tip choice is set up (jaw motion, candidate
-    segments, the k best profiles of each jaw), then finished (profiles paired, form
-    closure) in order of its bound — the sum of its two best profiles — until the next
-    bound cannot beat the ``top``-th design found.  ``cache`` keeps the left jaw per z_A′
-    sample (see :func:`_tip_setup`) across calls for the same pair."""
+    """Designs of one tip pair: tip choices are set up (jaw motion, candidate segments,
+    the k best profiles of each jaw) and finished (profiles paired, form closure) in order
+    of their bound — the sum of their two best profiles — until the next bound cannot
+    beat the ``top``-th design found.  A choice is set up only when an upper bound of its
+    bound says it may matter (see :func:`_tip_bound`, :func:`_best_samples`); the designs
+    and reasons are those of setting every choice up first (tested).  ``cache`` keeps
+    the left jaw per z_A′ sample (see :func:`_tip_setup`) across calls for the same pair."""
     scale = report.part.scale
     margin = options.tip_margin if options.tip_margin is not None else 0.01 * scale
-    setups, why = [], ""
     cache = {} if cache is None else cache
     choices = tip_choices(pair, margin, options.tip_grid if grid is None else grid)
     # the left jaw depends on z_A′ alone: rank the samples by their best left profile and
     # search the toppling tip's grid on the two best, the spans' centres elsewhere
-    lengths = {}
-    for sample, z_a, _ in choices:
-        if sample.z_ap not in cache:
-            motion = jaw_motion(
-                report.part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, report.theta_d
-            )
-            cache[sample.z_ap] = _left_setup(
-                instance,
-                report,
-                pair,
-                motion,
-                float(motion.x_left[-1]),
-                sample.z_ap,
-                _min_height(options, report.part.scale),
-                options,
-                memo,
-            )
-        profiles = cache[sample.z_ap][0]
-        lengths[sample.z_ap] = profiles[0].length if profiles is not None else -math.inf
-    searched = set(sorted(lengths, key=lambda z: -lengths[z])[:2])
+    searched = _best_samples(instance, report, pair, choices, options, memo, cache)
     widest = max(choices, key=lambda c: (round(c[2][1] - c[2][0], 12), -c[0].z_ap))
+    if grid == 1 and widest[0].z_ap not in cache:
+        _set_left(instance, report, pair, *widest[:2], options, memo, cache)
+    todo = []
     for sample, z_a, span in choices:
         centre = math.isclose(z_a, 0.5 * (span[0] + span[1]))
         if grid == 1:  # the first pass: the centres on the two best samples, and the widest
@@ -362,22 +351,122 @@ def _pair_designs(
                 continue
         elif sample.z_ap not in searched or centre:
             continue  # the grid pass: the first pass tried the centres
-        setup, reason = _tip_setup(instance, report, pair, sample, z_a, span, options, memo, cache)
-        if setup is None:
-            why = why or reason
-        else:
-            setups.append(setup)
-    setups.sort(key=lambda st: -st.bound)
+        todo.append((sample, z_a, span))
+    # Tip choices are finished best bound first until the next bound cannot beat the
+    # top-th design.  A choice is set up (its right jaw's candidate segments refined
+    # between the motion's samples, its profiles found) only when it reaches the front
+    # with an upper bound of its own — the left jaw's best passing profile plus every
+    # right candidate segment clear at the motion's samples — so the order, the designs
+    # and the reasons are those of setting every choice up first.
+    heap, prepared = [], {}
+    for n, (sample, z_a, _) in enumerate(todo):
+        bound, prepared[n] = _tip_bound(instance, report, pair, sample, z_a, options, cache)
+        heap.append((-bound, n, None))
+    heapq.heapify(heap)
     designs: list[Design] = []
-    for st in setups:
+    failed: dict[int, str] = {}
+    finish_why = ""
+    while heap:
+        neg_bound, n, st = heapq.heappop(heap)
         if len(designs) >= top:
             kth = sorted((d.objective for d in designs), reverse=True)[top - 1]
-            if st.bound < kth * (1 - 1e-9):
+            if -neg_bound < kth * (1 - 1e-9):
                 break
+        if st is None:
+            setup, reason = _tip_setup(
+                instance, report, pair, *todo[n], options, memo, cache, prepared.pop(n)
+            )
+            if setup is None:
+                failed[n] = reason
+            else:
+                heapq.heappush(heap, (-setup.bound, n, setup))
+            continue
         found, reason = _tip_finish(st, top, memo)
         designs += found
-        why = why or reason
+        finish_why = finish_why or reason
+    # with no design every choice was set up: the reason is the first choice's that failed
+    # to set up, else the first finished choice's
+    why = failed[min(failed)] if failed else finish_why
     return designs, ("" if designs else why)
+
+
+def _best_samples(instance, report, pair, choices, options, memo, cache) -> set[float]:
+    """The two z_A′ samples with the longest best left profile (failures last; ties to the
+    first in ``choices``), setting the left jaw up (into ``cache``) only for the samples
+    that could be among them: each sample's bound — the total length of its left
+    candidate segments clear at the motion's samples — is an upper bound on its best
+    profile (the pushing module is a part of one such segment), so the samples are set up
+    best bound first until no bound left can beat the second."""
+    first: dict[float, tuple] = {}  # z_A′ -> (sample, z_A) of its first choice
+    for sample, z_a, _ in choices:
+        first.setdefault(sample.z_ap, (sample, z_a))
+    order = {z: n for n, z in enumerate(first)}
+    prepared = {
+        z: _left_bound(instance, report, pair, *first[z], options) for z in first if z not in cache
+    }
+
+    def key(z):
+        profiles = cache[z][0]
+        return (-(profiles[0].length if profiles is not None else -math.inf), order[z])
+
+    while True:
+        known = sorted((z for z in first if z in cache), key=key)
+        second = key(known[1]) if len(known) >= 2 else None
+        open_ = [
+            (-prepared[z][0], order[z], z)
+            for z in first
+            if z not in cache and (second is None or (-prepared[z][0], order[z]) < second)
+        ]
+        if not open_:
+            return set(known[:2])
+        z = min(open_)[2]
+        _set_left(instance, report, pair, *first[z], options, memo, cache, prepared[z][1])
+
+
+def _left_bound(instance, report, pair, sample, z_a: float, options):
+    """(An upper bound on the sample's best left profile, (motion, left jaw)): the total
+    length of the left candidate segments clear at the motion's samples, with slack for
+    rounding and the pushing module's 1e-9 tolerance of height."""
+    part, theta_d, scale = report.part, report.theta_d, report.part.scale
+    motion = jaw_motion(part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, theta_d)
+    vertices = vertex_tracks(part, motion, -1)[2]
+    left_jaw = JawCandidates(
+        part,
+        motion,
+        theta_d,
+        instance.epsilon,
+        -1,
+        float(motion.x_left[-1]),
+        _min_height(options, scale),
+        vertices,
+    )
+    sin_i = abs(edge_at(part, pair.i, theta_d).direction[1])
+    bound = math.fsum(s.length for s in left_jaw.at_samples()) * (1 + 1e-9)
+    return bound + 1e-6 * scale + 2e-9 * scale / sin_i, (motion, left_jaw)
+
+
+def _set_left(instance, report, pair, sample, z_a, options, memo, cache, prepared=None):
+    """Set the left jaw of a sample up into ``cache`` (see :func:`_left_setup`), with the
+    motion of the tip choice (sample, z_A) — or what :func:`_left_bound` computed."""
+    if prepared is None:
+        motion = jaw_motion(
+            report.part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, report.theta_d
+        )
+        left_jaw = None
+    else:
+        motion, left_jaw = prepared
+    cache[sample.z_ap] = _left_setup(
+        instance,
+        report,
+        pair,
+        motion,
+        float(motion.x_left[-1]),
+        sample.z_ap,
+        _min_height(options, report.part.scale),
+        options,
+        memo,
+        left_jaw,
+    )
 
 
 @dataclass(frozen=True)
@@ -404,38 +493,36 @@ class _TipSetup:
 
 
 def _tip_setup(
-    instance, report, pair: PairFeasibility, sample, z_a, span, options, memo, cache=None
+    instance,
+    report,
+    pair: PairFeasibility,
+    sample,
+    z_a,
+    span,
+    options,
+    memo,
+    cache=None,
+    prepared=None,
 ):
     """Set one tip choice up (see :class:`_TipSetup`), or (None, why it fails).
 
     ``cache`` (a dict, one per pair) keeps what depends on the pushing tip alone — the
     left jaw's profiles and their final push, the part's vertices over the motion's
-    angles — for the other toppling-tip heights of the same sample.
+    angles — for the other toppling-tip heights of the same sample.  ``prepared``: what
+    :func:`_tip_bound` computed for this choice (its frame and right jaw), when it did.
     """
     cache = {} if cache is None else cache
     part, theta_d, eps = report.part, report.theta_d, instance.epsilon
     scale = part.scale
     z_ap = sample.z_ap
-    motion = jaw_motion(part, pair.i, pair.j, z_ap, z_a, sample.theta_end, theta_d)
-    x_left = float(motion.x_left[-1])
-    clearance = options.clearance if options.clearance is not None else 0.02 * scale
     tip_h = options.tip_module_height if options.tip_module_height is not None else 0.05 * scale
     plate_gap = options.plate_clearance if options.plate_clearance is not None else 0.02 * scale
     min_h = _min_height(options, scale)
-
+    frame, right_jaw = prepared or (_tip_frame(instance, report, pair, sample, z_a, options), None)
+    if isinstance(frame, str):
+        return None, frame
+    motion, x_left, x_right, flush_tip = frame
     ej = edge_at(part, pair.j, theta_d)
-    lo_j, hi_j = ej.heights(eps)
-    flush_tip = sample.theta_f >= theta_d - 1e-12 and lo_j <= z_a <= hi_j
-    if flush_tip:
-        x_right = float(motion.x_right[-1])
-    else:
-        x_max = float(part_right_extent(part, [theta_d], [z_a])[0, 0])
-        x_right = x_max + clearance if math.isfinite(x_max) else float(motion.x_right[-1]) - scale
-        if x_right > motion.x_right[-1] + 1e-12:
-            return None, (
-                "the toppling tip ends inside the clearance of the part in the final "
-                "grasp (the right jaw would have to back away)"
-            )
     if z_ap not in cache:
         cache[z_ap] = _left_setup(
             instance, report, pair, motion, x_left, z_ap, min_h, options, memo
@@ -443,16 +530,9 @@ def _tip_setup(
     left_profiles, why, vertices = cache[z_ap]
     if left_profiles is None:
         return None, why
-    rights = candidate_segments(
-        part,
-        motion,
-        theta_d,
-        eps,
-        x_final_left=None,
-        x_final_right=x_right,
-        min_height=min_h,
-        vertices=vertices,
-    )
+    if right_jaw is None:
+        right_jaw = JawCandidates(part, motion, theta_d, eps, +1, x_right, min_h, vertices)
+    rights = right_jaw.refined()
     tip_kind = "flush on e_j"
     t_mod = None
     if flush_tip:
@@ -492,25 +572,78 @@ def _tip_setup(
     return setup, ""
 
 
+def _tip_frame(instance, report, pair: PairFeasibility, sample, z_a: float, options):
+    """The jaw motion of one tip choice and both jaws' final positions, (motion, x_left,
+    x_right, whether the toppling tip is flush on e_j) — or why the choice fails."""
+    part, theta_d = report.part, report.theta_d
+    scale = part.scale
+    motion = jaw_motion(part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, theta_d)
+    x_left = float(motion.x_left[-1])
+    clearance = options.clearance if options.clearance is not None else 0.02 * scale
+    lo_j, hi_j = edge_at(part, pair.j, theta_d).heights(instance.epsilon)
+    flush_tip = sample.theta_f >= theta_d - 1e-12 and lo_j <= z_a <= hi_j
+    if flush_tip:
+        return motion, x_left, float(motion.x_right[-1]), True
+    x_max = float(part_right_extent(part, [theta_d], [z_a])[0, 0])
+    x_right = x_max + clearance if math.isfinite(x_max) else float(motion.x_right[-1]) - scale
+    if x_right > motion.x_right[-1] + 1e-12:
+        return (
+            "the toppling tip ends inside the clearance of the part in the final "
+            "grasp (the right jaw would have to back away)"
+        )
+    return motion, x_left, x_right, False
+
+
+def _tip_bound(instance, report, pair: PairFeasibility, sample, z_a: float, options, cache):
+    """An upper bound on a tip choice's bound (:attr:`_TipSetup.bound`), cheap: the left
+    jaw's best passing profile (known: ``cache`` holds the left jaw per z_A′) plus the
+    total length of the right jaw's candidate segments clear at the motion's samples;
+    and what it computed, (frame, right jaw), for :func:`_tip_setup` to go on from.
+
+    A right profile is a chain of non-overlapping candidate segments (the flush tip's
+    module a part of one, a dedicated one of length 0), each inside one clear at the
+    samples on the same edge, so its length is at most their total (slack for rounding
+    and the 1e-9 tolerance of the tip's height).  +inf when the choice fails before that
+    (it is then set up at once, and fails there).
+    """
+    part, scale = report.part, report.part.scale
+    left = cache.get(sample.z_ap)
+    frame = _tip_frame(instance, report, pair, sample, z_a, options)
+    if left is None or left[0] is None or isinstance(frame, str):
+        return math.inf, None
+    motion, _, x_right, _ = frame
+    right_jaw = JawCandidates(
+        part,
+        motion,
+        report.theta_d,
+        instance.epsilon,
+        +1,
+        x_right,
+        _min_height(options, scale),
+        left[2],
+    )
+    sin_j = abs(edge_at(part, pair.j, report.theta_d).direction[1])
+    right = math.fsum(s.length for s in right_jaw.at_samples()) * (1 + 1e-9)
+    right += 1e-6 * scale + 2e-9 * scale / sin_j
+    return left[0][0].length + right, (frame, right_jaw)
+
+
 def _min_height(options, scale: float) -> float:
     return options.min_module_height if options.min_module_height is not None else 0.01 * scale
 
 
-def _left_setup(instance, report, pair, motion, x_left, z_ap, min_h, options, memo):
+def _left_setup(instance, report, pair, motion, x_left, z_ap, min_h, options, memo, left_jaw=None):
     """The left jaw's k best profiles that carry the pushing module and pass the final
-    push, or (None, why); with the part's vertices over the motion's angles."""
+    push, or (None, why); with the part's vertices over the motion's angles.
+    ``left_jaw``: the left :class:`JawCandidates` of this motion, when already built."""
     part, theta_d, scale = report.part, report.theta_d, report.part.scale
-    _, _, vertices = vertex_tracks(part, motion, -1)
-    lefts = candidate_segments(
-        part,
-        motion,
-        theta_d,
-        instance.epsilon,
-        x_final_left=x_left,
-        x_final_right=None,
-        min_height=min_h,
-        vertices=vertices,
-    )
+    if left_jaw is None:
+        _, _, vertices = vertex_tracks(part, motion, -1)
+        left_jaw = JawCandidates(
+            part, motion, theta_d, instance.epsilon, -1, x_left, min_h, vertices
+        )
+    vertices = left_jaw.vertices
+    lefts = left_jaw.refined()
     a_mod = next(
         (s for s in lefts if s.edge == pair.i and s.z_lo - 1e-9 * scale <= z_ap <= s.z_hi), None
     )

@@ -25,6 +25,8 @@ from jawopt.part import Part
 
 __all__ = [
     "CandidateSegment",
+    "JawCandidates",
+    "UsableHeights",
     "candidate_segments",
     "facing_edges",
     "usable_heights",
@@ -111,118 +113,171 @@ def usable_heights_many(
     tracks=None,
 ) -> list[Intervals]:
     """:func:`usable_heights` of several edges for one jaw, all faces in one array pass
-    over the shared vertex tracks.
+    over the shared vertex tracks (see :class:`UsableHeights`)."""
+    return UsableHeights(
+        part, edges, side, motion, x_final, theta_d, epsilon, refine, tracks
+    ).refined()
+
+
+class UsableHeights:
+    """:func:`usable_heights` of several edges for one jaw, in two steps: the heights clear
+    at the motion's samples (:meth:`at_samples`, computed on construction — a superset of
+    the answer, as refining only removes heights: an upper bound a search can rank by
+    before it decides), then the answer (:meth:`refined`, computed on first call).
 
     A part edge's gap to a face is linear along it, so only the edges with a negative gap
     at an end can cross the face; at the motion's samples the edges' end gaps are the
     vertices' gaps (computed once per face), and only the refined angles and edges that
-    can add a crossing are evaluated (see the bounds below): those that come near the
-    face, reach its heights and reach what the samples left clear of them (a refined
-    span inside the samples' removed heights removes nothing more)."""
-    if tracks is None:
-        tracks = vertex_tracks(part, motion, side, refine)
-    _, jaw, verts = tracks  # (P,), (P, n, 2)
-    tol = _FACE_TOL * part.scale
-    faces = []  # (index in the answer, lo, hi, c0, c1)
-    out: list[Intervals] = [Intervals() for _ in edges]
-    table = edges_at(part, theta_d)
-    for q, edge in enumerate(edges):
-        e = table[edge % part.n]
-        lo, hi = e.heights(epsilon)
-        lo = max(lo, 0.0)
-        if hi <= lo:
-            continue
-        d = e.direction
-        c1 = d[0] / d[1]
-        faces.append((q, lo, hi, e.a[0] - e.a[1] * c1 - x_final, c1))  # face: x = c0 + c1 z
-    if not faces:
-        return out
-    n = part.n
-    # Between two motion samples a vertex (at distance r from P) moves along an arc of
-    # angle Δθ and the jaw linearly, and the gap side·(c0 + c1 z + X − x) is linear in the
-    # vertex's position (gradient norm √(1 + c1²)) and in the jaw's: at a fraction s of the
-    # interval it differs from (1 − s) g0 + s g1 only by the arc's departure from its
-    # chord, at most the sagitta r (1 − cos(Δθ/2)) = 2 r sin²(Δθ/4).  So the gap stays
-    # >= min(g0, g1) − √(1 + c1²) · sagitta at every refined angle, and only the
-    # intervals where that can be negative are refined (the result is that of refining
-    # everywhere; twice the bound and 1e-12 of the part's scale cover rounding).  A part
-    # edge can only cut a face's heights [lo, hi] where its own heights reach them, and a
-    # vertex's height moves by at most r Δθ over an interval: edges out of reach of the
-    # face's heights are dropped too.
-    cv, cj = verts[::refine], jaw[::refine]
-    r = np.hypot(part.vertices[:, 0], part.vertices[:, 1])
-    dth = np.diff(motion.thetas)
-    sag = 2.0 * r[None, :] * np.sin(0.25 * dth)[:, None] ** 2  # (T − 1, n)
-    slack = 1e-12 * part.scale
-    nxt = (np.arange(n) + 1) % n  # edge k runs from vertex k to vertex nxt[k]
-    zc, zn = cv[..., 1], cv[..., 1][:, nxt]  # edge k's end heights, (T, n)
-    ez_lo, ez_hi = np.minimum(zc, zn), np.maximum(zc, zn)
-    reach = (r.max() * dth)[:, None] + slack  # (T − 1, 1)
-    iz_lo = np.minimum(ez_lo[:-1], ez_lo[1:]) - reach  # (T − 1, n): interval, edge
-    iz_hi = np.maximum(ez_hi[:-1], ez_hi[1:]) + reach
-    vx, vz = verts[..., 0].ravel(), verts[..., 1].ravel()  # (P n,): flat gathers are cheap
-    # every face at once, (F, ...): the vertices' gaps at the samples (>= 0 where clear);
-    # part edge k's gaps at the samples are gap[..., k] and gap[..., nxt[k]]
-    qs = [face[0] for face in faces]
-    lo_f, hi_f, c0, c1 = (np.array([face[m] for face in faces]) for m in (1, 2, 3, 4))
-    gap = side * (c0[:, None, None] + c1[:, None, None] * cv[..., 1] + cj[:, None] - cv[..., 0])
-    gap = gap + tol
-    near = (
-        np.minimum(gap[:, :-1], gap[:, 1:]) < 2.0 * np.hypot(1.0, c1)[:, None, None] * sag + slack
-    )
-    # inside an interval only the edges with a near end that reach the face's heights
-    near_edge = (
-        (near | near[:, :, nxt])
-        & (iz_hi[None] >= lo_f[:, None, None])
-        & (iz_lo[None] <= hi_f[:, None, None])
-    )
-    # the motion's samples first: each face's heights clear at every sample, U0
-    sg0, sg1 = gap.reshape(len(faces), -1), gap[:, :, nxt].reshape(len(faces), -1)
-    reach_face = (ez_hi.ravel()[None] >= (lo_f - slack)[:, None]) & (
-        ez_lo.ravel()[None] <= (hi_f + slack)[:, None]
-    )
-    sf, si = np.nonzero(((sg0 < 0) | (sg1 < 0)) & reach_face)
-    s_face, s_lo, s_hi = _edge_spans(
-        sf, zc.ravel()[si], zn.ravel()[si], sg0[sf, si], sg1[sf, si], lo_f, hi_f
-    )
-    runs0 = _runs_all(len(faces), s_face, s_lo, s_hi)
-    clear0 = [_clear(float(lo_f[f]), float(hi_f[f]), runs0[f]) for f in range(len(faces))]
-    # a refined angle can only remove heights of U0 that its edge's heights reach; an
-    # interval and edge whose reach misses U0 adds nothing (U0 less its spans is U0)
-    fi, iq, k = np.nonzero(near_edge)
-    hit = np.zeros(fi.size, dtype=bool)
-    for f, u0 in enumerate(clear0):
-        if u0.empty:
-            continue
-        mine = np.flatnonzero(fi == f)
-        u_lo = np.array([a for a, _ in u0.spans])
-        u_hi = np.array([b for _, b in u0.spans])
-        lo_e, hi_e = iz_lo[iq[mine], k[mine]], iz_hi[iq[mine], k[mine]]
-        first = np.searchsorted(u_hi, lo_e)  # the first of U0's spans ending at or above
-        hit[mine] = (first < u_lo.size) & (u_lo[np.minimum(first, u_lo.size - 1)] <= hi_e)
-    fi, iq, k = fi[hit], iq[hit], k[hit]
-    rows = (iq[:, None] * refine + np.arange(1, refine)[None, :]).ravel()
-    redges, rface = np.repeat(k, refine - 1), np.repeat(fi, refine - 1)
-    ia, ib, jw = rows * n + redges, rows * n + nxt[redges], jaw[rows]
-    az, bz = vz[ia], vz[ib]
-    g0 = side * (c0[rface] + c1[rface] * az + jw - vx[ia]) + tol
-    g1 = side * (c0[rface] + c1[rface] * bz + jw - vx[ib]) + tol
-    bad = (g0 < 0) | (g1 < 0)
-    r_face, r_lo, r_hi = _edge_spans(rface[bad], az[bad], bz[bad], g0[bad], g1[bad], lo_f, hi_f)
-    # the union of all spans is that of the samples' runs and the refined spans
-    counts = [run[0].size for run in runs0]
-    runs = _runs_all(
-        len(faces),
-        np.concatenate([np.repeat(np.arange(len(faces)), counts), r_face]),
-        np.concatenate([*(run[0] for run in runs0), r_lo]),
-        np.concatenate([*(run[1] for run in runs0), r_hi]),
-    )
-    for f, q in enumerate(qs):
-        refined = runs[f][0].size != runs0[f][0].size or not (
-            np.array_equal(runs[f][0], runs0[f][0]) and np.array_equal(runs[f][1], runs0[f][1])
+    can add a crossing are evaluated (see the bounds in :meth:`_refined`): those that come
+    near the face, reach its heights and reach what the samples left clear of them (a
+    refined span inside the samples' removed heights removes nothing more).
+    """
+
+    def __init__(
+        self,
+        part: Part,
+        edges,
+        side: int,
+        motion: JawMotion,
+        x_final: float,
+        theta_d: float,
+        epsilon: float,
+        refine: int = 16,
+        tracks=None,
+    ):
+        if tracks is None:
+            tracks = vertex_tracks(part, motion, side, refine)
+        self._part, self._side, self._motion, self._refine = part, side, motion, refine
+        self._tracks = tracks
+        self._answer: list[Intervals] | None = None
+        _, jaw, verts = tracks  # (P,), (P, n, 2)
+        self._tol = tol = _FACE_TOL * part.scale
+        faces = []  # (index in the answer, lo, hi, c0, c1)
+        self._out = out = [Intervals() for _ in edges]
+        table = edges_at(part, theta_d)
+        for q, edge in enumerate(edges):
+            e = table[edge % part.n]
+            lo, hi = e.heights(epsilon)
+            lo = max(lo, 0.0)
+            if hi <= lo:
+                continue
+            d = e.direction
+            c1 = d[0] / d[1]
+            faces.append((q, lo, hi, e.a[0] - e.a[1] * c1 - x_final, c1))  # x = c0 + c1 z
+        self._faces = faces
+        self._samples = list(out)
+        if not faces:
+            self._answer = list(out)
+            return
+        n = part.n
+        cv, cj = verts[::refine], jaw[::refine]
+        self._slack = slack = 1e-12 * part.scale
+        self._nxt = nxt = (np.arange(n) + 1) % n  # edge k runs from vertex k to nxt[k]
+        zc, zn = cv[..., 1], cv[..., 1][:, nxt]  # edge k's end heights, (T, n)
+        self._ez = ez_lo, ez_hi = np.minimum(zc, zn), np.maximum(zc, zn)
+        # every face at once, (F, ...): the vertices' gaps at the samples (>= 0 where
+        # clear); part edge k's gaps at the samples are gap[..., k] and gap[..., nxt[k]]
+        self._qs = qs = [face[0] for face in faces]
+        lo_f, hi_f, c0, c1 = (np.array([face[m] for face in faces]) for m in (1, 2, 3, 4))
+        self._lo_f, self._hi_f, self._c0, self._c1 = lo_f, hi_f, c0, c1
+        gap = side * (c0[:, None, None] + c1[:, None, None] * cv[..., 1] + cj[:, None] - cv[..., 0])
+        self._gap = gap = gap + tol
+        # the motion's samples: each face's heights clear at every sample, U0
+        sg0, sg1 = gap.reshape(len(faces), -1), gap[:, :, nxt].reshape(len(faces), -1)
+        reach_face = (ez_hi.ravel()[None] >= (lo_f - slack)[:, None]) & (
+            ez_lo.ravel()[None] <= (hi_f + slack)[:, None]
         )
-        out[q] = _clear(float(lo_f[f]), float(hi_f[f]), runs[f]) if refined else clear0[f]
-    return out
+        sf, si = np.nonzero(((sg0 < 0) | (sg1 < 0)) & reach_face)
+        s_face, s_lo, s_hi = _edge_spans(
+            sf, zc.ravel()[si], zn.ravel()[si], sg0[sf, si], sg1[sf, si], lo_f, hi_f
+        )
+        self._runs0 = runs0 = _runs_all(len(faces), s_face, s_lo, s_hi)
+        self._clear0 = [_clear(float(lo_f[f]), float(hi_f[f]), runs0[f]) for f in range(len(faces))]
+        for q, heights in zip(qs, self._clear0, strict=True):
+            self._samples[q] = heights
+
+    def at_samples(self) -> list[Intervals]:
+        """Per edge, the heights clear at every motion sample (they contain the answer)."""
+        return list(self._samples)
+
+    def refined(self) -> list[Intervals]:
+        """Per edge, the usable heights (:func:`usable_heights`)."""
+        if self._answer is None:
+            self._answer = self._refined()
+        return list(self._answer)
+
+    def _refined(self) -> list[Intervals]:
+        part, side, refine, motion = self._part, self._side, self._refine, self._motion
+        _, jaw, verts = self._tracks
+        faces, out, qs = self._faces, list(self._out), self._qs
+        n, nxt, slack, tol = part.n, self._nxt, self._slack, self._tol
+        lo_f, hi_f, c0, c1 = self._lo_f, self._hi_f, self._c0, self._c1
+        gap, (ez_lo, ez_hi) = self._gap, self._ez
+        runs0, clear0 = self._runs0, self._clear0
+        # Between two motion samples a vertex (at distance r from P) moves along an arc of
+        # angle Δθ and the jaw linearly, and the gap side·(c0 + c1 z + X − x) is linear in
+        # the vertex's position (gradient norm √(1 + c1²)) and in the jaw's: at a fraction
+        # s of the interval it differs from (1 − s) g0 + s g1 only by the arc's departure
+        # from its chord, at most the sagitta r (1 − cos(Δθ/2)) = 2 r sin²(Δθ/4).  So the
+        # gap stays >= min(g0, g1) − √(1 + c1²) · sagitta at every refined angle, and only
+        # the intervals where that can be negative are refined (the result is that of
+        # refining everywhere; twice the bound and 1e-12 of the part's scale cover
+        # rounding).  A part edge can only cut a face's heights [lo, hi] where its own
+        # heights reach them, and a vertex's height moves by at most r Δθ over an
+        # interval: edges out of reach of the face's heights are dropped too.
+        r = np.hypot(part.vertices[:, 0], part.vertices[:, 1])
+        dth = np.diff(motion.thetas)
+        sag = 2.0 * r[None, :] * np.sin(0.25 * dth)[:, None] ** 2  # (T − 1, n)
+        reach = (r.max() * dth)[:, None] + slack  # (T − 1, 1)
+        iz_lo = np.minimum(ez_lo[:-1], ez_lo[1:]) - reach  # (T − 1, n): interval, edge
+        iz_hi = np.maximum(ez_hi[:-1], ez_hi[1:]) + reach
+        vx, vz = verts[..., 0].ravel(), verts[..., 1].ravel()  # (P n,): flat gathers
+        near = (
+            np.minimum(gap[:, :-1], gap[:, 1:])
+            < 2.0 * np.hypot(1.0, c1)[:, None, None] * sag + slack
+        )
+        # inside an interval only the edges with a near end that reach the face's heights
+        near_edge = (
+            (near | near[:, :, nxt])
+            & (iz_hi[None] >= lo_f[:, None, None])
+            & (iz_lo[None] <= hi_f[:, None, None])
+        )
+        # a refined angle can only remove heights of U0 that its edge's heights reach; an
+        # interval and edge whose reach misses U0 adds nothing (U0 less its spans is U0)
+        fi, iq, k = np.nonzero(near_edge)
+        hit = np.zeros(fi.size, dtype=bool)
+        for f, u0 in enumerate(clear0):
+            if u0.empty:
+                continue
+            mine = np.flatnonzero(fi == f)
+            u_lo = np.array([a for a, _ in u0.spans])
+            u_hi = np.array([b for _, b in u0.spans])
+            lo_e, hi_e = iz_lo[iq[mine], k[mine]], iz_hi[iq[mine], k[mine]]
+            first = np.searchsorted(u_hi, lo_e)  # the first of U0's spans ending at or above
+            hit[mine] = (first < u_lo.size) & (u_lo[np.minimum(first, u_lo.size - 1)] <= hi_e)
+        fi, iq, k = fi[hit], iq[hit], k[hit]
+        rows = (iq[:, None] * refine + np.arange(1, refine)[None, :]).ravel()
+        redges, rface = np.repeat(k, refine - 1), np.repeat(fi, refine - 1)
+        ia, ib, jw = rows * n + redges, rows * n + nxt[redges], jaw[rows]
+        az, bz = vz[ia], vz[ib]
+        g0 = side * (c0[rface] + c1[rface] * az + jw - vx[ia]) + tol
+        g1 = side * (c0[rface] + c1[rface] * bz + jw - vx[ib]) + tol
+        bad = (g0 < 0) | (g1 < 0)
+        r_face, r_lo, r_hi = _edge_spans(rface[bad], az[bad], bz[bad], g0[bad], g1[bad], lo_f, hi_f)
+        # the union of all spans is that of the samples' runs and the refined spans
+        counts = [run[0].size for run in runs0]
+        runs = _runs_all(
+            len(faces),
+            np.concatenate([np.repeat(np.arange(len(faces)), counts), r_face]),
+            np.concatenate([*(run[0] for run in runs0), r_lo]),
+            np.concatenate([*(run[1] for run in runs0), r_hi]),
+        )
+        for f, q in enumerate(qs):
+            refined = runs[f][0].size != runs0[f][0].size or not (
+                np.array_equal(runs[f][0], runs0[f][0]) and np.array_equal(runs[f][1], runs0[f][1])
+            )
+            out[q] = _clear(float(lo_f[f]), float(hi_f[f]), runs[f]) if refined else clear0[f]
+        return out
 
 
 def _edge_spans(face, za, zb, g0, g1, lo_f, hi_f):
@@ -300,18 +355,57 @@ def candidate_segments(
     """Every candidate segment of both jaws (of one, when the other's final position is
     None), ordered by jaw and height.  ``vertices``: see :func:`vertex_tracks`."""
     out = []
-    for side, jaw, x_final in ((-1, "L", x_final_left), (1, "R", x_final_right)):
-        if x_final is None:
-            continue
+    for side, x_final in ((-1, x_final_left), (1, x_final_right)):
+        if x_final is not None:
+            out += JawCandidates(
+                part, motion, theta_d, epsilon, side, x_final, min_height, vertices
+            ).refined()
+    return sorted(out, key=lambda s: (s.jaw, s.z_lo, s.edge))
+
+
+class JawCandidates:
+    """One jaw's candidate segments in two steps: those clear at the motion's samples
+    (:meth:`at_samples`, on construction: each contains the true ones, a bound a search
+    can rank by), then the true ones (:meth:`refined`, on first call; see
+    :class:`UsableHeights`).  Both ordered by height."""
+
+    def __init__(
+        self,
+        part: Part,
+        motion: JawMotion,
+        theta_d: float,
+        epsilon: float,
+        side: int,
+        x_final: float,
+        min_height: float = 0.0,
+        vertices=None,
+    ):
+        self._part, self._theta_d, self._side = part, theta_d, side
+        self._min_height = min_height
         tracks = vertex_tracks(part, motion, side, vertices=vertices)
-        ks = facing_edges(part, theta_d, side)
-        usable = usable_heights_many(
-            part, ks, side, motion, x_final, theta_d, epsilon, tracks=tracks
+        self.vertices = tracks[2]  # the part's vertices over the refined angles
+        self._edges = facing_edges(part, theta_d, side)
+        self._heights = UsableHeights(
+            part, self._edges, side, motion, x_final, theta_d, epsilon, tracks=tracks
         )
-        for k, heights in zip(ks, usable, strict=True):
-            e = edges_at(part, theta_d)[k]
+        self._samples = self._segments(self._heights.at_samples())
+        self._refined: list[CandidateSegment] | None = None
+
+    def at_samples(self) -> list[CandidateSegment]:
+        return list(self._samples)
+
+    def refined(self) -> list[CandidateSegment]:
+        if self._refined is None:
+            self._refined = self._segments(self._heights.refined())
+        return list(self._refined)
+
+    def _segments(self, usable: list[Intervals]) -> list[CandidateSegment]:
+        part, jaw = self._part, ("L" if self._side < 0 else "R")
+        out = []
+        for k, heights in zip(self._edges, usable, strict=True):
+            e = edges_at(part, self._theta_d)[k]
             sin = abs(e.b[1] - e.a[1]) / e.length  # contact length per unit of height
             for a, b in heights:
-                if b - a > max(min_height, 1e-9 * part.scale):
+                if b - a > max(self._min_height, 1e-9 * part.scale):
                     out.append(CandidateSegment(jaw, k, float(a), float(b), float((b - a) / sin)))
-    return sorted(out, key=lambda s: (s.jaw, s.z_lo, s.edge))
+        return sorted(out, key=lambda s: (s.z_lo, s.edge))
