@@ -329,19 +329,23 @@ def _assemble(
     count_total: int, f: _Frames, cuts: NDArray[np.float64], predicate
 ) -> list[Intervals]:
     """Per angle, the set {z in [lo, hi] : predicate}, testing each cell between cuts once
-    (and each cut itself); all angles' cells in one call of the predicate."""
+    (and each distinct cut itself); all angles' cells in one call of the predicate."""
     out = [Intervals() for _ in range(count_total)]
     if f.count == 0:
         return out
     inside = np.isfinite(cuts) & (cuts > f.lo[:, None]) & (cuts < f.hi[:, None])
+    # the cuts inside, packed to the left (most of the candidate roots are not inside)
+    r, c = np.nonzero(inside)
+    packed = np.full((f.count, int(inside.sum(axis=1).max(initial=0))), np.nan)
+    packed[r, (np.cumsum(inside, axis=1) - 1)[r, c]] = cuts[r, c]
     pts = np.sort(
-        np.concatenate([f.lo[:, None], np.where(inside, cuts, np.nan), f.hi[:, None]], axis=1),
-        axis=1,
+        np.concatenate([f.lo[:, None], packed, f.hi[:, None]], axis=1), axis=1
     )  # (V, C): lo, the cuts inside, hi, then NaN
     mids = 0.5 * (pts[:, :-1] + pts[:, 1:])
     ok_pt = np.zeros(pts.shape, dtype=bool)
     ok_mid = np.zeros(mids.shape, dtype=bool)
     fin_pt, fin_mid = np.isfinite(pts), np.isfinite(mids) & (pts[:, 1:] > pts[:, :-1])
+    fin_pt[:, 1:] &= pts[:, 1:] != pts[:, :-1]  # a repeated cut is tested once
     rows_pt, rows_mid = np.nonzero(fin_pt)[0], np.nonzero(fin_mid)[0]
     ok = np.asarray(
         predicate(
