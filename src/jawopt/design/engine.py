@@ -31,6 +31,7 @@ from jawopt.closure import METHODS, ClosureResult, form_closure, form_closure_wr
 from jawopt.design.graph import Profile, best_profiles
 from jawopt.design.motion import JawMotion, jaw_motion
 from jawopt.design.segments import (
+    REFINE,
     CandidateSegment,
     JawCandidates,
     vertex_tracks,
@@ -812,7 +813,15 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
                     tip_setback=tip_setback,
                     contacts=contacts,
                     plates=_plates(
-                        part, motion, (x_left, x_right), theta_d, lp, rp, tip_setback, plate_gap
+                        part,
+                        motion,
+                        (x_left, x_right),
+                        theta_d,
+                        lp,
+                        rp,
+                        tip_setback,
+                        plate_gap,
+                        vertices=st.vertices[::REFINE],
                     ),
                     motion=motion,
                     notes=notes,
@@ -854,10 +863,12 @@ def _tip_setback(
     zs = np.linspace(z_lo, z_a, 41)[:-1]
     thetas = np.concatenate([motion.thetas, [theta_d]])
     jaw = np.concatenate([motion.x_right, [x_final]])
-    x_max = part_right_extent(part, thetas, zs)  # (T, Z)
-    need = [((x_max - jaw[:, None]) * h / (z_a - zs)[None, :]).ravel()]
     _, jaw_fine, verts = vertex_tracks(part, motion, +1, vertices=vertices)
     final = rotated_vertices(part, [theta_d])
+    # vertex_tracks' grid holds the motion's own angles every REFINE-th
+    at_samples = np.concatenate([verts[::REFINE], final])
+    x_max = part_right_extent(part, thetas, zs, vertices=at_samples)  # (T, Z)
+    need = [((x_max - jaw[:, None]) * h / (z_a - zs)[None, :]).ravel()]
     for vv, jj in ((verts, jaw_fine[:, None]), (final, np.array([[x_final]]))):
         z = vv[..., 1]
         mask = (z >= z_lo) & (z < z_a)
@@ -878,13 +889,15 @@ def _plates(
     right: Profile,
     tip_setback: float,
     gap: float,
+    vertices=None,
 ) -> tuple[float, float]:
     """Plate positions (jaw frames): behind every module face and ``gap`` clear of the part.
 
     A bare plate is a vertical line at X(θ) + plate; it must stay clear of the part's
-    extreme vertex at every sampled angle and in the final grasp.
+    extreme vertex at every sampled angle and in the final grasp.  ``vertices`` may pass
+    the part's vertices at the motion's angles.
     """
-    verts = rotated_vertices(part, motion.thetas)
+    verts = rotated_vertices(part, motion.thetas) if vertices is None else vertices
     final = rotated_vertices(part, [theta_d])[0]
     left_room = min(
         float(np.min(verts[..., 0].min(axis=1) - motion.x_left)),

@@ -26,6 +26,7 @@ from jawopt.part import Part
 __all__ = [
     "CandidateSegment",
     "JawCandidates",
+    "REFINE",
     "UsableHeights",
     "candidate_segments",
     "facing_edges",
@@ -34,6 +35,7 @@ __all__ = [
     "vertex_tracks",
 ]
 
+REFINE = 16  # vertex tracks' angles per motion step: the motion's angles are every REFINE-th
 _FACE_TOL = 1e-9  # relative to the part's scale: the face may touch the part (flush)
 
 
@@ -79,7 +81,7 @@ def usable_heights(
     x_final: float,
     theta_d: float,
     epsilon: float,
-    refine: int = 16,
+    refine: int = REFINE,
     tracks=None,
 ) -> Intervals:
     """Heights of ``edge`` (at θ_d) where a flush module on the ``side`` jaw never penetrates.
@@ -109,7 +111,7 @@ def usable_heights_many(
     x_final: float,
     theta_d: float,
     epsilon: float,
-    refine: int = 16,
+    refine: int = REFINE,
     tracks=None,
 ) -> list[Intervals]:
     """:func:`usable_heights` of several edges for one jaw, all faces in one array pass
@@ -142,7 +144,7 @@ class UsableHeights:
         x_final: float,
         theta_d: float,
         epsilon: float,
-        refine: int = 16,
+        refine: int = REFINE,
         tracks=None,
     ):
         if tracks is None:
@@ -320,7 +322,7 @@ def _clear(lo: float, hi: float, runs: tuple[np.ndarray, np.ndarray]) -> Interva
     return Intervals.of((lo, hi)).subtract(Intervals.from_spans(zip(*runs, strict=True)))
 
 
-def vertex_tracks(part: Part, motion: JawMotion, side: int, refine: int = 16, vertices=None):
+def vertex_tracks(part: Part, motion: JawMotion, side: int, refine: int = REFINE, vertices=None):
     """The part's vertices and the jaw's position on a grid ``refine`` times finer than the
     motion's samples (the jaw interpolated linearly between samples).
 
