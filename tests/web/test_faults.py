@@ -76,3 +76,49 @@ def test_a_client_that_goes_away_frees_its_worker(server):
     s.close()  # the client hangs up mid-solve (the 32-gon takes several seconds)
     _wait(lambda: not solver.running, timeout=30)
     assert time.monotonic() - t0 < 3.0, time.monotonic() - t0
+
+
+def _pid_of_next_solve(solver, client, body):
+    """Post a design and note the pid of the process that solved it."""
+    seen = []
+    done = threading.Event()
+
+    def watch():
+        while not done.is_set():
+            seen.extend(solver.running)
+            time.sleep(0.002)
+
+    t = threading.Thread(target=watch)
+    t.start()
+    try:
+        r = client.post("/api/design", json={"instance": body, "top": 1})
+    finally:
+        done.set()
+        t.join()
+    return r, set(seen)
+
+
+def test_solver_processes_are_kept_recycled_and_replaced():
+    """A solve runs in a kept process (no start per request); after ``recycle`` solves
+    the process is replaced; a process that times out is killed and the next request
+    gets a new one."""
+    slow_start = json.loads(
+        (ROOT / "instances" / "random-16-gon-seed16.json").read_text(encoding="utf-8")
+    )
+    app = create_app(ServerConfig(workers=1, recycle=2, solve_timeout=60, cache_bytes=0))
+    solver = app.state.solver
+    with TestClient(app) as client:
+        pids = []
+        for _ in range(3):
+            r, seen = _pid_of_next_solve(solver, client, SLOW if not pids else slow_start)
+            assert r.status_code == 200 and len(seen) == 1
+            pids.append(seen.pop())
+        assert pids[0] == pids[1] != pids[2]  # kept for two solves, then replaced
+        solver.timeout = 0.05
+        r = client.post("/api/design", json={"instance": SLOW})
+        assert r.status_code == 504
+        assert not any(p.pid == pids[2] and p.is_alive() for p in solver._idle)
+        solver.timeout = 60
+        r, seen = _pid_of_next_solve(solver, client, slow_start)
+        assert r.status_code == 200 and pids[2] not in seen
+    assert not solver.running and not solver._idle  # all ended with the server

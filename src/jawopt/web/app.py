@@ -54,6 +54,7 @@ class ServerConfig:
     solve_timeout : float, seconds a design may take before the request gets a 504 (its
         process is killed)
     workers : int, solves running at once, each in its own process
+    recycle : int, solves a solver process runs before it is replaced by a fresh one
     max_queue : int, solves waiting beyond those; more get a 503 at once
     cache_bytes : int, memory for recent design results (repeated designs and exports of
         a cached design are not solved again; 0 disables)
@@ -65,6 +66,7 @@ class ServerConfig:
     max_top: int = 20
     solve_timeout: float = 20.0
     workers: int = 2
+    recycle: int = 200
     max_queue: int = 16
     cache_bytes: int = 16 * 2**20
     examples: Path = EXAMPLES
@@ -295,7 +297,10 @@ def _json_bytes(body) -> bytes:
 def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
     """The FastAPI app (OpenAPI schema at /openapi.json, docs at /docs)."""
     solver = SolverPool(
-        concurrent=max(config.workers, 1), queue=config.max_queue, timeout=config.solve_timeout
+        concurrent=max(config.workers, 1),
+        queue=config.max_queue,
+        timeout=config.solve_timeout,
+        recycle=max(config.recycle, 1),
     )
 
     @contextlib.asynccontextmanager
@@ -303,8 +308,7 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
         # the fork server (and its warm-up) starts before the first request is accepted
         await asyncio.get_running_loop().run_in_executor(None, solver.start)
         yield
-        for proc in list(solver.running.values()):  # the solves end with the server
-            proc.kill()
+        solver.close()  # the solver processes end with the server
 
     app = FastAPI(
         title="jawopt",
@@ -377,6 +381,7 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
                 "max_top": config.max_top,
                 "solve_timeout_s": config.solve_timeout,
                 "workers": config.workers,
+                "recycle": config.recycle,
                 "max_queue": config.max_queue,
                 "cache_bytes": config.cache_bytes,
             },

@@ -1,10 +1,14 @@
-"""Solves off the event loop, one process per request, with a time limit.
+"""Solves off the event loop, in solver processes, with a time limit.
 
-Each solve runs in its own process forked from a preloaded fork server (numpy, scipy and
-the engine imported once), so a request that times out, whose client goes away, or whose
-process dies frees exactly its own worker: the process is killed, the other requests carry
-on.  At most ``concurrent`` solves run at once; up to ``queue`` more wait; beyond that the
-server answers 503 at once rather than let requests pile up.
+The solver processes are forked from a preloaded fork server (numpy, scipy and the engine
+imported and warmed once) and kept: each solves one request at a time, so a request does
+not pay for a process start or for warming a fresh process's memory (about 40 ms of CPU a
+design on the reference machine).  A process is replaced after ``recycle`` solves, so
+whatever a solve leaves behind (the engine's bounded caches) cannot grow without end.  A
+request that times out, whose client goes away, or whose process dies frees exactly its
+own process: it is killed, the other requests carry on, and a new process is forked for
+the next request.  At most ``concurrent`` solves run at once; up to ``queue`` more wait;
+beyond that the server answers 503 at once rather than let requests pile up.
 """
 
 from __future__ import annotations
@@ -35,37 +39,84 @@ class SolverFailed(Exception):
     """The solve raised an exception (a bug: its type and message are kept)."""
 
 
-def _child(conn, fn, args) -> None:  # pragma: no cover - runs in the solver process
-    try:
-        conn.send((True, fn(*args)))
-    except BaseException as exc:
-        conn.send((False, f"{type(exc).__name__}: {exc}"))
-    finally:
-        conn.close()
+def _worker(conn) -> None:  # pragma: no cover - runs in the solver process
+    """A solver process: solve each job the pool sends, one at a time, until told to stop
+    (None) or the pool's end of the pipe closes."""
+    while True:
+        try:
+            job = conn.recv()
+        except (EOFError, OSError):
+            return
+        if job is None:
+            return
+        fn, args = job
+        try:
+            conn.send((True, fn(*args)))
+        except BaseException as exc:
+            conn.send((False, f"{type(exc).__name__}: {exc}"))
 
 
 def _noop() -> None:  # pragma: no cover - runs in the solver process
     pass
 
 
-class SolverPool:
-    """Runs ``fn(*args)`` in a fresh process per call (see the module docstring)."""
+class _Worker:
+    """One solver process and the pool's end of its pipe."""
 
-    def __init__(self, concurrent: int = 2, queue: int = 16, timeout: float = 20.0):
+    def __init__(self, ctx):
+        self.conn, child = ctx.Pipe()
+        self.process = ctx.Process(target=_worker, args=(child,), daemon=True)
+        self.process.start()
+        child.close()
+        self.solves = 0
+
+    def stop(self, grace: float = 1.0) -> None:
+        """End the process: asked to stop, killed if it has not within ``grace`` seconds."""
+        try:
+            self.conn.send(None)
+        except OSError:
+            pass
+        self.process.join(timeout=grace)
+        self.kill()
+
+    def kill(self) -> None:
+        if self.process.is_alive():
+            self.process.kill()
+        self.process.join(timeout=5)
+        self.conn.close()
+
+
+class SolverPool:
+    """Runs ``fn(*args)`` in a kept solver process (see the module docstring)."""
+
+    def __init__(
+        self, concurrent: int = 2, queue: int = 16, timeout: float = 20.0, recycle: int = 200
+    ):
         self.concurrent, self.queue, self.timeout = concurrent, queue, timeout
+        self.recycle = recycle
         self._ctx = mp.get_context("forkserver")
         self._ctx.set_forkserver_preload(_PRELOAD)
         self._sem: asyncio.Semaphore | None = None
         self._waiting = 0
-        self.running: dict[int, Any] = {}  # pid -> process, for tests and monitoring
+        self._idle: list[_Worker] = []
+        self.running: dict[int, Any] = {}  # pid -> process while it solves, for tests
 
     def start(self) -> None:
         """Start the fork server now and wait until it is warm (it imports and warms the
-        engine, see :mod:`jawopt.web.warm`, before it forks its first child), instead of
-        at the first request."""
+        engine, see :mod:`jawopt.web.warm`, before it forks its first child), and fork the
+        solver processes, instead of at the first requests."""
         proc = self._ctx.Process(target=_noop, daemon=True)
         proc.start()
         proc.join()
+        while len(self._idle) < self.concurrent:
+            self._idle.append(_Worker(self._ctx))
+
+    def close(self) -> None:
+        """End every solver process (the running ones are killed)."""
+        for proc in list(self.running.values()):
+            proc.kill()
+        while self._idle:
+            self._idle.pop().stop()
 
     async def run(self, fn: Callable[..., Any], *args, disconnected=None) -> Any:
         """The result of ``fn(*args)``; ``disconnected`` (an async callable) is polled and
@@ -89,14 +140,24 @@ class SolverPool:
 
     async def _run_one(self, fn, args, disconnected):
         loop = asyncio.get_running_loop()
-        parent, child = self._ctx.Pipe(duplex=False)
-        proc = self._ctx.Process(target=_child, args=(child, fn, args), daemon=True)
-        await loop.run_in_executor(None, proc.start)
-        child.close()
+        worker = self._idle.pop() if self._idle else None
+        if worker is None or not worker.process.is_alive():
+            if worker is not None:
+                worker.kill()
+            worker = await loop.run_in_executor(None, _Worker, self._ctx)
+        proc, conn = worker.process, worker.conn
         self.running[proc.pid] = proc
+        keep = False
         ready = asyncio.Event()
-        loop.add_reader(parent.fileno(), ready.set)
+        loop.add_reader(conn.fileno(), ready.set)
         try:
+            try:
+                await loop.run_in_executor(None, conn.send, (fn, args))
+            except OSError:
+                raise SolverDied(
+                    "the solver process stopped before it took the request "
+                    f"(exit code {proc.exitcode})"
+                ) from None
             deadline = loop.time() + self.timeout
             while not ready.is_set():
                 left = deadline - loop.time()
@@ -109,19 +170,21 @@ class SolverPool:
                 if disconnected is not None and not ready.is_set() and await disconnected():
                     raise asyncio.CancelledError("the client went away")
             try:
-                ok, value = parent.recv()
-            except EOFError:
+                ok, value = conn.recv()
+            except (EOFError, OSError):
                 proc.join(timeout=5)
                 raise SolverDied(
                     f"the solver process stopped without an answer (exit code {proc.exitcode})"
                 ) from None
+            keep = True
             if not ok:
                 raise SolverFailed(value)
             return value
         finally:
-            loop.remove_reader(parent.fileno())
-            parent.close()
-            if proc.is_alive():
-                proc.kill()
-            await loop.run_in_executor(None, proc.join, 5)
+            loop.remove_reader(conn.fileno())
             self.running.pop(proc.pid, None)
+            worker.solves += 1
+            if keep and proc.is_alive() and worker.solves < self.recycle:
+                self._idle.append(worker)
+            else:  # killed mid-solve, timed out, abandoned, dead, or due for replacement
+                await loop.run_in_executor(None, worker.stop if keep else worker.kill)
