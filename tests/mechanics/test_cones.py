@@ -99,3 +99,14 @@ def test_cone_membership_agrees_with_an_lp_away_from_the_boundary(seed):
                     continue
                 checked += 1
     assert checked > 200
+
+
+def test_large_plans_are_not_kept():
+    """A kept solver process serves many requests: the plans beyond the default options'
+    sizes (C(k, 4) grows as k⁴) are built for the call and not kept."""
+    before = _cramer_plan.cache_info().currsize
+    base, repl, _ = _cramer_plan(40, 4)
+    assert len(base) == 91390 and repl.shape == (91390, 4)
+    assert _cramer_plan.cache_info().currsize == before
+    _cramer_plan(26, 4)
+    assert _cramer_plan.cache_info().currsize <= before + 1

@@ -20,7 +20,6 @@ edge onto e_j is a root of one of these determinants).
 from __future__ import annotations
 
 import functools
-import itertools
 import math
 from collections.abc import Callable
 
@@ -105,12 +104,32 @@ def det(m: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.linalg.det(m)
 
 
-@functools.cache
+def _cached_up_to(limit: int):
+    """Memoise a plan builder f(k, d) for k <= ``limit`` only: the plans of the default
+    design options (at most 27 columns) are kept for the process's life (a kept solver
+    process serves many requests), larger ones — options asking for many modules give
+    C(k, 4) growing as k⁴ — are built for the call and freed with it."""
+
+    def wrap(build):
+        cached = functools.cache(build)
+
+        @functools.wraps(build)
+        def plan(k: int, d: int):
+            return cached(k, d) if k <= limit else build(k, d)
+
+        plan.cache_info, plan.cache_clear = cached.cache_info, cached.cache_clear
+        return plan
+
+    return wrap
+
+
+@_cached_up_to(32)
 def _subsets(k: int, size: int) -> NDArray[np.intp]:
     """Every ``size``-subset of range(k), (C(k, size), size), in
     :func:`itertools.combinations` order: each (size − 1)-subset, in order, extended by
     every larger item in turn.
 
+    >>> import itertools
     >>> bool(np.array_equal(_subsets(5, 3), list(itertools.combinations(range(5), 3))))
     True
     """
@@ -149,7 +168,7 @@ def _drop_each(combos: NDArray[np.intp]) -> NDArray[np.intp]:
     return combos[:, keep]
 
 
-@functools.cache
+@_cached_up_to(33)
 def _minor_plan(ncols: int, d: int) -> tuple[tuple[NDArray[np.intp], NDArray[np.intp]], ...]:
     """Index plans for the minors of every column subset, built up one row at a time.
 
@@ -180,7 +199,7 @@ def subset_dets(a: NDArray[np.float64]) -> NDArray[np.float64]:
     return level
 
 
-@functools.cache
+@_cached_up_to(32)
 def _cramer_plan(k: int, d: int) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.float64]]:
     """For the augmented matrix [columns | b] (k + 1 columns): where each d-subset S of
     the columns sits among the subsets, and where S with its i-th column replaced by b
