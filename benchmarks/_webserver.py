@@ -69,26 +69,40 @@ def _status(pid: int) -> dict[str, str]:
     return out
 
 
-def process_stats(pid: int) -> dict[str, tuple[float, int, int]]:
-    """{name: (RSS MiB, open fds, threads)} of the server and its long-lived children (the
-    solver fork server, the resource tracker); a solve's own short-lived child is a child
-    of the fork server and not counted."""
-    pids = {"server": pid}
+def _children(pid: int) -> list[int]:
+    out = []
     for p in Path("/proc").iterdir():
-        if not p.name.isdigit():
-            continue
+        if p.name.isdigit():
+            try:
+                if int(_status(int(p.name)).get("PPid", -1)) == pid:
+                    out.append(int(p.name))
+            except (OSError, ValueError):
+                continue
+    return sorted(out)
+
+
+def process_stats(pid: int) -> dict[str, tuple[float, int, int]]:
+    """{name: (RSS MiB, open fds, threads)} of the server, its long-lived children (the
+    solver fork server, the resource tracker) and the solver processes (children of the
+    fork server, kept between requests and replaced after a number of solves, so their
+    pids change over a run: "solver 1", "solver 2", … in pid order)."""
+    pids = {"server": pid}
+    for q in _children(pid):
         try:
-            st = _status(int(p.name))
-            if int(st.get("PPid", -1)) == pid:
-                cmd = (p / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
-                name = (
-                    "fork server"
-                    if "forkserver" in cmd
-                    else ("resource tracker" if "resource_tracker" in cmd else f"child {p.name}")
-                )
-                pids[name] = int(p.name)
-        except (OSError, ValueError):
+            cmd = (
+                Path(f"/proc/{q}/cmdline")
+                .read_bytes()
+                .replace(b"\0", b" ")
+                .decode(errors="replace")
+            )
+        except OSError:
             continue
+        if "forkserver" in cmd:
+            pids["fork server"] = q
+            for k, solver in enumerate(_children(q), start=1):
+                pids[f"solver {k}"] = solver
+        else:
+            pids["resource tracker" if "resource_tracker" in cmd else f"child {q}"] = q
     out = {}
     for name, q in pids.items():
         try:

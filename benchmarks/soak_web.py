@@ -5,8 +5,9 @@ Run: .venv/bin/python benchmarks/soak_web.py [--minutes 3] [--clients 8]
 Starts `jawopt serve` on a free loopback port and keeps ``--clients`` threads designing
 generated 8-gons (a new seed per request) for ``--minutes``.  Prints, at the start, every
 minute and at the end, the resident memory, open file descriptors and threads of the
-server and of its long-lived children (the solver fork server; each solve runs in a
-short-lived child of it), and the p50/p95 latency per minute.
+server, of its long-lived children (the solver fork server) and of the solver processes
+(children of the fork server, kept between requests and replaced every 200 solves), and
+the p50/p95 latency per minute.
 """
 
 from __future__ import annotations
