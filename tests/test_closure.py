@@ -18,6 +18,7 @@ from jawopt.closure import (
     form_closure,
     form_closure_batch,
     form_closure_wrench,
+    lp_not_closed_by,
     wrench_matrix,
 )
 
@@ -173,6 +174,54 @@ def test_backends_agree_away_from_the_tolerance_band(seed, m):
             # r/√3 <= hull margin <= r
             assert r.margin / math.sqrt(3) <= hull.margin + 1e-7
             assert hull.margin <= r.margin + 1e-7
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    m=st.integers(4, 16),
+    half=st.booleans(),
+    tries=st.integers(1, 8),
+)
+def test_refutation_without_an_lp_is_the_lp_verdict(seed, m, half, tries):
+    """lp_not_closed_by answers only when the LP says NOT_CLOSED, with the LP's reason
+    and a margin at least the LP's; random sets, half of them squeezed into a half-plane
+    of normals (mostly not closed), refuted with random directions and the axes."""
+    rng = np.random.default_rng(seed)
+    pts, nrm = _random_contacts(seed, m)
+    if half:
+        nrm[:, 1] = np.abs(nrm[:, 1])  # every normal pushes up: nothing holds the part down
+    w = wrench_matrix(pts, nrm)
+    lp = form_closure_wrench(w, method="lp")
+    directions = [*np.vstack([np.eye(3), -np.eye(3)]), *rng.normal(size=(tries, 3))]
+    quick = lp_not_closed_by(w, directions)
+    if quick is not None:
+        assert quick.status is lp.status and quick.reason == lp.reason
+        if lp.status is NOT_CLOSED and np.isfinite(lp.margin) and lp.margin < 0:
+            assert lp.margin <= quick.margin + 1e-6
+    if lp.direction is not None and lp.status is NOT_CLOSED and np.isfinite(lp.margin):
+        # the LP's own certificate refutes the set whenever it leaves room
+        again = lp_not_closed_by(w, [lp.direction])
+        assert again is None or again.status is NOT_CLOSED
+
+
+def test_refutation_needs_room():
+    """A set in form closure is never refuted, whatever the directions; one that is not
+    closed by a clear margin is refuted by a separating direction, and the bound holds."""
+    box = wrench_matrix(
+        [(1, 0), (1, 0.5), (-1, 0), (-1, -0.5), (0, 1), (0.5, 1), (0, -1), (-0.5, -1)],
+        [(-1, 0), (-1, 0), (1, 0), (1, 0), (0, -1), (0, -1), (0, 1), (0, 1)],
+    )
+    assert form_closure_wrench(box).is_closed
+    rng = np.random.default_rng(1)
+    assert lp_not_closed_by(box, [*np.eye(3), *-np.eye(3), *rng.normal(size=(50, 3))]) is None
+    up = wrench_matrix(
+        [(0, 0), (1, 0), (0.5, 0.2), (0.2, 0.7)], [(0, 1), (0.3, 1), (-0.3, 1), (0, 1)]
+    )
+    lp = form_closure_wrench(up)
+    quick = lp_not_closed_by(up, [(0.0, 1.0, 0.0)])
+    assert quick is not None and quick.status is NOT_CLOSED is lp.status
+    assert lp.margin <= quick.margin + 1e-9 and quick.reason == lp.reason
 
 
 def test_regression_inradius_lp_stalled_when_the_origin_is_just_outside():

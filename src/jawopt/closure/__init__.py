@@ -30,7 +30,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from jawopt.closure._hull import closure_hull
-from jawopt.closure._lp import closure_clarabel, closure_cvxpy, inradius_clarabel
+from jawopt.closure._lp import (
+    OUTSIDE_REASON,
+    closure_clarabel,
+    closure_cvxpy,
+    inradius_clarabel,
+    lp_bound_outside,
+)
 from jawopt.closure._result import ClosureResult, ClosureStatus
 from jawopt.closure._wrench import (
     InvalidContactsError,
@@ -49,6 +55,7 @@ __all__ = [
     "form_closure",
     "form_closure_batch",
     "form_closure_wrench",
+    "lp_not_closed_by",
     "wrench_matrix",
 ]
 
@@ -178,6 +185,52 @@ def form_closure_wrench(
     _backend(method)
     w = validate_wrench_matrix(wrenches)
     return _decide(w, method, tol)
+
+
+def lp_not_closed_by(
+    wrenches: ArrayLike,
+    directions: Iterable[ArrayLike],
+    *,
+    tol: Tolerances = DEFAULT_TOLERANCES,
+) -> ClosureResult | None:
+    """The ``"lp"`` backend's verdict on a wrench matrix when it is *not closed* and one of
+    ``directions`` proves it without solving the LP; None when none does.
+
+    A flat set gets the shared verdict (as from :func:`form_closure_wrench`); a nearly
+    flat one (σ_3 <= 1e-4 σ_1 of the centred columns) None.  Otherwise a unit t with
+    tᵀw_k > 0 for every column bounds the balance LP's optimum s* from above
+    (``lp_bound_outside``); a bound below −1000 × ``tol.closure_lp`` (and −1e-6) leaves no
+    doubt — Clarabel's answer is within ~1e-8 of s* — that the LP says NOT_CLOSED.  The
+    result is that verdict with the LP's reason; its ``margin`` is the bound (s* is at
+    most that) and its ``direction`` the separating t.  A search that tests many similar
+    contact sets passes the directions earlier LPs returned: most sets that are not closed
+    are refuted by one of them, or by a coordinate axis.
+
+    >>> W = [[1, 0, 1, 2], [1, 1, 0, 1], [0, 1, 1, 1]]  # all in the open half-space x+y+z > 0
+    >>> lp_not_closed_by(W, [[1, 1, 1]]).status
+    <ClosureStatus.NOT_CLOSED: 'not closed'>
+    """
+    w = validate_wrench_matrix(wrenches)
+    flat = _flat(w, "lp", tol)
+    if flat is not None:
+        return flat
+    if not _surely_solid(w - w.mean(axis=1, keepdims=True), tol):
+        return None  # nearly flat: the LP may find it infeasible and say so in other words
+    need = -max(1e3 * tol.closure_lp, 1e-6)
+    for t in directions:
+        t = np.asarray(t, dtype=float)
+        t = t / np.linalg.norm(t)
+        bound = lp_bound_outside(w, t)
+        if bound < need:
+            return ClosureResult(
+                ClosureStatus.NOT_CLOSED,
+                bound,
+                "lp",
+                3,
+                direction=t,
+                reason=OUTSIDE_REASON,
+            )
+    return None
 
 
 def form_closure(

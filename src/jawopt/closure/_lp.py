@@ -33,8 +33,15 @@ from jawopt.closure._result import ClosureResult, ClosureStatus
 from jawopt.errors import SolverError
 from jawopt.tolerances import Tolerances
 
-__all__ = ["closure_clarabel", "closure_cvxpy", "inradius_clarabel"]
+__all__ = [
+    "OUTSIDE_REASON",
+    "closure_clarabel",
+    "closure_cvxpy",
+    "inradius_clarabel",
+    "lp_bound_outside",
+]
 
+OUTSIDE_REASON = "no positive weights balance the wrenches: the origin is outside their hull"
 _SOLVED = {clarabel.SolverStatus.Solved, clarabel.SolverStatus.AlmostSolved}
 _INFEASIBLE = {clarabel.SolverStatus.PrimalInfeasible, clarabel.SolverStatus.AlmostPrimalInfeasible}
 _SIGNS = np.vstack([np.eye(3), -np.eye(3)])  # the octahedron's vertex directions s_j
@@ -78,8 +85,25 @@ def _verdict(s_star: float, method: str, w, tol: Tolerances, k=None, t=None) -> 
         method,
         3,
         direction=None if t is None else _unit(t, w),
-        reason="no positive weights balance the wrenches: the origin is outside their hull",
+        reason=OUTSIDE_REASON,
     )
+
+
+def lp_bound_outside(w: NDArray[np.float64], t: NDArray[np.float64]) -> float:
+    """An upper bound on the balance LP's optimum s* from a direction t with tᵀw_k > 0 for
+    every column (+inf when t does not separate).
+
+    With a_k = tᵀw_k >= δ > 0 and A = max a_k > δ, every feasible (k, s) has
+    s <= −δ / (A − δ): write k_k = s + r_k with r_k >= 0, so Σ r_k = m (1 − s), and
+    0 = tᵀW k = s Σ a_k + Σ a_k r_k >= s Σ a_k + δ m (1 − s), i.e. s (Σ a_k − δ m) <= −δ m
+    with Σ a_k − δ m <= m (A − δ).  (A = δ puts the columns on a plane that misses the
+    origin: the flatness check decides those first.)
+    """
+    a = t @ w
+    lo, hi = float(a.min()), float(a.max())
+    if not lo > 0 or not hi > lo:
+        return np.inf
+    return -lo / (hi - lo)
 
 
 class _BalanceTemplate:

@@ -27,7 +27,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from jawopt.closure import METHODS, ClosureResult, form_closure, form_closure_wrench, wrench_matrix
+from jawopt.closure import (
+    METHODS,
+    ClosureResult,
+    ClosureStatus,
+    form_closure,
+    form_closure_wrench,
+    lp_not_closed_by,
+    wrench_matrix,
+)
 from jawopt.design.graph import Profile, best_profiles
 from jawopt.design.motion import JawMotion, jaw_motion
 from jawopt.design.segments import (
@@ -694,6 +702,9 @@ class _PassingProfiles:
         return self._passing[k]
 
 
+_AXES = tuple(np.vstack([np.eye(3), -np.eye(3)]))  # wrench-space coordinate axes
+
+
 class _Memo:
     """Answers shared by one design_jaws call: the same left profile recurs for many
     tip heights (each about four times on generated 10-gons), so its final push is
@@ -708,6 +719,7 @@ class _Memo:
         self._pushes: dict[tuple, str] = {}
         self._faces: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
         self._columns: dict[tuple, np.ndarray] = {}
+        self._separating: list[np.ndarray] = []  # the last directions the LP refuted with
 
     def faces(self, profile: Profile) -> tuple[np.ndarray, np.ndarray]:
         """The contacts of one jaw's flush faces (:func:`grasp_contacts` of that jaw alone):
@@ -719,11 +731,24 @@ class _Memo:
 
     def closure(self, left: Profile, right: Profile) -> ClosureResult:
         """Form closure of a pair of profiles: :func:`_closure` of their contacts, from each
-        jaw's wrench columns (a contact's column depends on that contact alone)."""
+        jaw's wrench columns (a contact's column depends on that contact alone).
+
+        With the LP backend a pair that is not closed is refuted without an LP when a
+        coordinate axis or one of the last directions the LP returned separates its
+        wrenches from the origin with room (:func:`lp_not_closed_by`: the LP's verdict and
+        reason; on 16 generated 10-gons 129 of 130 refusals per design)."""
         wl, wr = self._wrenches(left), self._wrenches(right)
         if wl.shape[1] + wr.shape[1] == 0:
             return _closure(self.part, self.contacts(left, right), self.closure_method)
-        return form_closure_wrench(np.hstack([wl, wr]), method=self.closure_method)
+        w = np.hstack([wl, wr])
+        if self.closure_method == "lp":
+            refuted = lp_not_closed_by(w, [*_AXES, *self._separating])
+            if refuted is not None:
+                return refuted
+        result = form_closure_wrench(w, method=self.closure_method)
+        if result.status is ClosureStatus.NOT_CLOSED and result.direction is not None:
+            self._separating = [*self._separating[-7:], np.asarray(result.direction)]
+        return result
 
     def _wrenches(self, profile: Profile) -> np.ndarray:
         key = profile.segments
