@@ -652,10 +652,19 @@ def _left_setup(instance, report, pair, motion, x_left, z_ap, min_h, options, me
             part, motion, theta_d, instance.epsilon, -1, x_left, min_h, vertices
         )
     vertices = left_jaw.vertices
-    lefts = left_jaw.refined()
-    a_mod = next(
-        (s for s in lefts if s.edge == pair.i and s.z_lo - 1e-9 * scale <= z_ap <= s.z_hi), None
-    )
+
+    def pushing_module(segments):
+        return next(
+            (s for s in segments if s.edge == pair.i and s.z_lo - 1e-9 * scale <= z_ap <= s.z_hi),
+            None,
+        )
+
+    # each true segment lies inside one clear at the motion's samples: when none of those
+    # carries the pushing module, no true one does (and nothing needs refining)
+    a_mod = pushing_module(left_jaw.at_samples())
+    if a_mod is not None:
+        lefts = left_jaw.refined()
+        a_mod = pushing_module(lefts)
     if a_mod is None:
         return None, f"the pushing module cannot be flush on e_{pair.i} at z_A′", vertices
     sin_i = abs(edge_at(part, pair.i, theta_d).direction[1])
