@@ -7,9 +7,10 @@ processes, time limit), sends ``--requests`` POST /api/design requests for gener
 10-gons (a different seed each) from ``--clients`` threads, and prints p50/p95 latency and
 throughput.  Target (issue 6): p95 <= 300 ms on the reference machine.
 
-First it prints what the engine alone needs: the CPU time of each design in a fresh
-process forked from a warmed one, as the server runs it (the same instances, ``--engine``
-of them; 0 skips), and the CPU per design that the target allows.  With C closed-loop
+First it prints what the engine alone needs: the CPU time of each design in a process
+forked from a warmed one, one design after another as a kept solver process runs them
+(the same instances, ``--engine`` of them; 0 skips), and the CPU per design that the
+target allows.  With C closed-loop
 clients on W cores a request waits for about C/W − 1 others, so p95 <= 300 ms needs
 roughly 300 ms · W / C of CPU per design (75 ms for 8 clients on 2 cores); the CPU times
 vary less than the loaded latencies on a shared VM.
@@ -62,36 +63,39 @@ def main() -> None:
 
 
 def engine_cpu(bodies, clients: int) -> None:
-    """CPU seconds of each design, as the server runs it — in a fresh process forked from
-    one that imported what the solver's fork server imports (so nothing a request builds
-    outlives it) — against the budget the target allows."""
+    """CPU seconds of each design, as the server runs it — one after another in a solver
+    process forked from one that imported what the solver's fork server imports — against
+    the budget the target allows."""
     import jawopt.web.warm  # noqa: F401  (the fork server's warm-up)
 
     instances = [load_instance_text(b) for b in bodies]
-    cpu = [_forked_cpu(inst) for inst in instances]
-    cpu.sort()
+    cpu = sorted(_forked_cpu(instances))
     cores = len(os.sched_getaffinity(0))
     budget = 0.3 * cores / clients
     print(
-        f"engine alone, {len(cpu)} designs (a fresh process each): CPU mean "
+        f"engine alone, {len(cpu)} designs (in a solver process): CPU mean "
         f"{statistics.mean(cpu) * 1e3:.0f} ms, median {statistics.median(cpu) * 1e3:.0f} ms, "
         f"max {cpu[-1] * 1e3:.0f} ms; p95 <= 300 ms at {clients} clients on {cores} cores "
         f"needs about {budget * 1e3:.0f} ms per design"
     )
 
 
-def _forked_cpu(instance) -> float:
+def _forked_cpu(instances) -> list[float]:
     read, write = os.pipe()
     pid = os.fork()
-    if pid == 0:  # the child: one design, its CPU time to the parent
-        t0 = time.process_time()
-        design_jaws(instance)
-        os.write(write, repr(time.process_time() - t0).encode())
+    if pid == 0:  # the child: the designs in turn, their CPU times to the parent
+        times = []
+        for inst in instances:
+            t0 = time.process_time()
+            design_jaws(inst)
+            times.append(time.process_time() - t0)
+        os.write(write, repr(times).encode())
         os._exit(0)
     os.close(write)
-    os.waitpid(pid, 0)
     with os.fdopen(read) as f:
-        return float(f.read())
+        text = f.read()
+    os.waitpid(pid, 0)
+    return [float(x) for x in text.strip("[]").split(",")]
 
 
 if __name__ == "__main__":
