@@ -350,8 +350,9 @@ def _pair_designs(
     # search the toppling tip's grid on the two best, the spans' centres elsewhere
     searched = _best_samples(instance, report, pair, choices, options, memo, cache)
     widest = max(choices, key=lambda c: (round(c[2][1] - c[2][0], 12), -c[0].z_ap))
-    if grid == 1 and widest[0].z_ap not in cache:
-        _set_left(instance, report, pair, *widest[:2], options, memo, cache)
+    if grid == 1 and widest[0].z_ap not in cache:  # with its sample's first choice's motion
+        first = next(c for c in choices if c[0].z_ap == widest[0].z_ap)
+        _set_left(instance, report, pair, *first[:2], options, memo, cache)
     todo = []
     for sample, z_a, span in choices:
         centre = math.isclose(z_a, 0.5 * (span[0] + span[1]))
