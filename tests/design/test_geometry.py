@@ -154,6 +154,40 @@ def test_pruned_refinement_equals_refining_everywhere(seed):
             assert heights == _refined_everywhere(part, k, side, motion, x_final, theta_d)
 
 
+def test_heights_clear_at_the_samples_contain_the_usable_ones():
+    """The design search bounds profiles by the heights clear at the motion's samples:
+    every usable interval lies inside one of them (to the bit), on random parts, both
+    jaws — and so does every candidate segment inside one clear at the samples."""
+    from jawopt.design.segments import JawCandidates, UsableHeights
+    from jawopt.generate import random_instance
+    from jawopt.mechanics import left_chain, right_chain
+
+    checked = 0
+    for seed in range(10):
+        inst = random_instance(5 + seed, seed=200 + seed)
+        part, theta_d = inst.canonical, inst.theta_d
+        i, j = left_chain(part, 0.0)[0], right_chain(part, 0.0)[-1]
+        lo, hi = edge_at(part, i, 0.0).heights(0.0)
+        motion = jaw_motion(part, i, j, 0.5 * (lo + hi), 0.3 * part.scale, theta_d, theta_d)
+        for side, x_final in ((-1, motion.x_left[-1]), (1, motion.x_right[-1])):
+            edges = facing_edges(part, theta_d, side)
+            heights = UsableHeights(part, edges, side, motion, x_final, theta_d, 0.0)
+            for clear, usable in zip(heights.at_samples(), heights.refined(), strict=True):
+                for a, b in usable:
+                    assert any(c <= a and b <= d for c, d in clear)
+                    checked += 1
+            jaw = JawCandidates(part, motion, theta_d, 0.0, side, x_final, 0.01 * part.scale)
+            for s in jaw.refined():
+                assert any(
+                    t.edge == s.edge
+                    and t.z_lo <= s.z_lo
+                    and s.z_hi <= t.z_hi
+                    and t.length >= s.length
+                    for t in jaw.at_samples()
+                )
+    assert checked >= 10
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_the_right_extent_alone_is_the_slices_x_max(seed):
     from jawopt.design.slices import part_right_extent
