@@ -439,7 +439,6 @@ def _left_bound(instance, report, pair, sample, z_a: float, options):
     rounding and the pushing module's 1e-9 tolerance of height."""
     part, theta_d, scale = report.part, report.theta_d, report.part.scale
     motion = jaw_motion(part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, theta_d)
-    vertices = vertex_tracks(part, motion, -1)[2]
     left_jaw = JawCandidates(
         part,
         motion,
@@ -448,16 +447,24 @@ def _left_bound(instance, report, pair, sample, z_a: float, options):
         -1,
         float(motion.x_left[-1]),
         _min_height(options, scale),
-        vertices,
     )
-    sin_i = abs(edge_at(part, pair.i, theta_d).direction[1])
-    bound = math.fsum(s.length for s in left_jaw.at_samples()) * (1 + 1e-9)
-    return bound + 1e-6 * scale + 2e-9 * scale / sin_i, (motion, left_jaw)
+    return _segments_bound(left_jaw, part, pair.i, theta_d), (motion, left_jaw)
+
+
+def _segments_bound(jaw: JawCandidates, part, edge: int, theta_d: float) -> float:
+    """An upper bound on any profile of ``jaw`` whose required module is part of a
+    candidate segment on ``edge``: the total length of the segments clear at the motion's
+    samples, with slack for rounding and the required module's 1e-9 tolerance of height
+    (1e-9 of the scale, along an edge of slope ``sin``)."""
+    sin = abs(edge_at(part, edge, theta_d).direction[1])
+    total = math.fsum(s.length for s in jaw.at_samples()) * (1 + 1e-9)
+    return total + 1e-6 * part.scale + 2e-9 * part.scale / sin
 
 
 def _set_left(instance, report, pair, sample, z_a, options, memo, cache, prepared=None):
     """Set the left jaw of a sample up into ``cache`` (see :func:`_left_setup`), with the
-    motion of the tip choice (sample, z_A) — or what :func:`_left_bound` computed."""
+    motion of the tip choice (sample, z_A) — or ``prepared``, (motion, left jaw or None),
+    as :func:`_left_bound` or a tip choice's frame computed them."""
     if prepared is None:
         motion = jaw_motion(
             report.part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, report.theta_d
@@ -534,9 +541,7 @@ def _tip_setup(
     motion, x_left, x_right, flush_tip = frame
     ej = edge_at(part, pair.j, theta_d)
     if z_ap not in cache:
-        cache[z_ap] = _left_setup(
-            instance, report, pair, motion, x_left, z_ap, min_h, options, memo
-        )
+        _set_left(instance, report, pair, sample, z_a, options, memo, cache, (motion, None))
     left_profiles, why, vertices = cache[z_ap]
     if left_profiles is None:
         return None, why
@@ -632,9 +637,7 @@ def _tip_bound(instance, report, pair: PairFeasibility, sample, z_a: float, opti
         _min_height(options, scale),
         left[2],
     )
-    sin_j = abs(edge_at(part, pair.j, report.theta_d).direction[1])
-    right = math.fsum(s.length for s in right_jaw.at_samples()) * (1 + 1e-9)
-    right += 1e-6 * scale + 2e-9 * scale / sin_j
+    right = _segments_bound(right_jaw, part, pair.j, report.theta_d)
     return left[0][0].length + right, (frame, right_jaw)
 
 
@@ -648,10 +651,7 @@ def _left_setup(instance, report, pair, motion, x_left, z_ap, min_h, options, me
     ``left_jaw``: the left :class:`JawCandidates` of this motion, when already built."""
     part, theta_d, scale = report.part, report.theta_d, report.part.scale
     if left_jaw is None:
-        _, _, vertices = vertex_tracks(part, motion, -1)
-        left_jaw = JawCandidates(
-            part, motion, theta_d, instance.epsilon, -1, x_left, min_h, vertices
-        )
+        left_jaw = JawCandidates(part, motion, theta_d, instance.epsilon, -1, x_left, min_h)
     vertices = left_jaw.vertices
 
     def pushing_module(segments):
