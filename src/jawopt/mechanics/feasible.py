@@ -531,12 +531,7 @@ def _height_samples(
     corners = sorted({(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])})
     limit = max(theta_d, tt) + math.radians(1)
     rest_fn = _BACKENDS[options.backend][4]
-    # the tip set-ups every evaluation uses: the worst case (largest jaw friction) for the
-    # wedge and pinch sets, one per sampled jaw friction for rolling; built once
-    setups = (
-        [TipPair(part, i, j, mu_s_max, mus[-1]) for i, j in tips],
-        [[TipPair(part, i, j, mu_s_max, mt) for i, j in tips] for mt in mus],
-    )
+    setups = _tip_setups(part, tips, mu_s_max, mus)  # built once for every evaluation
     feasible_many = functools.partial(
         _feasible_sets, part, tuple(tips), epsilon, mu_s_max, tuple(mus), options, setups=setups
     )
@@ -641,6 +636,16 @@ def _height_samples(
     return tuple(results[n] for n in range(len(z_aps)))
 
 
+def _tip_setups(part, tips, mu_s_max, mus):
+    """The tip set-ups the height sets use: per tip pair the worst case (largest jaw
+    friction) for the wedge and pinch sets, and per sampled jaw friction and tip pair one
+    for rolling."""
+    return (
+        [TipPair(part, i, j, mu_s_max, mus[-1]) for i, j in tips],
+        [[TipPair(part, i, j, mu_s_max, mt) for i, j in tips] for mt in mus],
+    )
+
+
 # the grid's angles per batched call, in order (the last block takes the rest)
 _GRID_BLOCKS = (4, 8, 10**9)
 
@@ -655,20 +660,14 @@ def _feasible_sets(
     entries after the first where its running intersection is empty are left out of
     the wedge and pinch sets, the costly part (their result is that of the edge and
     rolling checks alone, which the caller never reads past the empty one).  ``setups``
-    passes the tip set-ups built once by the caller: (per tip pair at the largest jaw
-    friction, per sampled jaw friction and tip pair).
+    passes :func:`_tip_setups`, built once by the caller.
     """
     roll_fn, wedge_fn, pinch_fn = _BACKENDS[options.backend][:3]
     thetas = np.asarray(thetas, dtype=float)
     zs = np.asarray(zs, dtype=float)
     which = np.asarray(which, dtype=np.intp)
     count = len(thetas)
-    if setups is None:
-        setups = (
-            [TipPair(part, i, j, mu_s_max, mus[-1]) for i, j in tips],
-            [[TipPair(part, i, j, mu_s_max, mt) for i, j in tips] for mt in mus],
-        )
-    worst, rolls = setups
+    worst, rolls = _tip_setups(part, tips, mu_s_max, mus) if setups is None else setups
     # every sampled jaw friction in one evaluation: the rows once per value
     flat = roll_fn(
         [row[q] for row in rolls for q in which], np.tile(thetas, len(mus)), np.tile(zs, len(mus))
