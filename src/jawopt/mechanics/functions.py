@@ -316,12 +316,18 @@ def _breakpoints(pair: TipPair, f: _Frames) -> NDArray[np.float64]:
     return np.column_stack([x0, k1, k2])
 
 
-def _sample_columns(f: _Frames, degree: int, build) -> tuple[NDArray[np.float64], NDArray]:
-    """Columns of every frame at degree + 1 heights from lo to hi: (V, P, d, k)."""
+def _sample_heights(f: _Frames, degree: int) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+    """(frame, height) of degree + 1 equally spaced heights from lo to hi of every frame,
+    frame by frame: (V (P,), V (P,)) flattened."""
     x = np.linspace(0.0, 1.0, degree + 1)
     v = np.repeat(np.arange(f.count), degree + 1)
     z = (f.lo[:, None] + x[None, :] * (f.hi - f.lo)[:, None]).ravel()
-    cols = build(v, z)
+    return v, z
+
+
+def _sample_columns(f: _Frames, degree: int, build) -> tuple[NDArray[np.float64], NDArray]:
+    """Columns of every frame at degree + 1 heights from lo to hi: (V, P, d, k)."""
+    cols = build(*_sample_heights(f, degree))
     return cols.reshape(f.count, degree + 1, *cols.shape[1:])
 
 
@@ -394,9 +400,7 @@ def rolling_sets_rows(pairs, thetas, z_ap) -> list[Intervals]:
     # block m of the rows is sign pair m for every frame
     count = f.count
     signs = np.array([(sp, sa) for sp in (-1.0, 1.0) for sa in (-1.0, 1.0)])
-    v = np.tile(np.repeat(np.arange(count), 2), len(signs))  # two heights per frame
-    x = np.array([0.0, 1.0])
-    z = np.tile((f.lo[:, None] + x[None, :] * (f.hi - f.lo)[:, None]).ravel(), len(signs))
+    v, z = (np.tile(a, len(signs)) for a in _sample_heights(f, 1))  # two heights a frame
     sp, sa = (np.repeat(signs[:, m], 2 * count) for m in (0, 1))
     cols = _columns(pair, f, v, z, sp, sa, f.sigma_ap[v])[:, :, _SLIDING]
     roots = critical_values(
