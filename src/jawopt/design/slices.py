@@ -69,42 +69,46 @@ def part_right_extent(
     ti, ki = np.nonzero(near)  # ordered by angle
     if ti.size == 0:
         return out
-    ax, az = v[ti, ki, 0][:, None], v[ti, ki, 1][:, None]
-    bx, bz = v[ti, nxt[ki], 0][:, None], v[ti, nxt[ki], 1][:, None]
-    dz = bz - az
-    steep = np.abs(dz) > eps
-    t = (z[None, :] - az) / np.where(steep, dz, 1.0)
-    lo, hi = np.minimum(az, bz), np.maximum(az, bz)
-    crosses = (z[None, :] >= lo) & (z[None, :] <= hi) & steep
-    x = ax + t * (bx - ax)
-    flat = ~steep & (np.abs(z[None, :] - az) <= eps)
-    vals = np.where(flat, np.maximum(ax, bx), np.where(crosses, x, -np.inf))
+    a, b = v[ti, ki][:, None, :], v[ti, nxt[ki]][:, None, :]  # (P, 1, 2): one edge per row
+    vals = _extent(*_edge_crossings(a, b, z[None, :], eps), lower=False)  # (P, Z)
     first = np.flatnonzero(np.concatenate([[True], ti[1:] != ti[:-1]]))
     out[ti[first]] = np.maximum.reduceat(vals, first, axis=0)
     return out
 
 
 def _crossings(part, thetas, heights, vertices):
-    """Per angle, edge and height: the edges' end x, where they cross the height, their x
-    there, and which are (nearly) horizontal at that height."""
+    """Per angle, edge and height: :func:`_edge_crossings` of every edge of the part."""
     v = rotated_vertices(part, thetas) if vertices is None else vertices  # (T, n, 2)
-    a, b = v, np.roll(v, -1, axis=1)
     z = np.asarray(heights, dtype=float)[None, None, :]  # (1, 1, Z)
-    az, bz = a[..., 1:2], b[..., 1:2]  # (T, n, 1)
+    return _edge_crossings(
+        v[:, :, None, :], np.roll(v, -1, axis=1)[:, :, None, :], z, 1e-12 * part.scale
+    )
+
+
+def _edge_crossings(a, b, z, eps: float):
+    """For edges from a to b (..., 2) and heights z (broadcast against a[..., 0]): the
+    edges' end x, where they cross the height, their x there, and which are horizontal
+    (|Δz| <= ``eps``) at that height."""
+    ax, az, bx, bz = a[..., 0], a[..., 1], b[..., 0], b[..., 1]
     dz = bz - az
-    eps = 1e-12 * part.scale  # edges flatter than this count as horizontal
     steep = np.abs(dz) > eps
     t = (z - az) / np.where(steep, dz, 1.0)
     lo, hi = np.minimum(az, bz), np.maximum(az, bz)
     crosses = (z >= lo) & (z <= hi) & steep
-    x = a[..., 0:1] + t * (b[..., 0:1] - a[..., 0:1])
+    x = ax + t * (bx - ax)
     flat = ~steep & (np.abs(z - az) <= eps)
-    return a[..., 0:1], b[..., 0:1], crosses, x, flat
+    return ax, bx, crosses, x, flat
+
+
+def _extent(ax, bx, crosses, x, flat, *, lower: bool) -> NDArray[np.float64]:
+    """Each edge's lowest (or highest) x at each height: its crossing, both ends of a
+    (nearly) horizontal edge at the height, ±inf where it misses."""
+    if lower:
+        return np.where(flat, np.minimum(ax, bx), np.where(crosses, x, np.inf))
+    return np.where(flat, np.maximum(ax, bx), np.where(crosses, x, -np.inf))
 
 
 def _side(ax, bx, crosses, x, flat, *, lower: bool) -> NDArray[np.float64]:
-    """The lowest (or highest) x at each angle and height; (nearly) horizontal edges at the
-    height contribute both end points."""
-    if lower:
-        return np.where(flat, np.minimum(ax, bx), np.where(crosses, x, np.inf)).min(axis=1)
-    return np.where(flat, np.maximum(ax, bx), np.where(crosses, x, -np.inf)).max(axis=1)
+    """The lowest (or highest) x at each angle and height over the edges (axis 1)."""
+    vals = _extent(ax, bx, crosses, x, flat, lower=lower)
+    return vals.min(axis=1) if lower else vals.max(axis=1)
