@@ -133,20 +133,28 @@ def _refined_everywhere(part, edge, side, motion, x_final, theta_d, refine=16):
     return Intervals.of((lo, hi)).subtract(Intervals.from_spans(spans))
 
 
+def _random_motion(n: int, seed: int):
+    """A generated n-gon (placed), its θ_d, and the jaw motion for tips on its first left
+    and last right edge (pushing tip mid-edge, toppling tip at 0.3 of the part's size)."""
+    from jawopt.generate import random_instance
+    from jawopt.mechanics import left_chain, right_chain
+
+    inst = random_instance(n, seed=seed)
+    part, theta_d = inst.canonical, inst.theta_d
+    i, j = left_chain(part, 0.0)[0], right_chain(part, 0.0)[-1]
+    lo, hi = edge_at(part, i, 0.0).heights(0.0)
+    motion = jaw_motion(part, i, j, 0.5 * (lo + hi), 0.3 * part.scale, theta_d, theta_d)
+    return part, theta_d, motion
+
+
 @pytest.mark.parametrize("seed", range(6))
 def test_pruned_refinement_equals_refining_everywhere(seed):
     """The bounds that skip refined angles and edges are sound, and all faces of a jaw at
     once answer what each face alone does: the usable heights equal a brute force over
     every part edge at every refined angle, one face at a time, on random parts, both jaws."""
     from jawopt.design.segments import usable_heights_many
-    from jawopt.generate import random_instance
-    from jawopt.mechanics import left_chain, right_chain
 
-    inst = random_instance(7 + seed, seed=100 + seed)
-    part, theta_d = inst.canonical, inst.theta_d
-    i, j = left_chain(part, 0.0)[0], right_chain(part, 0.0)[-1]
-    lo, hi = edge_at(part, i, 0.0).heights(0.0)
-    motion = jaw_motion(part, i, j, 0.5 * (lo + hi), 0.3 * part.scale, theta_d, theta_d)
+    part, theta_d, motion = _random_motion(7 + seed, 100 + seed)
     for side, x_final in ((-1, motion.x_left[-1]), (1, motion.x_right[-1])):
         edges = facing_edges(part, theta_d, side)
         got = usable_heights_many(part, edges, side, motion, x_final, theta_d, 0.0)
@@ -159,16 +167,10 @@ def test_heights_clear_at_the_samples_contain_the_usable_ones():
     every usable interval lies inside one of them (to the bit), on random parts, both
     jaws — and so does every candidate segment inside one clear at the samples."""
     from jawopt.design.segments import JawCandidates, UsableHeights
-    from jawopt.generate import random_instance
-    from jawopt.mechanics import left_chain, right_chain
 
     checked = 0
     for seed in range(10):
-        inst = random_instance(5 + seed, seed=200 + seed)
-        part, theta_d = inst.canonical, inst.theta_d
-        i, j = left_chain(part, 0.0)[0], right_chain(part, 0.0)[-1]
-        lo, hi = edge_at(part, i, 0.0).heights(0.0)
-        motion = jaw_motion(part, i, j, 0.5 * (lo + hi), 0.3 * part.scale, theta_d, theta_d)
+        part, theta_d, motion = _random_motion(5 + seed, 200 + seed)
         for side, x_final in ((-1, motion.x_left[-1]), (1, motion.x_right[-1])):
             edges = facing_edges(part, theta_d, side)
             heights = UsableHeights(part, edges, side, motion, x_final, theta_d, 0.0)
