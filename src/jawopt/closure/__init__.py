@@ -35,7 +35,7 @@ from jawopt.closure._lp import (
     closure_clarabel,
     closure_cvxpy,
     inradius_clarabel,
-    lp_bound_outside,
+    lp_bounds_outside,
 )
 from jawopt.closure._result import ClosureResult, ClosureStatus
 from jawopt.closure._wrench import (
@@ -199,7 +199,7 @@ def lp_not_closed_by(
     A flat set gets the shared verdict (as from :func:`form_closure_wrench`); a nearly
     flat one (σ_3 <= 1e-4 σ_1 of the centred columns) None.  Otherwise a unit t with
     tᵀw_k > 0 for every column bounds the balance LP's optimum s* from above
-    (``lp_bound_outside``); a bound below −1000 × ``tol.closure_lp`` (and −1e-6) leaves no
+    (``lp_bounds_outside``); a bound below −1000 × ``tol.closure_lp`` (and −1e-6) leaves no
     doubt — Clarabel's answer is within ~1e-8 of s* — that the LP says NOT_CLOSED.  The
     result is that verdict with the LP's reason; its ``margin`` is the bound (s* is at
     most that) and its ``direction`` the separating t.  A search that tests many similar
@@ -211,26 +211,28 @@ def lp_not_closed_by(
     <ClosureStatus.NOT_CLOSED: 'not closed'>
     """
     w = validate_wrench_matrix(wrenches)
-    flat = _flat(w, "lp", tol)
-    if flat is not None:
-        return flat
-    if not _surely_solid(w - w.mean(axis=1, keepdims=True), tol):
-        return None  # nearly flat: the LP may find it infeasible and say so in other words
-    need = -max(1e3 * tol.closure_lp, 1e-6)
-    for t in directions:
-        t = np.asarray(t, dtype=float)
-        t = t / np.linalg.norm(t)
-        bound = lp_bound_outside(w, t)
-        if bound < need:
-            return ClosureResult(
-                ClosureStatus.NOT_CLOSED,
-                bound,
-                "lp",
-                3,
-                direction=t,
-                reason=OUTSIDE_REASON,
-            )
-    return None
+    m = w.shape[1]
+    if not (m >= 4 and _surely_solid(w - w.sum(axis=1, keepdims=True) / m, tol)):
+        # the shared verdict of a flat set; None for a nearly flat one: the LP may find
+        # it infeasible and say so in other words
+        return _flat(w, "lp", tol)
+    if not isinstance(directions, np.ndarray):
+        directions = list(directions)
+    t = np.asarray(directions, dtype=float).reshape(-1, 3)
+    t = t / np.linalg.norm(t, axis=1, keepdims=True)
+    bound = lp_bounds_outside(w, t)
+    hits = np.flatnonzero(bound < -max(1e3 * tol.closure_lp, 1e-6))
+    if not hits.size:
+        return None
+    k = int(hits[0])
+    return ClosureResult(
+        ClosureStatus.NOT_CLOSED,
+        float(bound[k]),
+        "lp",
+        3,
+        direction=t[k],
+        reason=OUTSIDE_REASON,
+    )
 
 
 def form_closure(

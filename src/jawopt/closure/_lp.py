@@ -38,7 +38,7 @@ __all__ = [
     "closure_clarabel",
     "closure_cvxpy",
     "inradius_clarabel",
-    "lp_bound_outside",
+    "lp_bounds_outside",
 ]
 
 OUTSIDE_REASON = "no positive weights balance the wrenches: the origin is outside their hull"
@@ -89,9 +89,9 @@ def _verdict(s_star: float, method: str, w, tol: Tolerances, k=None, t=None) -> 
     )
 
 
-def lp_bound_outside(w: NDArray[np.float64], t: NDArray[np.float64]) -> float:
-    """An upper bound on the balance LP's optimum s* from a direction t with tᵀw_k > 0 for
-    every column (+inf when t does not separate).
+def lp_bounds_outside(w: NDArray[np.float64], t: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Upper bounds on the balance LP's optimum s*, one from each row t of ``t`` (k, 3)
+    with tᵀw_k > 0 for every column (+inf for a row that does not separate).
 
     With a_k = tᵀw_k >= δ > 0 and A = max a_k > δ, every feasible (k, s) has
     s <= −δ / (A − δ): write k_k = s + r_k with r_k >= 0, so Σ r_k = m (1 − s), and
@@ -100,10 +100,9 @@ def lp_bound_outside(w: NDArray[np.float64], t: NDArray[np.float64]) -> float:
     origin: the flatness check decides those first.)
     """
     a = t @ w
-    lo, hi = float(a.min()), float(a.max())
-    if not lo > 0 or not hi > lo:
-        return np.inf
-    return -lo / (hi - lo)
+    lo, hi = a.min(axis=1), a.max(axis=1)
+    ok = (lo > 0) & (hi > lo)
+    return np.where(ok, -lo / np.where(ok, hi - lo, 1.0), np.inf)
 
 
 class _BalanceTemplate:

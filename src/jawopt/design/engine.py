@@ -712,7 +712,7 @@ class _PassingProfiles:
         return self._passing[k]
 
 
-_AXES = tuple(np.vstack([np.eye(3), -np.eye(3)]))  # wrench-space coordinate axes
+_AXES = np.vstack([np.eye(3), -np.eye(3)])  # wrench-space coordinate axes
 
 
 class _Memo:
@@ -729,7 +729,8 @@ class _Memo:
         self._pushes: dict[tuple, str] = {}
         self._faces: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
         self._columns: dict[tuple, np.ndarray] = {}
-        self._separating: list[np.ndarray] = []  # the last directions the LP refuted with
+        # the axes and the last directions the LP refuted with (unit rows)
+        self._directions = _AXES
 
     def faces(self, profile: Profile) -> tuple[np.ndarray, np.ndarray]:
         """The contacts of one jaw's flush faces (:func:`grasp_contacts` of that jaw alone):
@@ -752,12 +753,13 @@ class _Memo:
             return _closure(self.part, self.contacts(left, right), self.closure_method)
         w = np.hstack([wl, wr])
         if self.closure_method == "lp":
-            refuted = lp_not_closed_by(w, [*_AXES, *self._separating])
+            refuted = lp_not_closed_by(w, self._directions)
             if refuted is not None:
                 return refuted
         result = form_closure_wrench(w, method=self.closure_method)
         if result.status is ClosureStatus.NOT_CLOSED and result.direction is not None:
-            self._separating = [*self._separating[-7:], np.asarray(result.direction)]
+            last = self._directions[len(_AXES) :][-7:]
+            self._directions = np.vstack([_AXES, last, np.asarray(result.direction)])
         return result
 
     def _wrenches(self, profile: Profile) -> np.ndarray:
