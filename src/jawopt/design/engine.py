@@ -814,11 +814,7 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
             "rigid-body simulation finds such vertex-on-vertex pushes fragile; a clearance "
             "ε > 0 keeps the tip on the edge",
         )
-    tip_setback = 0.0
-    if tip_kind == "dedicated":
-        tip_setback = _tip_setback(
-            part, motion, x_right, theta_d, st.tip_z_lo, z_a, vertices=st.vertices
-        )
+    tip_setback = None  # computed at the first design found (most choices find none)
     left_profiles, right_profiles = st.left_profiles, st.right_profiles
     out = []
     tried = 0
@@ -832,6 +828,12 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
         closure = memo.closure(lp, rp)
         last_closure = closure
         if closure.is_closed:
+            if tip_setback is None:
+                tip_setback = 0.0
+                if tip_kind == "dedicated":
+                    tip_setback = _tip_setback(
+                        part, motion, x_right, theta_d, st.tip_z_lo, z_a, vertices=st.vertices
+                    )
             contacts = memo.contacts(lp, rp)
             out.append(
                 Design(
