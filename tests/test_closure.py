@@ -224,6 +224,23 @@ def test_refutation_needs_room():
     assert lp.margin <= quick.margin + 1e-9 and quick.reason == lp.reason
 
 
+def test_refutation_takes_the_first_direction_that_proves_it():
+    """The directions are tried in their order (as an array, a list or a generator, the
+    same answer); the first that proves the verdict gives its direction and bound; none,
+    or an empty list, gives None."""
+    up = wrench_matrix(
+        [(0, 0), (1, 0), (0.5, 0.2), (0.2, 0.7)], [(0, 1), (0.3, 1), (-0.3, 1), (0, 1)]
+    )
+    dirs = np.array([(1.0, 0.0, 0.0), (0.0, 2.0, 0.0), (0.0, 1.0, 0.1)])
+    answers = [lp_not_closed_by(up, d) for d in (dirs, list(dirs), (t for t in dirs))]
+    for quick in answers:
+        assert quick is not None and quick.status is NOT_CLOSED
+        assert np.array_equal(quick.direction, (0.0, 1.0, 0.0))  # the second, made unit
+        assert quick.margin == answers[0].margin < 0
+    assert lp_not_closed_by(up, dirs[:1]) is None
+    assert lp_not_closed_by(up, []) is None
+
+
 def test_regression_inradius_lp_stalled_when_the_origin_is_just_outside():
     """Found by the agreement test above: the origin 2.2e-5 outside the hull made the
     inradius LP (infeasible by a hair) stop at Clarabel's iteration limit, a SolverError;
