@@ -122,3 +122,46 @@ def test_solver_processes_are_kept_recycled_and_replaced():
         r, seen = _pid_of_next_solve(solver, client, slow_start)
         assert r.status_code == 200 and pids[2] not in seen
     assert not solver.running and not solver._idle  # all ended with the server
+
+
+def test_a_solve_goes_to_the_idle_process_that_last_solved_its_instance():
+    """Two solves started together take one process each; afterwards each affinity finds
+    its own process again (the last idle one would serve both), one without an affinity
+    takes any, and a busy process is never waited for."""
+    import asyncio
+
+    from jawopt.web.solver import SolverPool
+
+    pool = SolverPool(concurrent=2)
+    pool.start()
+
+    async def scenario():
+        a, b = await asyncio.gather(
+            pool.run(os.getpid, affinity="a"), pool.run(os.getpid, affinity="b")
+        )
+        assert a != b
+        again = [await pool.run(os.getpid, affinity=k) for k in ("b", "a", "a", "b")]
+        assert again == [b, a, a, b]
+        assert await pool.run(os.getpid) in (a, b)
+        slow = asyncio.ensure_future(pool.run(time.sleep, 0.5, affinity="a"))
+        await asyncio.sleep(0.1)  # "a"'s process is busy: another one answers at once
+        assert await pool.run(os.getpid, affinity="a") == b
+        await slow
+
+    failed = []
+
+    def in_own_loop():  # an earlier test may leave an event loop running in this thread
+        try:
+            asyncio.run(scenario())
+        except BaseException as exc:  # re-raised below, in the test's thread
+            failed.append(exc)
+
+    try:
+        t = threading.Thread(target=in_own_loop)
+        t.start()
+        t.join(timeout=60)
+    finally:
+        pool.close()
+    assert not t.is_alive()
+    if failed:
+        raise failed[0]

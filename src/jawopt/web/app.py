@@ -33,7 +33,7 @@ from jawopt.errors import (
     UnstablePoseError,
 )
 from jawopt.io import load_instance_text
-from jawopt.web.cache import CachedResult, ResultCache, request_key
+from jawopt.web.cache import CachedResult, ResultCache, instance_key, request_key
 from jawopt.web.solver import SolverBusy, SolverDied, SolverFailed, SolverPool, SolverTimeout
 
 __all__ = ["ServerConfig", "create_app"]
@@ -321,10 +321,14 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
     cache = ResultCache(config.cache_bytes)
     app.state.cache = cache
 
-    async def solve(request: Request, what: str, fn, *args):
-        """Run a solve in its own process; the limits become 503/504 answers in words."""
+    async def solve(request: Request, what: str, fn, *args, instance=None):
+        """Run a solve in a solver process — of ``instance`` (a document), the one that
+        last solved it when that one is idle; the limits become 503/504 answers in words."""
+        affinity = None if instance is None else instance_key(instance)
         try:
-            return await solver.run(fn, *args, disconnected=request.is_disconnected)
+            return await solver.run(
+                fn, *args, disconnected=request.is_disconnected, affinity=affinity
+            )
         except SolverBusy as exc:
             raise ApiError(503, what, f"{what}: the server is busy: {exc}") from None
         except SolverTimeout:
@@ -427,7 +431,14 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
         item = cache.get(key)
         if item is None or not item.response:  # (an export keeps the result alone)
             item = await solve(
-                request, "design", _solve, req.instance, req.top, req.closure, req.options
+                request,
+                "design",
+                _solve,
+                req.instance,
+                req.top,
+                req.closure,
+                req.options,
+                instance=req.instance,
             )
             cache.put(key, item)
         return Response(content=item.response, media_type="application/json")
@@ -455,6 +466,7 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
                 req.options,
                 req.design,
                 req.format,
+                instance=req.instance,
             )
             cache.put(key, CachedResult(b"", saved))
         if isinstance(data, str):

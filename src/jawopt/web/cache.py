@@ -20,18 +20,23 @@ from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["CachedResult", "ResultCache", "request_key"]
+__all__ = ["CachedResult", "ResultCache", "instance_key", "request_key"]
 
 
 def request_key(doc: dict[str, Any], top: int, closure: str, options: dict[str, Any]) -> str:
     """The cache key of a design request: equal for requests that must give equal results
     (key order and whitespace do not matter; every value does)."""
-    text = json.dumps(
-        {"instance": doc, "top": top, "closure": closure, "options": options},
-        sort_keys=True,
-        separators=(",", ":"),
-        allow_nan=False,
-    )
+    return _digest({"instance": doc, "top": top, "closure": closure, "options": options})
+
+
+def instance_key(doc: dict[str, Any]) -> str:
+    """A digest of an instance document alone (as :func:`request_key` sees it): requests
+    for the same instance with other options share it."""
+    return _digest(doc)
+
+
+def _digest(obj) -> str:
+    text = json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
