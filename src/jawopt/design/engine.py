@@ -412,7 +412,9 @@ def _best_samples(instance, report, pair, choices, options, memo, cache) -> set[
         first.setdefault(sample.z_ap, (sample, z_a))
     order = {z: n for n, z in enumerate(first)}
     prepared = {
-        z: _left_bound(instance, report, pair, *first[z], options) for z in first if z not in cache
+        z: _left_bound(instance, report, pair, *first[z], options, memo)
+        for z in first
+        if z not in cache
     }
 
     def key(z):
@@ -433,7 +435,7 @@ def _best_samples(instance, report, pair, choices, options, memo, cache) -> set[
         _set_left(instance, report, pair, *first[z], options, memo, cache, prepared[z][1])
 
 
-def _left_bound(instance, report, pair, sample, z_a: float, options):
+def _left_bound(instance, report, pair, sample, z_a: float, options, memo):
     """(An upper bound on the sample's best left profile, (motion, left jaw)): the total
     length of the left candidate segments clear at the motion's samples, with slack for
     rounding and the pushing module's 1e-9 tolerance of height."""
@@ -447,7 +449,9 @@ def _left_bound(instance, report, pair, sample, z_a: float, options):
         -1,
         float(motion.x_left[-1]),
         _min_height(options, scale),
+        memo.vertices(motion),
     )
+    memo.keep_vertices(motion, left_jaw.vertices)
     return _segments_bound(left_jaw, part, pair.i, theta_d), (motion, left_jaw)
 
 
@@ -651,7 +655,10 @@ def _left_setup(instance, report, pair, motion, x_left, z_ap, min_h, options, me
     ``left_jaw``: the left :class:`JawCandidates` of this motion, when already built."""
     part, theta_d, scale = report.part, report.theta_d, report.part.scale
     if left_jaw is None:
-        left_jaw = JawCandidates(part, motion, theta_d, instance.epsilon, -1, x_left, min_h)
+        left_jaw = JawCandidates(
+            part, motion, theta_d, instance.epsilon, -1, x_left, min_h, memo.vertices(motion)
+        )
+        memo.keep_vertices(motion, left_jaw.vertices)
     vertices = left_jaw.vertices
 
     def pushing_module(segments):
@@ -729,8 +736,19 @@ class _Memo:
         self._pushes: dict[tuple, str] = {}
         self._faces: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
         self._columns: dict[tuple, np.ndarray] = {}
+        self._vertices: dict[bytes, np.ndarray] = {}
         # the axes and the last directions the LP refuted with (unit rows)
         self._directions = _AXES
+
+    def vertices(self, motion: JawMotion) -> np.ndarray | None:
+        """The part's vertices over the refined angles of a motion with these angles
+        (:func:`vertex_tracks`; they depend on the angles alone), when known: the left
+        jaws of a pair's z_A′ samples and tip choices mostly share their angles (on 16
+        generated 10-gons 199 jaws had 35 distinct grids)."""
+        return self._vertices.get(motion.thetas.tobytes())
+
+    def keep_vertices(self, motion: JawMotion, vertices: np.ndarray) -> None:
+        self._vertices.setdefault(motion.thetas.tobytes(), vertices)
 
     def faces(self, profile: Profile) -> tuple[np.ndarray, np.ndarray]:
         """The contacts of one jaw's flush faces (:func:`grasp_contacts` of that jaw alone):
