@@ -370,7 +370,7 @@ def _pair_designs(
     # and the reasons are those of setting every choice up first.
     heap, prepared = [], {}
     for n, (sample, z_a, _) in enumerate(todo):
-        bound, prepared[n] = _tip_bound(instance, report, pair, sample, z_a, options, cache)
+        bound, prepared[n] = _tip_bound(instance, report, pair, sample, z_a, options, cache, memo)
         heap.append((-bound, n, None))
     heapq.heapify(heap)
     designs: list[Design] = []
@@ -440,7 +440,7 @@ def _left_bound(instance, report, pair, sample, z_a: float, options, memo):
     length of the left candidate segments clear at the motion's samples, with slack for
     rounding and the pushing module's 1e-9 tolerance of height."""
     part, theta_d, scale = report.part, report.theta_d, report.part.scale
-    motion = jaw_motion(part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, theta_d)
+    motion = memo.motion(pair, sample, z_a)
     left_jaw = JawCandidates(
         part,
         motion,
@@ -470,9 +470,7 @@ def _set_left(instance, report, pair, sample, z_a, options, memo, cache, prepare
     motion of the tip choice (sample, z_A) — or ``prepared``, (motion, left jaw or None),
     as :func:`_left_bound` or a tip choice's frame computed them."""
     if prepared is None:
-        motion = jaw_motion(
-            report.part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, report.theta_d
-        )
+        motion = memo.motion(pair, sample, z_a)
         left_jaw = None
     else:
         motion, left_jaw = prepared
@@ -539,7 +537,10 @@ def _tip_setup(
     tip_h = options.tip_module_height if options.tip_module_height is not None else 0.05 * scale
     plate_gap = options.plate_clearance if options.plate_clearance is not None else 0.02 * scale
     min_h = _min_height(options, scale)
-    frame, right_jaw = prepared or (_tip_frame(instance, report, pair, sample, z_a, options), None)
+    frame, right_jaw = prepared or (
+        _tip_frame(instance, report, pair, sample, z_a, options, memo),
+        None,
+    )
     if isinstance(frame, str):
         return None, frame
     motion, x_left, x_right, flush_tip = frame
@@ -591,12 +592,12 @@ def _tip_setup(
     return setup, ""
 
 
-def _tip_frame(instance, report, pair: PairFeasibility, sample, z_a: float, options):
+def _tip_frame(instance, report, pair: PairFeasibility, sample, z_a: float, options, memo):
     """The jaw motion of one tip choice and both jaws' final positions, (motion, x_left,
     x_right, whether the toppling tip is flush on e_j) — or why the choice fails."""
     part, theta_d = report.part, report.theta_d
     scale = part.scale
-    motion = jaw_motion(part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, theta_d)
+    motion = memo.motion(pair, sample, z_a)
     x_left = float(motion.x_left[-1])
     clearance = options.clearance if options.clearance is not None else 0.02 * scale
     lo_j, hi_j = edge_at(part, pair.j, theta_d).heights(instance.epsilon)
@@ -613,7 +614,7 @@ def _tip_frame(instance, report, pair: PairFeasibility, sample, z_a: float, opti
     return motion, x_left, x_right, False
 
 
-def _tip_bound(instance, report, pair: PairFeasibility, sample, z_a: float, options, cache):
+def _tip_bound(instance, report, pair: PairFeasibility, sample, z_a: float, options, cache, memo):
     """An upper bound on a tip choice's bound (:attr:`_TipSetup.bound`), cheap: the left
     jaw's best passing profile (known: ``cache`` holds the left jaw per z_A′) plus the
     total length of the right jaw's candidate segments clear at the motion's samples;
@@ -627,7 +628,7 @@ def _tip_bound(instance, report, pair: PairFeasibility, sample, z_a: float, opti
     """
     part, scale = report.part, report.part.scale
     left = cache.get(sample.z_ap)
-    frame = _tip_frame(instance, report, pair, sample, z_a, options)
+    frame = _tip_frame(instance, report, pair, sample, z_a, options, memo)
     if left is None or left[0] is None or isinstance(frame, str):
         return math.inf, None
     motion, _, x_right, _ = frame
@@ -737,8 +738,19 @@ class _Memo:
         self._faces: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
         self._columns: dict[tuple, np.ndarray] = {}
         self._vertices: dict[bytes, np.ndarray] = {}
+        self._motions: dict[tuple, JawMotion] = {}
         # the axes and the last directions the LP refuted with (unit rows)
         self._directions = _AXES
+
+    def motion(self, pair: PairFeasibility, sample, z_a: float) -> JawMotion:
+        """:func:`jaw_motion` of a tip choice (a z_A′ sample's left jaw and its first tip
+        choice ask for the same one; 708 asks on 16 generated 10-gons, 475 distinct)."""
+        key = (pair.i, pair.j, sample.z_ap, z_a, sample.theta_end)
+        if key not in self._motions:
+            self._motions[key] = jaw_motion(
+                self.part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, self.theta_d
+            )
+        return self._motions[key]
 
     def vertices(self, motion: JawMotion) -> np.ndarray | None:
         """The part's vertices over the refined angles of a motion with these angles
