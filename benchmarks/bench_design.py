@@ -21,13 +21,18 @@ import numpy as np
 from jawopt import load_instance
 from jawopt.design import design_jaws
 from jawopt.generate import random_instance
+from jawopt.mechanics.feasible import clear_memo
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def timed(inst, repeat: int) -> tuple[float, int]:
+    """The median time of ``repeat`` designs of ``inst``, each a first design of the part
+    (the analysis's memo of pushing and fall answers cleared before each), and the number
+    of designs found."""
     times, found = [], 0
     for _ in range(repeat):
+        clear_memo()
         t0 = time.perf_counter()
         r = design_jaws(inst)
         times.append(time.perf_counter() - t0)

@@ -58,3 +58,21 @@ def test_bounded_set_up_designs_what_setting_every_choice_up_designs(seed):
         mp.setattr(engine, "_left_bound", lambda *a: (math.inf, left(*a)[1]))
         every = result_to_json(design_jaws(inst))
     assert bounded == every
+
+
+def test_a_cleared_memo_gives_the_same_design(instance_paths):
+    """The analysis remembers pushing and fall answers across calls; clear_memo forgets
+    them (benchmarks time first designs with it) and the design is byte for byte the same
+    — as is the one from the remembered answers."""
+    from jawopt import load_instance
+    from jawopt.design import design_jaws, result_to_json
+    from jawopt.mechanics import feasible
+
+    inst = load_instance(next(p for p in instance_paths if p.stem == "square"))
+    feasible.clear_memo()
+    first = result_to_json(design_jaws(inst))
+    assert feasible._MEMO
+    remembered = result_to_json(design_jaws(inst))
+    feasible.clear_memo()
+    assert not feasible._MEMO
+    assert result_to_json(design_jaws(inst)) == first == remembered

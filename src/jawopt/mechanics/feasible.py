@@ -66,6 +66,7 @@ __all__ = [
     "PairFeasibility",
     "check_problem",
     "check_tips",
+    "clear_memo",
     "feasible_sets_at",
     "feasible_tip_heights",
     "feasible_tip_heights_many",
@@ -420,6 +421,13 @@ def _pushing_stage(part, i, j, theta_d, epsilon, mu_s_max, mus, options):
 # angles; the answers are those of computing again).
 _MEMO: dict[tuple, object] = {}
 _MEMO_SIZE = 4096
+
+
+def clear_memo() -> None:
+    """Forget the remembered answers of the pushing phase and the fall (see ``_MEMO``):
+    the next analysis of a part computes them again, as a fresh process would — for
+    benchmarks that time a part's first design rather than a repeat."""
+    _MEMO.clear()
 
 
 def _remember(key: tuple, value):
