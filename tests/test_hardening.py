@@ -14,7 +14,7 @@ import sys
 import hypothesis.strategies as st
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, given
 
 from jawopt import load_instance
 from jawopt.cli import main
@@ -22,7 +22,7 @@ from jawopt.design import design_jaws
 from jawopt.errors import JawoptError
 from jawopt.io import load_instance_text
 
-from .conftest import ROOT
+from .conftest import ROOT, fuzz_settings
 
 SQUARE = json.loads((ROOT / "instances" / "square.json").read_text(encoding="utf-8"))
 
@@ -60,31 +60,26 @@ def _check_load(text):
         assert str(exc).strip()  # a message, never empty
 
 
-@settings(max_examples=300, deadline=None, derandomize=True)
+@fuzz_settings(300)
 @given(json_values)
 def test_random_json_documents_are_rejected_cleanly(value):
     _check_load(json.dumps(value))
 
 
-@settings(max_examples=300, deadline=None, derandomize=True)
+@fuzz_settings(300)
 @given(st.sampled_from(FIELDS), json_values)
 def test_mutated_instances_are_loaded_or_rejected_cleanly(field, value):
     doc = {**SQUARE, field: value}
     _check_load(json.dumps(doc))
 
 
-@settings(max_examples=200, deadline=None, derandomize=True)
+@fuzz_settings(200)
 @given(st.binary(max_size=200))
 def test_random_bytes_are_rejected_cleanly(data):
     _check_load(data)
 
 
-@settings(
-    max_examples=60,
-    deadline=None,
-    derandomize=True,
-    suppress_health_check=[HealthCheck.function_scoped_fixture],
-)
+@fuzz_settings(60, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(
     st.lists(
         st.sampled_from(
@@ -242,7 +237,7 @@ def test_friction_coefficient_limit_is_that_of_the_angles():
 coords = st.floats(-1e4, 1e4) | st.sampled_from([math.nan, math.inf, -math.inf, 0.0, 1e-300])
 
 
-@settings(max_examples=300, deadline=None, derandomize=True)
+@fuzz_settings(300)
 @given(st.lists(st.tuples(coords, coords), max_size=12), st.none() | st.tuples(coords, coords))
 def test_random_outlines_build_a_part_or_are_rejected_cleanly(vertices, com):
     """The Python API's entry for parts: any list of points gives a Part or a JawoptError."""
@@ -260,7 +255,7 @@ def test_random_outlines_build_a_part_or_are_rejected_cleanly(vertices, com):
     assert part.n >= 3 and np.isfinite(part.vertices).all()
 
 
-@settings(max_examples=300, deadline=None, derandomize=True)
+@fuzz_settings(300)
 @given(
     st.integers(0, 12).flatmap(
         lambda m: st.tuples(
@@ -286,7 +281,7 @@ def test_random_contact_sets_get_a_verdict_or_a_clean_error(contacts, method):
     assert r.status in set(ClosureStatus)
 
 
-@settings(max_examples=15, deadline=None, derandomize=True)
+@fuzz_settings(15)
 @given(
     st.integers(3, 9),
     st.integers(0, 10**6),

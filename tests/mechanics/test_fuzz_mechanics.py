@@ -49,14 +49,11 @@ from jawopt.mechanics.functions import (
 )
 from jawopt.mechanics.intervals import Intervals
 
+from ..conftest import fuzz_settings
+
 
 def fuzz(examples: int) -> settings:
-    return settings(
-        max_examples=examples,
-        deadline=None,
-        derandomize=True,
-        suppress_health_check=[HealthCheck.too_slow],
-    )
+    return fuzz_settings(examples, suppress_health_check=[HealthCheck.too_slow])
 
 
 @st.composite

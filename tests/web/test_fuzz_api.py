@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 from jawopt.web import ServerConfig, create_app
 
-from ..conftest import ROOT
+from ..conftest import ROOT, fuzz_settings
 from ..test_hardening import FIELDS, json_values
 
 APP = create_app(ServerConfig(workers=0, solve_timeout=2.0))
@@ -23,12 +23,7 @@ schema = schemathesis.openapi.from_asgi("/openapi.json", APP)
 
 
 @schema.parametrize()
-@hypothesis.settings(
-    max_examples=60,
-    deadline=None,
-    derandomize=True,
-    suppress_health_check=list(hypothesis.HealthCheck),
-)
+@fuzz_settings(60, suppress_health_check=list(hypothesis.HealthCheck))
 def test_no_server_errors_and_clear_rejections(case):
     response = case.call()
     assert response.status_code < 500 or response.status_code == 504, response.text
@@ -81,12 +76,7 @@ def live():
         yield c
 
 
-@hypothesis.settings(
-    max_examples=120,
-    deadline=None,
-    derandomize=True,
-    suppress_health_check=list(hypothesis.HealthCheck),
-)
+@fuzz_settings(120, suppress_health_check=list(hypothesis.HealthCheck))
 @hypothesis.given(requests())
 def test_bodies_with_one_thing_wrong_get_an_answer_or_a_named_rejection(live, request_):
     path, body = request_
