@@ -11,6 +11,7 @@ would read as a verdict.
 from __future__ import annotations
 
 import math
+from unittest import mock
 
 import numpy as np
 import pytest
@@ -38,6 +39,7 @@ from jawopt.mechanics import (
     wedge_set,
 )
 from jawopt.mechanics import feasible as feasible_module
+from jawopt.mechanics import functions as functions_module
 from jawopt.mechanics.feasible import feasible_tip_heights_many
 from jawopt.mechanics.functions import (
     pinch_sets,
@@ -187,6 +189,47 @@ def test_the_grid_in_blocks_answers_what_the_whole_grid_at_once_answers(n, seed,
             feasible_module._MEMO.clear()
             answers[name] = feasible_tip_heights_many(part, tips, theta_d, **kw)
     assert answers["blocks"] == answers["whole"]
+
+
+def _wedges_in_full(pair, thetas, z_ap):
+    """wedge_sets with every frame sent through the full cone test."""
+    with mock.patch.object(
+        functions_module, "_forces_cannot_wedge", lambda f: np.zeros(f.count, dtype=bool)
+    ):
+        return wedge_sets(pair, thetas, z_ap)
+
+
+@fuzz(80)
+@given(set_ups(), st.lists(st.floats(0.0, 1.0), min_size=1, max_size=8))
+def test_the_forces_alone_wedge_test_changes_no_wedge_set(setup, fractions):
+    """The frames the forces alone show to have no wedge skip the full test; every set is
+    the full test's, exactly."""
+    pair, _, z_ap = setup
+    thetas = [f * pair.part.exterior_angle(0) for f in fractions]
+    assert wedge_sets(pair, thetas, z_ap) == _wedges_in_full(pair, thetas, z_ap)
+
+
+def test_the_forces_alone_wedge_test_decides_frames():
+    """On generated parts the shortcut decides many frames (so the test above is not
+    vacuous), each one without a wedge by the full test, and leaves frames with one."""
+    decided = kept_with_wedge = 0
+    for seed in range(6):
+        part = random_instance(8, seed=seed).canonical
+        for i in left_chain(part, 0.0):
+            for j in right_chain(part, 0.0):
+                pair = TipPair(part, i, j, 0.5, 0.3)
+                lo, hi = edge_at(part, i, 0.0).heights()
+                thetas = np.linspace(0.0, part.exterior_angle(0), 12)
+                _, _, frames = functions_module._row_frames([pair] * 12, thetas, 0.5 * (lo + hi))
+                if frames is None or not frames.count:
+                    continue
+                full = _wedges_in_full(pair, thetas, 0.5 * (lo + hi))
+                assert wedge_sets(pair, thetas, 0.5 * (lo + hi)) == full
+                out = functions_module._forces_cannot_wedge(frames)
+                decided += int(out.sum())
+                assert all(full[w].empty for w in frames.where[out])
+                kept_with_wedge += sum(not full[w].empty for w in frames.where[~out])
+    assert decided > 50 and kept_with_wedge > 0, (decided, kept_with_wedge)
 
 
 @fuzz(60)
