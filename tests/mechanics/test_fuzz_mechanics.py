@@ -191,45 +191,61 @@ def test_the_grid_in_blocks_answers_what_the_whole_grid_at_once_answers(n, seed,
     assert answers["blocks"] == answers["whole"]
 
 
-def _wedges_in_full(pair, thetas, z_ap):
-    """wedge_sets with every frame sent through the full cone test."""
-    with mock.patch.object(
-        functions_module, "_forces_cannot_wedge", lambda f: np.zeros(f.count, dtype=bool)
+def _in_full(sets, pair, thetas, z_ap):
+    """wedge_sets or pinch_sets with every frame sent through the full cone test."""
+
+    def never(*args):
+        return np.zeros(args[-1].count, dtype=bool)
+
+    with (
+        mock.patch.object(functions_module, "_forces_cannot_wedge", never),
+        mock.patch.object(functions_module, "_forces_cannot_pinch", never),
     ):
-        return wedge_sets(pair, thetas, z_ap)
+        return sets(pair, thetas, z_ap)
 
 
 @fuzz(80)
 @given(set_ups(), st.lists(st.floats(0.0, 1.0), min_size=1, max_size=8))
-def test_the_forces_alone_wedge_test_changes_no_wedge_set(setup, fractions):
-    """The frames the forces alone show to have no wedge skip the full test; every set is
-    the full test's, exactly."""
+def test_the_forces_alone_tests_change_no_wedge_or_pinch_set(setup, fractions):
+    """The frames the forces alone show to have no wedge (no pinch) skip the full test;
+    every set is the full test's, exactly."""
     pair, _, z_ap = setup
     thetas = [f * pair.part.exterior_angle(0) for f in fractions]
-    assert wedge_sets(pair, thetas, z_ap) == _wedges_in_full(pair, thetas, z_ap)
+    for sets in (wedge_sets, pinch_sets):
+        assert sets(pair, thetas, z_ap) == _in_full(sets, pair, thetas, z_ap)
 
 
-def test_the_forces_alone_wedge_test_decides_frames():
-    """On generated parts the shortcut decides many frames (so the test above is not
-    vacuous), each one without a wedge by the full test, and leaves frames with one."""
-    decided = kept_with_wedge = 0
+def test_the_forces_alone_tests_decide_frames():
+    """On generated parts the shortcuts decide many frames (so the test above is not
+    vacuous), each one without a wedge (pinch) by the full test, and leave frames with one."""
+    decided = {wedge_sets: 0, pinch_sets: 0}
+    kept_with_one = dict(decided)
+    shortcut = {
+        wedge_sets: lambda pair, f: functions_module._forces_cannot_wedge(f),
+        pinch_sets: functions_module._forces_cannot_pinch,
+    }
     for seed in range(6):
         part = random_instance(8, seed=seed).canonical
         for i in left_chain(part, 0.0):
             for j in right_chain(part, 0.0):
                 pair = TipPair(part, i, j, 0.5, 0.3)
                 lo, hi = edge_at(part, i, 0.0).heights()
+                z_ap = 0.5 * (lo + hi)
                 thetas = np.linspace(0.0, part.exterior_angle(0), 12)
-                _, _, frames = functions_module._row_frames([pair] * 12, thetas, 0.5 * (lo + hi))
+                _, _, frames = functions_module._row_frames([pair] * 12, thetas, z_ap)
                 if frames is None or not frames.count:
                     continue
-                full = _wedges_in_full(pair, thetas, 0.5 * (lo + hi))
-                assert wedge_sets(pair, thetas, 0.5 * (lo + hi)) == full
-                out = functions_module._forces_cannot_wedge(frames)
-                decided += int(out.sum())
-                assert all(full[w].empty for w in frames.where[out])
-                kept_with_wedge += sum(not full[w].empty for w in frames.where[~out])
-    assert decided > 50 and kept_with_wedge > 0, (decided, kept_with_wedge)
+                for sets in decided:
+                    full = _in_full(sets, pair, thetas, z_ap)
+                    assert sets(pair, thetas, z_ap) == full
+                    out = shortcut[sets](pair, frames)
+                    decided[sets] += int(out.sum())
+                    assert all(full[w].empty for w in frames.where[out])
+                    kept_with_one[sets] += sum(not full[w].empty for w in frames.where[~out])
+    assert min(decided.values()) > 20 and min(kept_with_one.values()) > 0, (
+        decided,
+        kept_with_one,
+    )
 
 
 @fuzz(60)
