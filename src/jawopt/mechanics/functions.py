@@ -457,12 +457,12 @@ def _unit_edges(n, mu) -> NDArray[np.float64]:
 
 
 def _on_the_arc(weak, extra):
-    """The directions u to try, and whether u·f >= 0 for every edge f of ``weak``
-    (V, K, 2): ``extra`` (a list of (V, 2) unit directions), then the directions normal
-    to each edge — the ends of the arc of allowed u are among them."""
-    normal_to = [np.stack([-weak[:, k, 1], weak[:, k, 0]], axis=1) for k in range(weak.shape[1])]
-    for u in [*extra, *normal_to, *(-n for n in normal_to)]:
-        yield u, np.einsum("vkd,vd->vk", weak, u).min(axis=1) >= 0.0
+    """(directions (V, C, 2), allowed (V, C)): the directions u to try — ``extra`` (a list
+    of (V, 2) unit directions), then those normal to each edge of ``weak`` (V, K, 2), among
+    which lie the ends of the arc of allowed u — and whether u·f >= 0 for every edge."""
+    normal_to = np.stack([-weak[..., 1], weak[..., 0]], axis=-1)
+    u = np.concatenate([np.stack(extra, axis=1), normal_to, -normal_to], axis=1)
+    return u, np.einsum("vkd,vcd->vck", weak, u).min(axis=2) >= 0.0
 
 
 def _forces_cannot_wedge(f: _Frames) -> NDArray[np.bool_]:
@@ -480,19 +480,17 @@ def _forces_cannot_wedge(f: _Frames) -> NDArray[np.bool_]:
     The best u is, by the shape of min(u·f_A1, u·f_A2) on the arc of u allowed by P's and
     A′'s edges, the bisector of A's two edges when it is allowed, else an end of the arc
     — a direction perpendicular to one of those four edges; so these nine candidates are
-    tried.  On 16 generated 10-gons it decides 1892 of the 2855 frames without a wedge
-    (about half of all), and agrees with the full test on every frame (tested).
+    tried.  On 16 generated 10-gons it decides 2117 of the 2855 frames without a wedge
+    (55 % of all), and agrees with the full test on every frame (tested).
     """
     up = np.broadcast_to(_NORMAL_UP, (f.count, 2))
     weak = np.concatenate([_unit_edges(up, f.mu_s), _unit_edges(f.n_i, f.mu_t)], axis=1)
     strong = _unit_edges(f.n_j, f.mu_t)
     bisector = strong[:, 0] + strong[:, 1]
     bisector = bisector / np.maximum(np.linalg.norm(bisector, axis=1, keepdims=True), 1e-300)
-    decided = np.zeros(f.count, dtype=bool)
-    for u, allowed in _on_the_arc(weak, [bisector]):
-        c = np.einsum("vkd,vd->vk", strong, u).min(axis=1)
-        decided |= allowed & (c > _FORCES_MARGIN * np.sqrt(1.0 + c * c))
-    return decided
+    u, allowed = _on_the_arc(weak, [bisector])
+    c = np.einsum("vkd,vcd->vck", strong, u).min(axis=2)
+    return np.any(allowed & (c > _FORCES_MARGIN * np.sqrt(1.0 + c * c)), axis=1)
 
 
 def _forces_cannot_pinch(pair: TipPair, f: _Frames) -> NDArray[np.bool_]:
@@ -511,10 +509,8 @@ def _forces_cannot_pinch(pair: TipPair, f: _Frames) -> NDArray[np.bool_]:
     weak = np.concatenate([_unit_edges(f.n_i, f.mu_t), _unit_edges(f.n_j, f.mu_t)], axis=1)
     down = np.broadcast_to(-_NORMAL_UP, (f.count, 2))
     b_norm = np.hypot(1.0, f.com_x / pair.scale)
-    decided = np.zeros(f.count, dtype=bool)
-    for u, allowed in _on_the_arc(weak, [down]):
-        decided |= allowed & (-u[:, 1] > _FORCES_MARGIN * b_norm)
-    return decided
+    u, allowed = _on_the_arc(weak, [down])
+    return np.any(allowed & (-u[..., 1] > _FORCES_MARGIN * b_norm[:, None]), axis=1)
 
 
 def _full_cone_sets(pairs, thetas, z_ap, *, wedge: bool, within=None) -> list[Intervals]:
