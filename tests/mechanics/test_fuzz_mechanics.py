@@ -40,6 +40,7 @@ from jawopt.mechanics import (
 )
 from jawopt.mechanics import feasible as feasible_module
 from jawopt.mechanics import functions as functions_module
+from jawopt.mechanics import phases as phases_module
 from jawopt.mechanics.feasible import feasible_tip_heights_many
 from jawopt.mechanics.functions import (
     pinch_sets,
@@ -213,6 +214,36 @@ def test_the_forces_alone_tests_change_no_wedge_or_pinch_set(setup, fractions):
     thetas = [f * pair.part.exterior_angle(0) for f in fractions]
     for sets in (wedge_sets, pinch_sets):
         assert sets(pair, thetas, z_ap) == _in_full(sets, pair, thetas, z_ap)
+
+
+@fuzz(60)
+@given(
+    set_ups(),
+    st.integers(0, 10**6),
+    st.integers(1, 6),
+    st.floats(0.0, 1.5),
+    st.floats(0.0, 1.5),
+)
+def test_the_forces_alone_jam_tests_change_no_push(setup, seed, faces, mu_s, mu_t):
+    """The pushing phase's jamming set and the final push's verdict are the full cone
+    test's, exactly, with the forces-alone jam test in front (random faces: points
+    around the part, normals that push rightwards, random friction)."""
+    pair, theta, _ = setup
+    rng = np.random.default_rng(seed)
+    points = rng.uniform(-1.0, 0.5, size=(2 * faces, 2)) * pair.part.scale
+    points[:, 1] = np.abs(points[:, 1])
+    angle_ = rng.uniform(-1.4, 1.4, size=faces).repeat(2)
+    normals = np.column_stack([np.cos(angle_), np.sin(angle_)])
+
+    def both():
+        push = phases_module.final_push(
+            pair.part, theta, points, normals, mu_s_max=mu_s, mu_t_min=0.0, mu_t_max=mu_t
+        )
+        return push, pushing_safe_set(pair)
+
+    fast = both()
+    with mock.patch.object(phases_module, "_forces_cannot_jam", lambda *a: False):
+        assert both() == fast
 
 
 def test_the_forces_alone_tests_decide_frames():

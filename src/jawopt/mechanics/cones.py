@@ -27,9 +27,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
+    "SEPARATION_ROOM",
     "cone_generators",
     "critical_values",
     "det",
+    "force_margin",
     "in_cone",
     "subset_critical_values",
     "subset_dets",
@@ -39,6 +41,9 @@ __all__ = [
 
 _COEF_TOL = 1e-10
 _DET_TOL = 1e-12
+# how far outside the normalised cone a separating direction must put b before a test
+# that uses one (see force_margin) decides without in_cone, whose tolerance band is ~1e-9
+SEPARATION_ROOM = 1e-3
 
 
 def tangent(n: ArrayLike) -> NDArray[np.float64]:
@@ -212,6 +217,42 @@ def _cramer_plan(k: int, d: int) -> tuple[NDArray[np.intp], NDArray[np.intp], ND
     repl = _rank(replaced.reshape(-1, d), k + 1).reshape(-1, d)
     sign = np.array([(-1.0) ** (d - 1 - i) for i in range(d)])
     return base, repl, sign
+
+
+def force_margin(weak: ArrayLike, strong: ArrayLike) -> NDArray[np.float64]:
+    """How well a direction in the plane separates contact forces, per frame: the largest
+    c over the candidate unit directions u with u·w >= 0 for every ``weak`` force
+    direction w and c = min u·s over the ``strong`` ones (−inf when no candidate is
+    allowed).
+
+    Parameters
+    ----------
+    weak : (V, K, 2) float, unit force directions that need only not oppose u (K >= 1)
+    strong : (V, S, 2) float, unit force directions u must be strictly along (S >= 1)
+
+    Returns
+    -------
+    (V,) float
+
+    A cone test of b = (0, …, 1)-type wrenches can use it (:func:`_forces_cannot_wedge`
+    and the final push's jam test): the force rows of contact columns do not depend on
+    where the contacts are, so a u with c > 0 separates every column set built from
+    these forces, at any contact points.  The candidates contain the best u: min u·s is
+    largest at the bisector of the two extreme strong directions when that is allowed,
+    else at an end of the arc of allowed u — normal to a weak direction; so each strong
+    direction, the bisector of each pair of them and the normals of the weak ones are
+    tried.
+    """
+    weak = np.asarray(weak, dtype=float)
+    strong = np.asarray(strong, dtype=float)
+    a, b = np.triu_indices(strong.shape[1])  # each direction (a = b) and each pair
+    pairs = strong[:, a] + strong[:, b]
+    normal_to = tangent(weak)
+    u = np.concatenate([pairs, normal_to, -normal_to], axis=1)
+    u = u / np.maximum(np.linalg.norm(u, axis=2, keepdims=True), 1e-300)
+    allowed = np.einsum("vkd,vcd->vck", weak, u).min(axis=2) >= 0.0
+    c = np.einsum("vkd,vcd->vck", strong, u).min(axis=2)
+    return np.where(allowed, c, -np.inf).max(axis=1)
 
 
 def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDArray[np.bool_]:

@@ -29,7 +29,14 @@ from numpy.typing import NDArray
 
 from jawopt.errors import InvalidArgumentError
 from jawopt.mechanics._checks import angle, edge_index, finite_array, friction, height, non_negative
-from jawopt.mechanics.cones import critical_values, in_cone, tangent, wrench
+from jawopt.mechanics.cones import (
+    SEPARATION_ROOM,
+    critical_values,
+    force_margin,
+    in_cone,
+    tangent,
+    wrench,
+)
 from jawopt.mechanics.intervals import Intervals
 from jawopt.part import Part
 
@@ -445,24 +452,10 @@ def _take(f: _Frames, keep: NDArray[np.bool_], lo=None, hi=None) -> _Frames:
     )
 
 
-# how far outside the normalised cone b must be for the forces-alone tests to decide
-# (in_cone's own tolerance band is ~1e-9 wide)
-_FORCES_MARGIN = 1e-3
-
-
 def _unit_edges(n, mu) -> NDArray[np.float64]:
     """(V, 2, 2): the two unit edges of each frame's friction cone (normal n, friction mu)."""
     edges = np.stack(_gens(n, mu, np.zeros(len(n))), axis=1)
     return edges / np.linalg.norm(edges, axis=2, keepdims=True)
-
-
-def _on_the_arc(weak, extra):
-    """(directions (V, C, 2), allowed (V, C)): the directions u to try — ``extra`` (a list
-    of (V, 2) unit directions), then those normal to each edge of ``weak`` (V, K, 2), among
-    which lie the ends of the arc of allowed u — and whether u·f >= 0 for every edge."""
-    normal_to = np.stack([-weak[..., 1], weak[..., 0]], axis=-1)
-    u = np.concatenate([np.stack(extra, axis=1), normal_to, -normal_to], axis=1)
-    return u, np.einsum("vkd,vcd->vck", weak, u).min(axis=2) >= 0.0
 
 
 def _forces_cannot_wedge(f: _Frames) -> NDArray[np.bool_]:
@@ -475,22 +468,14 @@ def _forces_cannot_wedge(f: _Frames) -> NDArray[np.bool_]:
     t = (u_x, u_z, 0, −c) with tᵀcolumn >= 0 for every column at every height and
     tᵀb = −c: b lies outside the cone at every height, by c/|t| in the normalised terms of
     :func:`in_cone` (whose tolerance band, coefficients above −1e-10 of unit columns, is
-    ~1e-9 wide).  The frames decided are those with c/|t| > 1e-3.
-
-    The best u is, by the shape of min(u·f_A1, u·f_A2) on the arc of u allowed by P's and
-    A′'s edges, the bisector of A's two edges when it is allowed, else an end of the arc
-    — a direction perpendicular to one of those four edges; so these nine candidates are
-    tried.  On 16 generated 10-gons it decides 2117 of the 2855 frames without a wedge
-    (55 % of all), and agrees with the full test on every frame (tested).
+    ~1e-9 wide).  The frames decided are those with c/|t| > 1e-3 (u from
+    :func:`force_margin`).  On 16 generated 10-gons that is 2117 of the 2855 frames without
+    a wedge (55 % of all), agreeing with the full test on every frame (tested).
     """
     up = np.broadcast_to(_NORMAL_UP, (f.count, 2))
     weak = np.concatenate([_unit_edges(up, f.mu_s), _unit_edges(f.n_i, f.mu_t)], axis=1)
-    strong = _unit_edges(f.n_j, f.mu_t)
-    bisector = strong[:, 0] + strong[:, 1]
-    bisector = bisector / np.maximum(np.linalg.norm(bisector, axis=1, keepdims=True), 1e-300)
-    u, allowed = _on_the_arc(weak, [bisector])
-    c = np.einsum("vkd,vcd->vck", strong, u).min(axis=2)
-    return np.any(allowed & (c > _FORCES_MARGIN * np.sqrt(1.0 + c * c)), axis=1)
+    c = force_margin(weak, _unit_edges(f.n_j, f.mu_t))
+    return c > SEPARATION_ROOM * np.sqrt(1.0 + c * c)
 
 
 def _forces_cannot_pinch(pair: TipPair, f: _Frames) -> NDArray[np.bool_]:
@@ -502,15 +487,14 @@ def _forces_cannot_pinch(pair: TipPair, f: _Frames) -> NDArray[np.bool_]:
     unit u with u·f >= 0 for the four edges and u_z < 0 gives t = (u_x, u_z, 0) with
     tᵀcolumn >= 0 for every column at every height and tᵀb̂ = u_z/|b| < 0: the tips'
     forces cannot lift the part.  Decided when −u_z/|b| > 1e-3 (see
-    :func:`_forces_cannot_wedge`); the candidates are straight down and the ends of the
-    arc of allowed u, which contain the best.  On 16 generated 10-gons it decides 742 of
-    the 3859 frames asked (2180 have no pinch), agreeing with the full test (tested).
+    :func:`_forces_cannot_wedge`; u from :func:`force_margin` with "down" the strong
+    direction).  On 16 generated 10-gons it decides 742 of the 3859 frames asked (2180
+    have no pinch), agreeing with the full test (tested).
     """
     weak = np.concatenate([_unit_edges(f.n_i, f.mu_t), _unit_edges(f.n_j, f.mu_t)], axis=1)
-    down = np.broadcast_to(-_NORMAL_UP, (f.count, 2))
-    b_norm = np.hypot(1.0, f.com_x / pair.scale)
-    u, allowed = _on_the_arc(weak, [down])
-    return np.any(allowed & (-u[..., 1] > _FORCES_MARGIN * b_norm[:, None]), axis=1)
+    down = np.broadcast_to(-_NORMAL_UP, (f.count, 1, 2))
+    c = force_margin(weak, down)
+    return c > SEPARATION_ROOM * np.hypot(1.0, f.com_x / pair.scale)
 
 
 def _full_cone_sets(pairs, thetas, z_ap, *, wedge: bool, within=None) -> list[Intervals]:

@@ -20,7 +20,15 @@ from numpy.typing import NDArray
 
 from jawopt.errors import InvalidArgumentError
 from jawopt.mechanics._checks import angle, finite, height
-from jawopt.mechanics.cones import cone_generators, in_cone, subset_critical_values, tangent, wrench
+from jawopt.mechanics.cones import (
+    SEPARATION_ROOM,
+    cone_generators,
+    force_margin,
+    in_cone,
+    subset_critical_values,
+    tangent,
+    wrench,
+)
 from jawopt.mechanics.contacts import edge_at, theta_t
 from jawopt.mechanics.functions import TipPair
 from jawopt.mechanics.intervals import Intervals, cells_where
@@ -148,10 +156,12 @@ def pushing_safe_set(pair: TipPair) -> tuple[Intervals, dict[str, Intervals]]:
         marker[:, 0, -len(ap_full) :] = 1.0
         return np.concatenate([c3, marker], axis=1)
 
-    jcuts = subset_critical_values(jam_cols, b4, lo, hi, 2 if pair.mu_t > 0 else 1)
-    jamming = cells_where(
-        lambda z: in_cone(np.broadcast_to(b4, (len(z), 4)), jam_cols(z)), lo, hi, jcuts
-    )
+    jamming = Intervals()  # the forces alone mostly show that no height jams
+    if not _forces_cannot_jam(np.array(cone_generators(_UP, pair.mu_s, 0)), np.array(ap_full)):
+        jcuts = subset_critical_values(jam_cols, b4, lo, hi, 2 if pair.mu_t > 0 else 1)
+        jamming = cells_where(
+            lambda z: in_cone(np.broadcast_to(b4, (len(z), 4)), jam_cols(z)), lo, hi, jcuts
+        )
     safe = sliding.subtract(rolling).subtract(jamming)
     return safe, {
         "no sliding": Intervals.of((lo, hi)).subtract(sliding),
@@ -350,6 +360,26 @@ def theta_f(pair: TipPair, z_ap: float, theta_hi: float | None = None) -> float:
     return rest_windows(pair, z_ap, hi).theta_f
 
 
+def _forces_cannot_jam(weak, strong) -> bool:
+    """Whether the forces alone show that a jam cannot happen, whatever the contact points
+    (without the cone test over the columns' subsets, the costly part with many contacts).
+
+    A jam is b = (0, 0, 0, 1) in the cone of the columns (w, 0) of the ``weak`` force
+    directions (K, 2) — the table's cone edges — and (w, 1) of the ``strong`` ones (S, 2):
+    the pushing contacts', with a unit normal force in total.  A unit u in the plane with
+    u·f >= 0 for the weak directions and c = min u·f > 0 over the strong ones gives
+    t = (u_x, u_z, 0, −c), tᵀcolumn >= 0 for every column and tᵀb = −c < 0; decided when
+    c/|t| > ``SEPARATION_ROOM`` (as for the wedge sets,
+    :func:`jawopt.mechanics.functions._forces_cannot_wedge`).
+    """
+    unit = [
+        np.asarray(e, dtype=float) / np.linalg.norm(e, axis=-1, keepdims=True)
+        for e in (weak, strong)
+    ]
+    c = float(force_margin(unit[0][None], unit[1][None])[0])
+    return c > SEPARATION_ROOM * math.sqrt(1.0 + c * c)
+
+
 def final_push(
     part,
     theta_d: float,
@@ -409,7 +439,12 @@ def final_push(
         ],
         axis=0,
     ).T[None]
-    if in_cone(np.array([[0.0, 0.0, 0.0, 1.0]]), cols)[0]:
+    table = np.concatenate([up - mu_s_max * tangent(up), up + mu_s_max * tangent(up)])
+    pushing = np.concatenate([normals - mu_t_max * t, normals + mu_t_max * t])
+    if (
+        not _forces_cannot_jam(table, pushing)
+        and in_cone(np.array([[0.0, 0.0, 0.0, 1.0]]), cols)[0]
+    ):
         return "the final push jams: the table and the left jaw's faces wedge the part at θ_d"
     p_col = wrench(np.array([[-mu_s_max, 1.0]]), zeros, scale)  # (−μ_s N, N) at P
     cols = np.concatenate([p_col, *face_cols(mu_t_min)], axis=0).T[None]
