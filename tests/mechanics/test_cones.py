@@ -110,3 +110,40 @@ def test_large_plans_are_not_kept():
     assert _cramer_plan.cache_info().currsize == before
     _cramer_plan(26, 4)
     assert _cramer_plan.cache_info().currsize <= before + 1
+
+
+def _unit(a):
+    a = np.asarray(a, dtype=float)
+    return a / np.linalg.norm(a, axis=-1, keepdims=True)
+
+
+def test_force_margin_known_answers():
+    """Up allowed, right strong: u = (1, 0) gives c = 1; a strong direction opposite a
+    weak one leaves c <= 0; a table cone of ±45° about the vertical and a face pushing at
+    30° below the horizontal: the best allowed u is at 45° (the arc's end), c = cos 75°."""
+    from jawopt.mechanics.cones import force_margin
+
+    assert force_margin([[[0.0, 1.0]]], [[[1.0, 0.0]]])[0] == pytest.approx(1.0)
+    assert force_margin([[[1.0, 0.0]]], [[[-1.0, 0.0]]])[0] <= 0.0
+    weak = _unit([[[-1.0, 1.0], [1.0, 1.0]]])
+    strong = _unit([[[np.cos(np.radians(-30)), np.sin(np.radians(-30))]]])
+    assert force_margin(weak, strong)[0] == pytest.approx(np.cos(np.radians(75)))
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_force_margin_finds_the_best_direction(seed):
+    """Against a search over 20 000 directions: never above the best allowed direction's
+    margin, and equal to it whenever it is positive (the case the tests decide on)."""
+    from jawopt.mechanics.cones import force_margin
+
+    rng = np.random.default_rng(seed)
+    weak = _unit(rng.normal(size=(1, rng.integers(1, 5), 2)) + [0.0, 1.0])
+    strong = _unit(rng.normal(size=(1, rng.integers(1, 7), 2)) + [1.0, 0.0])
+    a = np.linspace(0.0, 2 * np.pi, 20000, endpoint=False)
+    u = np.column_stack([np.cos(a), np.sin(a)])
+    allowed = (u @ weak[0].T).min(axis=1) >= 0.0
+    best = (u @ strong[0].T).min(axis=1)[allowed].max(initial=-np.inf)
+    got = force_margin(weak, strong)[0]
+    assert got <= best + 1e-3
+    if best > 1e-3:
+        assert got >= best - 1e-3

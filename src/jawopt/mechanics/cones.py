@@ -223,7 +223,8 @@ def force_margin(weak: ArrayLike, strong: ArrayLike) -> NDArray[np.float64]:
     """How well a direction in the plane separates contact forces, per frame: the largest
     c over the candidate unit directions u with u·w >= 0 for every ``weak`` force
     direction w and c = min u·s over the ``strong`` ones (−inf when no candidate is
-    allowed).
+    allowed) — the best over all allowed u whenever that is positive, a lower bound
+    otherwise (only a positive c decides anything).
 
     Parameters
     ----------
@@ -237,11 +238,12 @@ def force_margin(weak: ArrayLike, strong: ArrayLike) -> NDArray[np.float64]:
     A cone test of b = (0, …, 1)-type wrenches can use it (:func:`_forces_cannot_wedge`
     and the final push's jam test): the force rows of contact columns do not depend on
     where the contacts are, so a u with c > 0 separates every column set built from
-    these forces, at any contact points.  The candidates contain the best u: min u·s is
-    largest at the bisector of the two extreme strong directions when that is allowed,
-    else at an end of the arc of allowed u — normal to a weak direction; so each strong
-    direction, the bisector of each pair of them and the normals of the weak ones are
-    tried.
+    these forces, at any contact points.  The candidates contain the best u when c > 0
+    (the strong directions then lie within less than a half-turn): min u·s is largest at
+    the bisector of the two extreme strong directions when that is allowed, else at an
+    end of the arc of allowed u — normal to a weak direction; so each strong direction,
+    the bisector of each pair of them and the normals of the weak ones are tried
+    (tested against a search over 20 000 directions).
     """
     weak = np.asarray(weak, dtype=float)
     strong = np.asarray(strong, dtype=float)
