@@ -137,8 +137,8 @@ def test_force_margin_finds_the_best_direction(seed):
     from jawopt.mechanics.cones import force_margin
 
     rng = np.random.default_rng(seed)
-    weak = _unit(rng.normal(size=(1, rng.integers(1, 5), 2)) + [0.0, 1.0])
-    strong = _unit(rng.normal(size=(1, rng.integers(1, 7), 2)) + [1.0, 0.0])
+    weak = _unit(rng.normal(size=(1, rng.integers(1, 5), 2)) + np.array([0.0, 1.0]))
+    strong = _unit(rng.normal(size=(1, rng.integers(1, 7), 2)) + np.array([1.0, 0.0]))
     a = np.linspace(0.0, 2 * np.pi, 20000, endpoint=False)
     u = np.column_stack([np.cos(a), np.sin(a)])
     allowed = (u @ weak[0].T).min(axis=1) >= 0.0
