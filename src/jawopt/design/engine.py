@@ -20,6 +20,7 @@ toppling-tip tolerance.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import heapq
 import math
 import numbers
@@ -258,6 +259,16 @@ def design_jaws(
             first[n] += found
     designs = [d for found in first.values() for d in found]
     margin = options.tip_margin if options.tip_margin is not None else 0.01 * report.part.scale
+    designs = sorted(
+        _dedupe(designs),
+        key=lambda d: (
+            d.tolerance < margin * (1 - 1e-9),  # designs within the tip margin first
+            -round(d.objective, 9),
+            -d.closure.margin,
+            -d.tolerance,
+        ),
+    )[:top]
+    designs = [memo.finished(d) for d in designs]  # their plates, for the returned ones
     designs = [
         d
         if d.tolerance >= margin * (1 - 1e-9)
@@ -269,17 +280,9 @@ def design_jaws(
                 f"margin ({margin:.3g}); no feasible span of this pair is twice as wide",
             ),
         )
-        for d in _dedupe(designs)
+        for d in designs
     ]
-    designs.sort(
-        key=lambda d: (
-            d.tolerance < margin * (1 - 1e-9),  # designs within the tip margin first
-            -round(d.objective, 9),
-            -d.closure.margin,
-            -d.tolerance,
-        )
-    )
-    return DesignResult(tuple(designs[:top]), report, reasons, closure_method)
+    return DesignResult(tuple(designs), report, reasons, closure_method)
 
 
 def _dedupe(designs: list[Design]) -> list[Design]:
@@ -739,8 +742,22 @@ class _Memo:
         self._columns: dict[tuple, np.ndarray] = {}
         self._vertices: dict[bytes, np.ndarray] = {}
         self._motions: dict[tuple, JawMotion] = {}
+        self._deferred: dict[int, tuple[Design, object]] = {}
         # the axes and the last directions the LP refuted with (unit rows)
         self._directions = _AXES
+
+    def defer(self, design: Design, finish) -> None:
+        """Keep how to finish ``design`` — ``finish()`` gives its tip setback and plates —
+        for when it is among the designs returned (:meth:`finished`): most designs found
+        are ranked out (on 16 generated 10-gons ~27 a call for at most 5 returned)."""
+        self._deferred[id(design)] = (design, finish)
+
+    def finished(self, design: Design) -> Design:
+        """``design`` with its tip setback and plates (see :meth:`defer`; the memo keeps
+        each deferred design, so its id stays its own)."""
+        _, finish = self._deferred[id(design)]
+        tip_setback, plates = finish()
+        return dataclasses.replace(design, tip_setback=tip_setback, plates=plates)
 
     def motion(self, pair: PairFeasibility, sample, z_a: float) -> JawMotion:
         """:func:`jaw_motion` of a tip choice (a z_A′ sample's left jaw and its first tip
@@ -844,7 +861,31 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
             "rigid-body simulation finds such vertex-on-vertex pushes fragile; a clearance "
             "ε > 0 keeps the tip on the edge",
         )
-    tip_setback = None  # computed at the first design found (most choices find none)
+    setback: list[float] = []  # the dedicated tip's setback, once, when a design needs it
+
+    def tip_setback() -> float:
+        if not setback:
+            setback.append(
+                _tip_setback(part, motion, x_right, theta_d, st.tip_z_lo, z_a, vertices=st.vertices)
+                if tip_kind == "dedicated"
+                else 0.0
+            )
+        return setback[0]
+
+    def finish(lp, rp) -> tuple[float, tuple[float, float]]:
+        plates = _plates(
+            part,
+            motion,
+            (x_left, x_right),
+            theta_d,
+            lp,
+            rp,
+            tip_setback(),
+            plate_gap,
+            vertices=st.vertices[::REFINE],
+        )
+        return tip_setback(), plates
+
     left_profiles, right_profiles = st.left_profiles, st.right_profiles
     out = []
     tried = 0
@@ -858,12 +899,6 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
         closure = memo.closure(lp, rp)
         last_closure = closure
         if closure.is_closed:
-            if tip_setback is None:
-                tip_setback = 0.0
-                if tip_kind == "dedicated":
-                    tip_setback = _tip_setback(
-                        part, motion, x_right, theta_d, st.tip_z_lo, z_a, vertices=st.vertices
-                    )
             contacts = memo.contacts(lp, rp)
             out.append(
                 Design(
@@ -879,23 +914,14 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
                     x_final=(x_left, x_right),
                     theta_end=sample.theta_end,
                     theta_f=sample.theta_f,
-                    tip_setback=tip_setback,
+                    tip_setback=math.nan,  # both filled in by memo.finished (see there)
                     contacts=contacts,
-                    plates=_plates(
-                        part,
-                        motion,
-                        (x_left, x_right),
-                        theta_d,
-                        lp,
-                        rp,
-                        tip_setback,
-                        plate_gap,
-                        vertices=st.vertices[::REFINE],
-                    ),
+                    plates=(math.nan, math.nan),
                     motion=motion,
                     notes=notes,
                 )
             )
+            memo.defer(out[-1], functools.partial(finish, lp, rp))
         for na, nb in ((a + 1, b), (a, b + 1)):
             if left_profiles.has(na) and nb < len(right_profiles) and (na, nb) not in seen:
                 seen.add((na, nb))
