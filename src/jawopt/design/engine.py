@@ -861,12 +861,15 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
             "rigid-body simulation finds such vertex-on-vertex pushes fragile; a clearance "
             "ε > 0 keeps the tip on the edge",
         )
-    setback: list[float] = []  # the dedicated tip's setback, once, when a design needs it
+    # What the returned designs need to finish (see _Memo.defer): the part's vertices at
+    # the motion's samples (a small copy: the refined tracks are not kept alive for it),
+    # and the dedicated tip's setback, computed once, from tracks computed again then.
+    tip_z_lo, plate_vertices, setback = st.tip_z_lo, [], []
 
     def tip_setback() -> float:
         if not setback:
             setback.append(
-                _tip_setback(part, motion, x_right, theta_d, st.tip_z_lo, z_a, vertices=st.vertices)
+                _tip_setback(part, motion, x_right, theta_d, tip_z_lo, z_a)
                 if tip_kind == "dedicated"
                 else 0.0
             )
@@ -882,7 +885,7 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
             rp,
             tip_setback(),
             plate_gap,
-            vertices=st.vertices[::REFINE],
+            vertices=plate_vertices[0],
         )
         return tip_setback(), plates
 
@@ -899,6 +902,8 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
         closure = memo.closure(lp, rp)
         last_closure = closure
         if closure.is_closed:
+            if not plate_vertices:
+                plate_vertices.append(st.vertices[::REFINE].copy())
             contacts = memo.contacts(lp, rp)
             out.append(
                 Design(
