@@ -242,7 +242,9 @@ def test_the_forces_alone_jam_tests_change_no_push(setup, seed, faces, mu_s, mu_
         return push, pushing_safe_set(pair)
 
     fast = both()
-    with mock.patch.object(phases_module, "_forces_cannot_jam", lambda *a: False):
+    with mock.patch.object(
+        phases_module, "jam_excluded", lambda weak, strong: np.zeros(len(weak), dtype=bool)
+    ):
         assert both() == fast
 
 

@@ -444,17 +444,7 @@ def _left_bound(instance, report, pair, sample, z_a: float, options, memo):
     rounding and the pushing module's 1e-9 tolerance of height."""
     part, theta_d, scale = report.part, report.theta_d, report.part.scale
     motion = memo.motion(pair, sample, z_a)
-    left_jaw = JawCandidates(
-        part,
-        motion,
-        theta_d,
-        instance.epsilon,
-        -1,
-        float(motion.x_left[-1]),
-        _min_height(options, scale),
-        memo.vertices(motion),
-    )
-    memo.keep_vertices(motion, left_jaw.vertices)
+    left_jaw = memo.left_jaw(motion, instance.epsilon, _min_height(options, scale))
     return _segments_bound(left_jaw, part, pair.i, theta_d), (motion, left_jaw)
 
 
@@ -659,10 +649,7 @@ def _left_setup(instance, report, pair, motion, x_left, z_ap, min_h, options, me
     ``left_jaw``: the left :class:`JawCandidates` of this motion, when already built."""
     part, theta_d, scale = report.part, report.theta_d, report.part.scale
     if left_jaw is None:
-        left_jaw = JawCandidates(
-            part, motion, theta_d, instance.epsilon, -1, x_left, min_h, memo.vertices(motion)
-        )
-        memo.keep_vertices(motion, left_jaw.vertices)
+        left_jaw = memo.left_jaw(motion, instance.epsilon, min_h, x_left)
     vertices = left_jaw.vertices
 
     def pushing_module(segments):
@@ -776,8 +763,15 @@ class _Memo:
         generated 10-gons 199 jaws had 35 distinct grids)."""
         return self._vertices.get(motion.thetas.tobytes())
 
-    def keep_vertices(self, motion: JawMotion, vertices: np.ndarray) -> None:
-        self._vertices.setdefault(motion.thetas.tobytes(), vertices)
+    def left_jaw(self, motion: JawMotion, epsilon: float, min_h: float, x_left=None):
+        """The left :class:`JawCandidates` of a motion (its final position ``x_left``, by
+        default the motion's last), on the vertex tracks kept for its angles."""
+        x_left = float(motion.x_left[-1]) if x_left is None else x_left
+        jaw = JawCandidates(
+            self.part, motion, self.theta_d, epsilon, -1, x_left, min_h, self.vertices(motion)
+        )
+        self._vertices.setdefault(motion.thetas.tobytes(), jaw.vertices)
+        return jaw
 
     def faces(self, profile: Profile) -> tuple[np.ndarray, np.ndarray]:
         """The contacts of one jaw's flush faces (:func:`grasp_contacts` of that jaw alone):
@@ -862,8 +856,10 @@ def _tip_finish(st: _TipSetup, top: int, memo: _Memo):
             "ε > 0 keeps the tip on the edge",
         )
     # What the returned designs need to finish (see _Memo.defer): the part's vertices at
-    # the motion's samples (a small copy: the refined tracks are not kept alive for it),
-    # and the dedicated tip's setback, computed once, from tracks computed again then.
+    # the motion's samples (a small copy: the tip set-up is not kept alive for it), and
+    # the dedicated tip's setback, computed once, on tracks computed again — not the
+    # memo's: the memo keeps these closures, and a closure that refers to the memo makes
+    # a cycle that outlives the call (18 MiB more peak RSS over 60 10-gons, measured).
     tip_z_lo, plate_vertices, setback = st.tip_z_lo, [], []
 
     def tip_setback() -> float:

@@ -33,6 +33,7 @@ __all__ = [
     "det",
     "force_margin",
     "in_cone",
+    "jam_excluded",
     "subset_critical_values",
     "subset_dets",
     "tangent",
@@ -228,25 +229,27 @@ def force_margin(weak: ArrayLike, strong: ArrayLike) -> NDArray[np.float64]:
 
     Parameters
     ----------
-    weak : (V, K, 2) float, unit force directions that need only not oppose u (K >= 1)
-    strong : (V, S, 2) float, unit force directions u must be strictly along (S >= 1)
+    weak : (V, K, 2) float, force directions that need only not oppose u (K >= 1)
+    strong : (V, S, 2) float, force directions u must be strictly along (S >= 1); both
+        are normalised here
 
     Returns
     -------
     (V,) float
 
-    A cone test of b = (0, …, 1)-type wrenches can use it (:func:`_forces_cannot_wedge`
-    and the final push's jam test): the force rows of contact columns do not depend on
-    where the contacts are, so a u with c > 0 separates every column set built from
-    these forces, at any contact points.  The candidates contain the best u when c > 0
+    A cone test whose columns are built from these forces can use it (:func:`jam_excluded`,
+    the pinch sets): the force rows of contact columns do not depend on where the
+    contacts are, so a u with c > 0 separates every column set built from these forces,
+    at any contact points.  The candidates contain the best u when c > 0
     (the strong directions then lie within less than a half-turn): min u·s is largest at
     the bisector of the two extreme strong directions when that is allowed, else at an
     end of the arc of allowed u — normal to a weak direction; so each strong direction,
     the bisector of each pair of them and the normals of the weak ones are tried
     (tested against a search over 20 000 directions).
     """
-    weak = np.asarray(weak, dtype=float)
-    strong = np.asarray(strong, dtype=float)
+    weak, strong = (np.asarray(x, dtype=float) for x in (weak, strong))
+    weak = weak / np.linalg.norm(weak, axis=2, keepdims=True)
+    strong = strong / np.linalg.norm(strong, axis=2, keepdims=True)
     a, b = np.triu_indices(strong.shape[1])  # each direction (a = b) and each pair
     pairs = strong[:, a] + strong[:, b]
     normal_to = tangent(weak)
@@ -255,6 +258,24 @@ def force_margin(weak: ArrayLike, strong: ArrayLike) -> NDArray[np.float64]:
     allowed = np.einsum("vkd,vcd->vck", weak, u).min(axis=2) >= 0.0
     c = np.einsum("vkd,vcd->vck", strong, u).min(axis=2)
     return np.where(allowed, c, -np.inf).max(axis=1)
+
+
+def jam_excluded(weak: ArrayLike, strong: ArrayLike) -> NDArray[np.bool_]:
+    """Per frame, whether the forces alone show that no jam (wedge) is possible, wherever
+    the contacts sit: b = (0, 0, 0, 1) outside the cone of the columns (w, 0) of the
+    ``weak`` force directions (the table's cone edges, say) and (w, 1) of the ``strong``
+    ones (the contacts that must carry a unit normal force in total).  Shapes as for
+    :func:`force_margin`.
+
+    A unit u in the plane with u·f >= 0 for the weak directions and c = min u·f > 0 over
+    the strong ones gives t = (u_x, u_z, 0, −c) with tᵀcolumn >= 0 for every column and
+    tᵀb = −c: b lies outside the cone by c/|t| in the normalised terms of :func:`in_cone`
+    (whose tolerance band, coefficients above −1e-10 of unit columns, is ~1e-9 wide).
+    Decided when c/|t| > ``SEPARATION_ROOM``, so a case the cone test calls marginal is
+    never decided here.
+    """
+    c = force_margin(weak, strong)
+    return c > SEPARATION_ROOM * np.sqrt(1.0 + c * c)
 
 
 def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDArray[np.bool_]:

@@ -34,6 +34,7 @@ from jawopt.mechanics.cones import (
     critical_values,
     force_margin,
     in_cone,
+    jam_excluded,
     tangent,
     wrench,
 )
@@ -452,30 +453,20 @@ def _take(f: _Frames, keep: NDArray[np.bool_], lo=None, hi=None) -> _Frames:
     )
 
 
-def _unit_edges(n, mu) -> NDArray[np.float64]:
-    """(V, 2, 2): the two unit edges of each frame's friction cone (normal n, friction mu)."""
-    edges = np.stack(_gens(n, mu, np.zeros(len(n))), axis=1)
-    return edges / np.linalg.norm(edges, axis=2, keepdims=True)
+def _cone_edges(n, mu) -> NDArray[np.float64]:
+    """(V, 2, 2): the two edges of each frame's friction cone (normal n, friction mu)."""
+    return np.stack(_gens(n, mu, np.zeros(len(n))), axis=1)
 
 
 def _forces_cannot_wedge(f: _Frames) -> NDArray[np.bool_]:
-    """Frames at which no height of A has a wedge, decided from the contact forces alone.
-
-    A wedge at a height is b = (0, 0, 0, 1) in the cone of the columns (w, 0) of P's and
-    A′'s cone edges and (w, 1) of A's (:func:`wedge_set`).  The columns' force rows do not
-    depend on the height — only their moments do.  A unit u in the plane with u·f >= 0
-    for the four cone edges at P and A′ and c = min u·f > 0 over A's two gives
-    t = (u_x, u_z, 0, −c) with tᵀcolumn >= 0 for every column at every height and
-    tᵀb = −c: b lies outside the cone at every height, by c/|t| in the normalised terms of
-    :func:`in_cone` (whose tolerance band, coefficients above −1e-10 of unit columns, is
-    ~1e-9 wide).  The frames decided are those with c/|t| > 1e-3 (u from
-    :func:`force_margin`).  On 16 generated 10-gons that is 2117 of the 2855 frames without
-    a wedge (55 % of all), agreeing with the full test on every frame (tested).
-    """
+    """Frames at which no height of A has a wedge, decided from the contact forces alone
+    (:func:`jam_excluded`: P's and A′'s cone edges weak, A's strong; the columns' force
+    rows do not depend on the height, only their moments do).  On 16 generated 10-gons
+    that is 2080 of the 2855 frames without a wedge (54 % of all), agreeing with the full
+    test on every frame (tested)."""
     up = np.broadcast_to(_NORMAL_UP, (f.count, 2))
-    weak = np.concatenate([_unit_edges(up, f.mu_s), _unit_edges(f.n_i, f.mu_t)], axis=1)
-    c = force_margin(weak, _unit_edges(f.n_j, f.mu_t))
-    return c > SEPARATION_ROOM * np.sqrt(1.0 + c * c)
+    weak = np.concatenate([_cone_edges(up, f.mu_s), _cone_edges(f.n_i, f.mu_t)], axis=1)
+    return jam_excluded(weak, _cone_edges(f.n_j, f.mu_t))
 
 
 def _forces_cannot_pinch(pair: TipPair, f: _Frames) -> NDArray[np.bool_]:
@@ -486,12 +477,12 @@ def _forces_cannot_pinch(pair: TipPair, f: _Frames) -> NDArray[np.bool_]:
     A's cone edges (:func:`pinch_set`); the force rows do not depend on the height.  A
     unit u with u·f >= 0 for the four edges and u_z < 0 gives t = (u_x, u_z, 0) with
     tᵀcolumn >= 0 for every column at every height and tᵀb̂ = u_z/|b| < 0: the tips'
-    forces cannot lift the part.  Decided when −u_z/|b| > 1e-3 (see
-    :func:`_forces_cannot_wedge`; u from :func:`force_margin` with "down" the strong
-    direction).  On 16 generated 10-gons it decides 742 of the 3859 frames asked (2180
-    have no pinch), agreeing with the full test (tested).
+    forces cannot lift the part.  Decided when −u_z/|b| > ``SEPARATION_ROOM`` (as in
+    :func:`jam_excluded`; u from :func:`force_margin` with "down" the strong direction).
+    On 16 generated 10-gons it decides 742 of the 3859 frames asked (2180 have no pinch),
+    agreeing with the full test (tested).
     """
-    weak = np.concatenate([_unit_edges(f.n_i, f.mu_t), _unit_edges(f.n_j, f.mu_t)], axis=1)
+    weak = np.concatenate([_cone_edges(f.n_i, f.mu_t), _cone_edges(f.n_j, f.mu_t)], axis=1)
     down = np.broadcast_to(-_NORMAL_UP, (f.count, 1, 2))
     c = force_margin(weak, down)
     return c > SEPARATION_ROOM * np.hypot(1.0, f.com_x / pair.scale)

@@ -21,10 +21,9 @@ from numpy.typing import NDArray
 from jawopt.errors import InvalidArgumentError
 from jawopt.mechanics._checks import angle, finite, height
 from jawopt.mechanics.cones import (
-    SEPARATION_ROOM,
     cone_generators,
-    force_margin,
     in_cone,
+    jam_excluded,
     subset_critical_values,
     tangent,
     wrench,
@@ -157,7 +156,8 @@ def pushing_safe_set(pair: TipPair) -> tuple[Intervals, dict[str, Intervals]]:
         return np.concatenate([c3, marker], axis=1)
 
     jamming = Intervals()  # the forces alone mostly show that no height jams
-    if not _forces_cannot_jam(np.array(cone_generators(_UP, pair.mu_s, 0)), np.array(ap_full)):
+    table, tips = (np.array(g)[None] for g in (cone_generators(_UP, pair.mu_s, 0), ap_full))
+    if not jam_excluded(table, tips)[0]:
         jcuts = subset_critical_values(jam_cols, b4, lo, hi, 2 if pair.mu_t > 0 else 1)
         jamming = cells_where(
             lambda z: in_cone(np.broadcast_to(b4, (len(z), 4)), jam_cols(z)), lo, hi, jcuts
@@ -360,26 +360,6 @@ def theta_f(pair: TipPair, z_ap: float, theta_hi: float | None = None) -> float:
     return rest_windows(pair, z_ap, hi).theta_f
 
 
-def _forces_cannot_jam(weak, strong) -> bool:
-    """Whether the forces alone show that a jam cannot happen, whatever the contact points
-    (without the cone test over the columns' subsets, the costly part with many contacts).
-
-    A jam is b = (0, 0, 0, 1) in the cone of the columns (w, 0) of the ``weak`` force
-    directions (K, 2) — the table's cone edges — and (w, 1) of the ``strong`` ones (S, 2):
-    the pushing contacts', with a unit normal force in total.  A unit u in the plane with
-    u·f >= 0 for the weak directions and c = min u·f > 0 over the strong ones gives
-    t = (u_x, u_z, 0, −c), tᵀcolumn >= 0 for every column and tᵀb = −c < 0; decided when
-    c/|t| > ``SEPARATION_ROOM`` (as for the wedge sets,
-    :func:`jawopt.mechanics.functions._forces_cannot_wedge`).
-    """
-    unit = [
-        np.asarray(e, dtype=float) / np.linalg.norm(e, axis=-1, keepdims=True)
-        for e in (weak, strong)
-    ]
-    c = float(force_margin(unit[0][None], unit[1][None])[0])
-    return c > SEPARATION_ROOM * math.sqrt(1.0 + c * c)
-
-
 def final_push(
     part,
     theta_d: float,
@@ -423,14 +403,15 @@ def final_push(
     t = tangent(normals)
     zeros = np.zeros((1, 2))
 
+    def face_forces(mu):
+        return [normals - mu * t, normals + mu * t]
+
     def face_cols(mu):
-        return [wrench(normals - mu * t, points, scale), wrench(normals + mu * t, points, scale)]
+        return [wrench(f, points, scale) for f in face_forces(mu)]
 
     up = np.array([[0.0, 1.0]])
-    p_cols = [
-        wrench(up - mu_s_max * tangent(up), zeros, scale),
-        wrench(up + mu_s_max * tangent(up), zeros, scale),
-    ]
+    table = [up - mu_s_max * tangent(up), up + mu_s_max * tangent(up)]
+    p_cols = [wrench(e, zeros, scale) for e in table]
     faces = face_cols(mu_t_max)
     cols = np.concatenate(
         [
@@ -439,10 +420,10 @@ def final_push(
         ],
         axis=0,
     ).T[None]
-    table = np.concatenate([up - mu_s_max * tangent(up), up + mu_s_max * tangent(up)])
-    pushing = np.concatenate([normals - mu_t_max * t, normals + mu_t_max * t])
+    # the forces alone mostly show that no jam is possible (see jam_excluded)
+    pushing = np.concatenate(face_forces(mu_t_max))
     if (
-        not _forces_cannot_jam(table, pushing)
+        not jam_excluded(np.concatenate(table)[None], pushing[None])[0]
         and in_cone(np.array([[0.0, 0.0, 0.0, 1.0]]), cols)[0]
     ):
         return "the final push jams: the table and the left jaw's faces wedge the part at θ_d"
