@@ -147,3 +147,19 @@ def test_force_margin_finds_the_best_direction(seed):
     assert got <= best + 1e-3
     if best > 1e-3:
         assert got >= best - 1e-3
+
+
+def test_regression_force_margin_lost_the_arc_end_to_rounding():
+    """A weak direction's normal, the end of the allowed arc, had a rounded dot of −3e-18
+    with that direction (after normalising it again), so where the best u is that arc end
+    it could count as not allowed (37 wedge-free angles on 16 generated 10-gons went to
+    the full test).  One of those frames, as the engine builds its cone edges: the best u
+    is the normal of A′'s lower edge, margin 0.74 (it read −0.57)."""
+    from jawopt.mechanics.cones import force_margin
+
+    weak = [[[0.17632698070846498, 1.0], [-0.17632698070846498, 1.0],
+             [1.014610414567467, 0.04070516892233533],
+             [0.9394999318326673, 0.38526754627424364]]]  # fmt: skip
+    strong = [[[-0.42146845453915527, 0.9238265778565473],
+               [-0.7120180951910436, 0.723962316868966]]]  # fmt: skip
+    assert force_margin(weak, strong)[0] == pytest.approx(0.7404995021148766, abs=1e-12)

@@ -252,10 +252,15 @@ def force_margin(weak: ArrayLike, strong: ArrayLike) -> NDArray[np.float64]:
     strong = strong / np.linalg.norm(strong, axis=2, keepdims=True)
     a, b = np.triu_indices(strong.shape[1])  # each direction (a = b) and each pair
     pairs = strong[:, a] + strong[:, b]
-    normal_to = tangent(weak)
+    pairs = pairs / np.maximum(np.linalg.norm(pairs, axis=2, keepdims=True), 1e-300)
+    normal_to = tangent(weak)  # unit, as the weak directions are
     u = np.concatenate([pairs, normal_to, -normal_to], axis=1)
-    u = u / np.maximum(np.linalg.norm(u, axis=2, keepdims=True), 1e-300)
-    allowed = np.einsum("vkd,vcd->vck", weak, u).min(axis=2) >= 0.0
+    dots = np.einsum("vkd,vcd->vck", weak, u)
+    # a normal is orthogonal to its own direction: its rounded dot (±1e-17) must not
+    # count it out, for it is the end of the arc where the best u often lies
+    own = np.arange(weak.shape[1])
+    dots[:, len(a) + own, own] = dots[:, len(a) + len(own) + own, own] = 0.0
+    allowed = dots.min(axis=2) >= 0.0
     c = np.einsum("vkd,vcd->vck", strong, u).min(axis=2)
     return np.where(allowed, c, -np.inf).max(axis=1)
 

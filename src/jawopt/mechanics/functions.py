@@ -462,7 +462,7 @@ def _forces_cannot_wedge(f: _Frames) -> NDArray[np.bool_]:
     """Frames at which no height of A has a wedge, decided from the contact forces alone
     (:func:`jam_excluded`: P's and A′'s cone edges weak, A's strong; the columns' force
     rows do not depend on the height, only their moments do).  On 16 generated 10-gons
-    that is 2080 of the 2855 frames without a wedge (54 % of all), agreeing with the full
+    that is 2117 of the 2855 frames without a wedge (55 % of all), agreeing with the full
     test on every frame (tested)."""
     up = np.broadcast_to(_NORMAL_UP, (f.count, 2))
     weak = np.concatenate([_cone_edges(up, f.mu_s), _cone_edges(f.n_i, f.mu_t)], axis=1)
