@@ -318,8 +318,8 @@ def test_random_problems_through_the_whole_engine_get_an_answer(n, seed, mu_s, m
         ({"top": 2.5}, "top: expected a whole number"),
         ({"top": True}, "top: expected a whole number"),
         ({"top": "3"}, "top: expected a whole number"),
-        ({"closure_method": "nope"}, "closure_method: expected one of"),
-        ({"closure_method": ["lp"]}, "closure_method: expected one of"),
+        ({"closure": "nope"}, "closure: expected one of"),
+        ({"closure": ["lp"]}, "closure: expected one of"),
         ({"options": {"min_gap": 1}}, "options: expected a DesignOptions"),
     ],
 )

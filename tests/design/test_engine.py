@@ -67,7 +67,7 @@ def test_final_grasp_is_closed_by_both_backends(solved):
     for d in result.designs:
         pts, nrm = [], []
         for s in (*d.left, *d.right):
-            if s.edge < 0:
+            if s.is_tip:
                 continue
             pts += list(s.endpoints(part, theta_d))
             nrm += [edge_at(part, s.edge, theta_d).normal] * 2
@@ -87,7 +87,7 @@ def _module_polygons(part, theta_d, d):
             ("L", shapely.Polygon([(-big, s.z_lo), (lo, s.z_lo), (hi, s.z_hi), (-big, s.z_hi)]))
         )
     for s in d.right:
-        if s.edge < 0:  # the dedicated tip module: face from A down to its set-back corner
+        if s.is_tip:  # the dedicated tip module: face from A down to its set-back corner
             poly = shapely.Polygon(
                 [(0, s.z_hi), (d.tip_setback, s.z_lo), (big, s.z_lo), (big, s.z_hi)]
             )

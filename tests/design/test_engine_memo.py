@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from jawopt.design.engine import _PassingProfiles
+from jawopt.design.search import PassingProfiles
 
 
 def test_passing_profiles_decide_pushes_only_as_far_as_asked():
@@ -14,7 +14,7 @@ def test_passing_profiles_decide_pushes_only_as_far_as_asked():
         asked.append(p)
         return "" if p % 2 == 0 else "fails"
 
-    lazy = _PassingProfiles([1, 2, 3, 4, 6, 7], push)
+    lazy = PassingProfiles([1, 2, 3, 4, 6, 7], push)
     assert lazy.has(0) and lazy[0] == 2 and asked == [1, 2]
     assert lazy[1] == 4 and asked == [1, 2, 3, 4]
     assert lazy.has(2) and not lazy.has(3) and asked == [1, 2, 3, 4, 6, 7]
@@ -47,15 +47,16 @@ def test_bounded_set_up_designs_what_setting_every_choice_up_designs(seed):
     for byte."""
     import math
 
-    from jawopt.design import design_jaws, engine, result_to_json
+    from jawopt.design import design_jaws, result_to_json
+    from jawopt.design.search import PairSearch
     from jawopt.generate import random_instance
 
     inst = random_instance(10, seed=seed)
     bounded = result_to_json(design_jaws(inst))
     with pytest.MonkeyPatch.context() as mp:
-        tip, left = engine._tip_bound, engine._left_bound
-        mp.setattr(engine, "_tip_bound", lambda *a: (math.inf, tip(*a)[1]))
-        mp.setattr(engine, "_left_bound", lambda *a: (math.inf, left(*a)[1]))
+        tip, left = PairSearch.tip_bound, PairSearch.left_bound
+        mp.setattr(PairSearch, "tip_bound", lambda *a: (math.inf, tip(*a)[1]))
+        mp.setattr(PairSearch, "left_bound", lambda *a: (math.inf, left(*a)[1]))
         every = result_to_json(design_jaws(inst))
     assert bounded == every
 

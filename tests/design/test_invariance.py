@@ -9,8 +9,8 @@ import pytest
 
 from jawopt import load_instance
 from jawopt.design import design_jaws
-from jawopt.design.engine import _closure, grasp_contacts
 from jawopt.design.graph import Profile, best_profiles
+from jawopt.design.grasp import closure_of, grasp_contacts
 
 from ..conftest import ROOT
 
@@ -83,7 +83,7 @@ def test_optimiser_matches_brute_force_over_segment_subsets(base):
     )
     lefts = [s for s in segs if s.jaw == "L"]
     rights = [s for s in segs if s.jaw == "R"]
-    a_mod, t_mod = best.left[0], next(s for s in best.right if s.edge < 0 or s.z_hi == best.z_a)
+    a_mod, t_mod = best.left[0], next(s for s in best.right if s.is_tip or s.z_hi == best.z_a)
 
     def subsets(pool, required):
         free = [s for s in pool if not (s.z_lo < required.z_hi and required.z_lo < s.z_hi)]
@@ -98,7 +98,7 @@ def test_optimiser_matches_brute_force_over_segment_subsets(base):
             lp.length + rp.length
             for lp in subsets(lefts, a_mod)
             for rp in subsets(rights, t_mod)
-            if _closure(part, grasp_contacts(part, theta_d, lp, rp), "hull").is_closed
+            if closure_of(part, grasp_contacts(part, theta_d, lp, rp), "hull").is_closed
         ),
         default=None,
     )
@@ -115,7 +115,9 @@ def test_optimiser_matches_brute_force_over_tip_heights(name):
     toppling tip on a 17-point grid over each span (within the tip margin), each set up
     and finished like the engine's own choices (whose profile search is checked against
     every segment subset above).  The engine's best objective must be the grid's best."""
-    from jawopt.design.engine import DesignOptions, _Memo, _tip_finish, _tip_setup
+    from jawopt.design import DesignOptions
+    from jawopt.design.grasp import pair_profiles
+    from jawopt.design.search import PairSearch, SearchContext
 
     inst = load_instance(ROOT / "instances" / f"{name}.json")
     result = design_jaws(inst, top=1)
@@ -128,11 +130,10 @@ def test_optimiser_matches_brute_force_over_tip_heights(name):
                 if hi - lo < 2 * margin:
                     continue
                 for z in np.linspace(lo + margin, hi - margin, 17):
-                    memo = _Memo(report.part, report.theta_d, inst.friction, "lp")  # fresh
-                    st, _ = _tip_setup(
-                        inst, report, pair, sample, float(z), (lo, hi), options, memo
-                    )
-                    found = _tip_finish(st, 1, memo)[0] if st is not None else []
-                    best = max([best, *(d.objective for d in found)])
+                    resolved = options.resolve(report.part.scale)
+                    ctx = SearchContext.create(inst, report, resolved, 1, "lp")  # fresh
+                    st, _ = PairSearch(ctx, pair).tip_setup(sample, float(z), (lo, hi))
+                    found = pair_profiles(st, 1, ctx.grasps)[0] if st is not None else []
+                    best = max([best, *(c.design.objective for c in found)])
     assert result.found
     assert result.designs[0].objective >= best * (1 - 1e-9)

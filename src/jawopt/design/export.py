@@ -7,7 +7,7 @@ import math
 from typing import Any
 
 from jawopt.design.engine import Design, DesignResult
-from jawopt.design.segments import CandidateSegment
+from jawopt.design.segments import Module
 
 __all__ = ["RESULT_FORMAT", "RESULT_VERSION", "result_to_dict", "result_to_json"]
 
@@ -19,8 +19,8 @@ def _num(x: float) -> float | None:
     return None if not math.isfinite(x) else round(float(x), 9)
 
 
-def _module(s: CandidateSegment) -> dict[str, Any]:
-    if s.edge < 0:
+def _module(s: Module) -> dict[str, Any]:
+    if s.is_tip:
         return {"kind": "tip", "z_lo": _num(s.z_lo), "z_hi": _num(s.z_hi)}
     return {
         "kind": "flush",

@@ -26,7 +26,9 @@ from jawopt.part import Part
 __all__ = [
     "CandidateSegment",
     "JawCandidates",
+    "Module",
     "REFINE",
+    "TipModule",
     "UsableHeights",
     "candidate_segments",
     "facing_edges",
@@ -57,10 +59,37 @@ class CandidateSegment:
     z_hi: float
     length: float
 
+    is_tip = False  # a flush module (see TipModule)
+
     def endpoints(self, part: Part, theta_d: float) -> NDArray[np.float64]:
         """The segment's two end points on the edge at θ_d, (2, 2)."""
         e = edges_at(part, theta_d)[self.edge]
         return np.stack([e.point_at_height(self.z_lo), e.point_at_height(self.z_hi)])
+
+
+@dataclass(frozen=True)
+class TipModule:
+    """A dedicated toppling-tip module on the right jaw: its corner is the tip A at
+    ``z_hi``, its face runs down and back from there, and it touches the part only as the
+    tip — no flush face, so no contact length and no contact in the final grasp.
+
+    Attributes
+    ----------
+    jaw : "R"
+    z_lo, z_hi : float, heights of the module's bottom and of the tip
+    """
+
+    jaw: str
+    z_lo: float
+    z_hi: float
+
+    is_tip = True
+    length = 0.0  # it offers no contact length
+    edge = None  # it lies on no edge of the part
+
+
+Module = CandidateSegment | TipModule
+"""A module of a jaw profile: a flush candidate segment or a dedicated tip module."""
 
 
 def facing_edges(part: Part, theta: float, side: int, margin: float = 1e-6) -> list[int]:

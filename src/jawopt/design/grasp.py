@@ -1,0 +1,358 @@
+"""The final grasp of a design: its contacts, form closure, the final push, the plates.
+
+Everything here is at θ_d, in the canonical frame (pivot P at the origin):
+
+* :func:`grasp_contacts` — both ends of every flush face, with the edge's inward normal;
+* :class:`GraspCache` — one design_jaws call's answers per jaw profile (contacts, wrench
+  columns, the final push) and the pairs' form closure (docs/model.md §6);
+* :func:`pair_profiles` — a tip choice's profiles paired best-first, kept when closed;
+* :func:`tip_setback` and :func:`plates` — the geometry a returned design is finished
+  with (computed only for the designs returned).
+"""
+
+from __future__ import annotations
+
+import functools
+import heapq
+import math
+from collections.abc import Callable
+from typing import TYPE_CHECKING, NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from jawopt.closure import (
+    ClosureResult,
+    ClosureStatus,
+    form_closure,
+    form_closure_wrench,
+    lp_not_closed_by,
+    wrench_matrix,
+)
+from jawopt.design.graph import Profile
+from jawopt.design.motion import JawMotion
+from jawopt.design.segments import REFINE, CandidateSegment, Module, vertex_tracks
+from jawopt.design.slices import part_right_extent, rotated_vertices
+from jawopt.instance import Friction
+from jawopt.mechanics.contacts import edges_at
+from jawopt.mechanics.phases import final_push
+from jawopt.part import Part
+
+if TYPE_CHECKING:
+    from jawopt.design.engine import Design
+    from jawopt.design.search import TipSetup
+
+__all__ = [
+    "Candidate",
+    "GraspCache",
+    "grasp_contacts",
+    "pair_profiles",
+    "plates",
+    "tip_setback",
+]
+
+_AXES = np.vstack([np.eye(3), -np.eye(3)])  # wrench-space coordinate axes
+_MAX_PAIRS = 400  # profile pairs tried per tip choice
+
+
+def grasp_contacts(
+    part: Part, theta_d: float, left: Profile, right: Profile
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The final grasp's contacts: both ends of every flush face, with the edge's inward
+    normal (canonical edges, part at θ_d).  A dedicated tip module is no contact.
+
+    Returns
+    -------
+    points, normals : (m, 2) float each
+    """
+    points, normals = [], []
+    for s in (*left.segments, *right.segments):
+        if s.is_tip or s.length <= 0:
+            continue
+        ends = s.endpoints(part, theta_d)
+        n = edges_at(part, theta_d)[s.edge].normal
+        points += [ends[0], ends[1]]
+        normals += [n, n]
+    return np.array(points).reshape(-1, 2), np.array(normals).reshape(-1, 2)
+
+
+def closure_of(
+    part: Part, contacts: tuple[NDArray[np.float64], NDArray[np.float64]], method: str
+) -> ClosureResult:
+    """Form closure of a grasp's contacts about the pivot, lengths in the part's size."""
+    points, normals = contacts
+    if len(points) == 0:
+        points, normals = np.zeros((1, 2)), np.array([[1.0, 0.0]])
+    return form_closure(points, normals, method=method, center=(0.0, 0.0), length=part.scale)
+
+
+class GraspCache:
+    """Answers shared by one design_jaws call about the final grasp.
+
+    The same left profile recurs for many tip heights (each about four times on generated
+    10-gons), so its final push is computed once, keyed by the profile's segments exactly
+    (the answer is that of computing again); so are each profile's contacts and wrench
+    columns, which pairs share.  Pairs of profiles hardly recur exactly (their segments'
+    ends move by ~1e-12 with the motion), so form closure is not memoised; but with the
+    LP backend a pair that is not closed is refuted without an LP when a coordinate axis
+    or one of the last directions the LP returned separates its wrenches from the origin
+    with room (:func:`jawopt.closure.lp_not_closed_by`; on 16 generated 10-gons 129 of 130
+    refusals per design).
+    """
+
+    def __init__(self, part: Part, theta_d: float, friction: Friction, closure: str):
+        self.part, self.theta_d, self.friction, self.method = part, theta_d, friction, closure
+        self._pushes: dict[tuple[Module, ...], str] = {}
+        self._faces: dict[tuple[Module, ...], tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+        self._columns: dict[tuple[Module, ...], NDArray[np.float64]] = {}
+        # the axes and the last directions the LP refuted with (unit rows)
+        self._directions = _AXES
+
+    def faces(self, profile: Profile) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The contacts of one jaw's flush faces (:func:`grasp_contacts` of that jaw alone)."""
+        key = profile.segments
+        if key not in self._faces:
+            self._faces[key] = grasp_contacts(self.part, self.theta_d, profile, Profile((), 0.0))
+        return self._faces[key]
+
+    def contacts(
+        self, left: Profile, right: Profile
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """:func:`grasp_contacts` of a pair of profiles, from each jaw's faces."""
+        (pl, nl), (pr, nr) = self.faces(left), self.faces(right)
+        return np.concatenate([pl, pr]), np.concatenate([nl, nr])
+
+    def closure(self, left: Profile, right: Profile) -> ClosureResult:
+        """Form closure of a pair of profiles, from each jaw's wrench columns (a contact's
+        column depends on that contact alone)."""
+        wl, wr = self._wrenches(left), self._wrenches(right)
+        if wl.shape[1] + wr.shape[1] == 0:
+            return closure_of(self.part, self.contacts(left, right), self.method)
+        w = np.hstack([wl, wr])
+        if self.method == "lp":
+            refuted = lp_not_closed_by(w, self._directions)
+            if refuted is not None:
+                return refuted
+        result = form_closure_wrench(w, method=self.method)
+        if result.status is ClosureStatus.NOT_CLOSED and result.direction is not None:
+            last = self._directions[len(_AXES) :][-7:]
+            self._directions = np.vstack([_AXES, last, np.asarray(result.direction)])
+        return result
+
+    def _wrenches(self, profile: Profile) -> NDArray[np.float64]:
+        key = profile.segments
+        if key not in self._columns:
+            points, normals = self.faces(profile)
+            self._columns[key] = (
+                wrench_matrix(points, normals, center=(0.0, 0.0), length=self.part.scale)
+                if len(points)
+                else np.zeros((3, 0))
+            )
+        return self._columns[key]
+
+    def final_push(self, left: Profile) -> str:
+        """Why the left jaw's flush faces cannot make the final push ("" when they can)."""
+        key = left.segments
+        if key not in self._pushes:
+            fr = self.friction
+            self._pushes[key] = final_push(
+                self.part,
+                self.theta_d,
+                *self.faces(left),
+                mu_s_max=fr.mu_s_max,
+                mu_t_min=fr.mu_t_min,
+                mu_t_max=fr.mu_t_max,
+            )
+        return self._pushes[key]
+
+
+class Candidate(NamedTuple):
+    """A design found, and how to finish it — ``finish()`` gives its tip setback and
+    plates — for when it is among the designs returned: most designs found are ranked out
+    (on 16 generated 10-gons ~27 a call for at most 5 returned)."""
+
+    design: Design
+    finish: Callable[[], tuple[float, tuple[float, float]]]
+
+
+def pair_profiles(st: TipSetup, top: int, grasps: GraspCache) -> tuple[list[Candidate], str]:
+    """Pair one tip choice's profiles best-first by total contact length; keep the pairs in
+    form closure (at most ``top``, of at most 400 pairs tried), or say why there are none."""
+    from jawopt.design.engine import Design
+
+    report, pair, sample, z_a, motion = st.report, st.pair, st.sample, st.z_a, st.motion
+    part, theta_d = report.part, report.theta_d
+    z_ap, (x_left, x_right) = sample.z_ap, st.x_final
+    notes: tuple[str, ...] = ()
+    if z_ap <= 1e-9 * part.scale:
+        notes = (
+            "the pushing tip sits on the pivot vertex (z_A′ = 0, allowed by ε = 0): the "
+            "rigid-body simulation finds such vertex-on-vertex pushes fragile; a clearance "
+            "ε > 0 keeps the tip on the edge",
+        )
+    # What the returned designs need to finish: the part's vertices at the motion's
+    # samples (a small copy: the tip set-up is not kept alive for it), and the dedicated
+    # tip's setback, computed once, on tracks computed again — not the call's cached
+    # ones: a closure that refers to the caches makes a cycle that outlives the call (18
+    # MiB more peak RSS over 60 10-gons, measured).
+    plate_vertices: list[NDArray[np.float64]] = []
+    setback: list[float] = []
+    dedicated = st.tip_kind == "dedicated"
+
+    def the_setback() -> float:
+        if not setback:
+            setback.append(
+                tip_setback(part, motion, x_right, theta_d, st.tip_z_lo, z_a) if dedicated else 0.0
+            )
+        return setback[0]
+
+    def finish(lp: Profile, rp: Profile) -> tuple[float, tuple[float, float]]:
+        jaws = plates(
+            part,
+            motion,
+            (x_left, x_right),
+            theta_d,
+            lp,
+            rp,
+            the_setback(),
+            st.plate_gap,
+            vertices=plate_vertices[0],
+        )
+        return the_setback(), jaws
+
+    lefts, rights = st.left_profiles, st.right_profiles
+    out: list[Candidate] = []
+    tried = 0
+    heap = [(-(lefts[0].length + rights[0].length), 0, 0)]
+    seen = {(0, 0)}
+    last: ClosureResult | None = None
+    while heap and len(out) < top and tried < _MAX_PAIRS:
+        _, a, b = heapq.heappop(heap)
+        tried += 1
+        lp, rp = lefts[a], rights[b]
+        closure = last = grasps.closure(lp, rp)
+        if closure.is_closed:
+            if not plate_vertices:
+                plate_vertices.append(st.vertices[::REFINE].copy())
+            design = Design(
+                objective=lp.length + rp.length,
+                closure=closure,
+                pair=(report.label(pair.i), report.label(pair.j)),
+                z_ap=z_ap,
+                z_a=z_a,
+                z_a_tolerance=st.span,
+                left=tuple(_labelled(report.label, s) for s in lp.segments),
+                right=tuple(_labelled(report.label, s) for s in rp.segments),
+                tip_module=st.tip_kind,
+                x_final=(x_left, x_right),
+                theta_end=sample.theta_end,
+                theta_f=sample.theta_f,
+                tip_setback=math.nan,  # both filled in by the candidate's finish
+                contacts=grasps.contacts(lp, rp),
+                plates=(math.nan, math.nan),
+                motion=motion,
+                notes=notes,
+            )
+            out.append(Candidate(design, functools.partial(finish, lp, rp)))
+        for na, nb in ((a + 1, b), (a, b + 1)):
+            if lefts.has(na) and nb < len(rights) and (na, nb) not in seen:
+                seen.add((na, nb))
+                heapq.heappush(heap, (-(lefts[na].length + rights[nb].length), na, nb))
+    if not out:
+        why = last.reason if last is not None else "no profile pair"
+        return [], f"no module arrangement is in form closure ({why})"
+    return out, ""
+
+
+def _labelled(label: Callable[[int], int], s: Module) -> Module:
+    """A module with its edge in the user's numbering."""
+    if s.is_tip:
+        return s
+    return CandidateSegment(s.jaw, label(s.edge), s.z_lo, s.z_hi, s.length)
+
+
+def tip_setback(
+    part: Part,
+    motion: JawMotion,
+    x_final: float,
+    theta_d: float,
+    z_lo: float,
+    z_a: float,
+    vertices: NDArray[np.float64] | None = None,
+) -> float:
+    """The least setback s >= 0 of a dedicated tip module's lower face corner that keeps the
+    module (face from A down to (s, z_lo) in the jaw frame) outside the part over the motion
+    and in the final grasp.
+
+    The requirement x <= X(θ) + s (z_A − z)/(z_A − z_lo) is checked for the part's slices on
+    a height grid at every sampled angle and for every vertex followed on a 16× finer grid
+    of angles (a vertex can poke into the module between samples); ``vertices`` may pass
+    the part's vertices on that grid (see :func:`vertex_tracks`).
+    """
+    if z_a - z_lo <= 0:
+        return 0.0
+    h = z_a - z_lo
+    zs = np.linspace(z_lo, z_a, 41)[:-1]
+    thetas = np.concatenate([motion.thetas, [theta_d]])
+    jaw = np.concatenate([motion.x_right, [x_final]])
+    _, jaw_fine, verts = vertex_tracks(part, motion, +1, vertices=vertices)
+    final = rotated_vertices(part, [theta_d])
+    # vertex_tracks' grid holds the motion's own angles every REFINE-th
+    at_samples = np.concatenate([verts[::REFINE], final])
+    x_max = part_right_extent(part, thetas, zs, vertices=at_samples)  # (T, Z)
+    need = [((x_max - jaw[:, None]) * h / (z_a - zs)[None, :]).ravel()]
+    for vv, jj in ((verts, jaw_fine[:, None]), (final, np.array([[x_final]]))):
+        z = vv[..., 1]
+        mask = (z >= z_lo) & (z < z_a)
+        need.append(
+            np.where(mask, (vv[..., 0] - jj) * h / np.where(mask, z_a - z, 1.0), -np.inf).ravel()
+        )
+    flat = np.concatenate(need)
+    flat = flat[np.isfinite(flat)]
+    return float(max(0.0, flat.max() if flat.size else 0.0) * (1 + 1e-6) + 1e-9 * part.scale)
+
+
+def plates(
+    part: Part,
+    motion: JawMotion,
+    x_final: tuple[float, float],
+    theta_d: float,
+    left: Profile,
+    right: Profile,
+    setback: float,
+    gap: float,
+    vertices: NDArray[np.float64] | None = None,
+) -> tuple[float, float]:
+    """Plate positions (jaw frames): behind every module face and ``gap`` clear of the part.
+
+    A bare plate is a vertical line at X(θ) + plate; it must stay clear of the part's
+    extreme vertex at every sampled angle and in the final grasp.  ``vertices`` may pass
+    the part's vertices at the motion's angles.
+    """
+    verts = rotated_vertices(part, motion.thetas) if vertices is None else vertices
+    final = rotated_vertices(part, [theta_d])[0]
+    left_room = min(
+        float(np.min(verts[..., 0].min(axis=1) - motion.x_left)),
+        float(final[:, 0].min() - x_final[0]),
+    )
+    right_room = max(
+        float(np.max(verts[..., 0].max(axis=1) - motion.x_right)),
+        float(final[:, 0].max() - x_final[1]),
+    )
+    edges = edges_at(part, theta_d)
+    faces_l = [
+        edges[s.edge].point_at_height(z)[0] - x_final[0]
+        for s in left.segments
+        if not s.is_tip
+        for z in (s.z_lo, s.z_hi)
+    ]
+    faces_r = [
+        edges[s.edge].point_at_height(z)[0] - x_final[1]
+        for s in right.segments
+        if not s.is_tip
+        for z in (s.z_lo, s.z_hi)
+    ]
+    faces_r += [0.0, setback]  # the toppling tip and its module's set-back corner
+    plate_l = min([left_room - gap, *faces_l, 0.0])
+    plate_r = max([right_room + gap, *faces_r])
+    return (plate_l, plate_r)

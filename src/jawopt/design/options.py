@@ -1,0 +1,124 @@
+"""The design engine's options: what the user sets, and the same resolved against a part.
+
+:class:`DesignOptions` is what a caller passes (lengths in the instance's units, or None
+for a default that is a share of the part's size); :meth:`DesignOptions.resolve` turns
+it into :class:`ResolvedOptions` once per call, so that no other code knows the shares.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass, fields
+from typing import Any
+
+from jawopt.errors import InvalidArgumentError
+from jawopt.mechanics.feasible import DEFAULT_OPTIONS, FeasibilityOptions
+
+__all__ = ["PART_SHARES", "DesignOptions", "ResolvedOptions"]
+
+# the defaults given as a share of the part's size (Part.scale), per length option
+PART_SHARES: dict[str, float] = {
+    "min_module_height": 0.01,
+    "clearance": 0.02,
+    "tip_module_height": 0.05,
+    "plate_clearance": 0.02,
+    "tip_margin": 0.01,
+}
+_LENGTHS = (
+    "min_module_height",
+    "min_gap",
+    "clearance",
+    "tip_module_height",
+    "plate_clearance",
+    "tip_margin",
+)
+_COUNTS = {"max_modules": 1, "profiles_per_jaw": 1, "tip_grid": 1, "grid_pairs": 0}
+
+
+def _real(v: Any) -> bool:
+    return isinstance(v, numbers.Real) and not isinstance(v, bool)
+
+
+def _whole(v: Any) -> bool:
+    return isinstance(v, numbers.Integral) and not isinstance(v, bool)
+
+
+@dataclass(frozen=True)
+class DesignOptions:
+    """Manufacturing limits and search sizes (lengths in the instance's units).
+
+    Attributes
+    ----------
+    min_module_height : float or None, shortest module (default 1 % of the part's size)
+    min_gap : float, least vertical gap between two modules on one jaw
+    max_modules : int, most modules per jaw
+    clearance : float or None, gap between a dedicated tip module and the part in the final
+        grasp (default 2 % of the part's size)
+    tip_module_height : float or None, height of a dedicated tip module (default 5 %)
+    plate_clearance : float or None, least gap between a bare jaw plate and the part at any
+        time (default 2 % of the part's size)
+    profiles_per_jaw : int, how many best profiles of each jaw are paired
+    tip_margin : float or None, least distance from the toppling tip to the ends of its
+        feasible interval that designs are built for (default 1 % of the part's size); see
+        :func:`jawopt.design.search.tip_choices`
+    tip_grid : int, toppling-tip heights searched per feasible span on the two pushing-tip
+        samples with the longest left profiles, for the ``grid_pairs`` tip pairs whose
+        designs at the spans' ends and centres are best
+    grid_pairs : int, how many tip pairs get the full toppling-tip grid
+    feasibility : FeasibilityOptions, the toppling analysis' sampling
+    """
+
+    min_module_height: float | None = None
+    min_gap: float = 0.0
+    max_modules: int = 6
+    clearance: float | None = None
+    tip_module_height: float | None = None
+    plate_clearance: float | None = None
+    profiles_per_jaw: int = 12
+    tip_margin: float | None = None
+    tip_grid: int = 8
+    grid_pairs: int = 3
+    feasibility: FeasibilityOptions = DEFAULT_OPTIONS
+
+    def __post_init__(self) -> None:
+        for name in _LENGTHS:
+            v = getattr(self, name)
+            if v is None:
+                continue
+            if not (_real(v) and math.isfinite(v) and v >= 0):
+                raise InvalidArgumentError(f"{name}: expected a length >= 0, got {v!r}")
+        for name, least in _COUNTS.items():
+            v = getattr(self, name)
+            if not _whole(v) or v < least:
+                raise InvalidArgumentError(f"{name}: expected a whole number >= {least}, got {v!r}")
+        if not isinstance(self.feasibility, FeasibilityOptions):
+            raise InvalidArgumentError(
+                f"feasibility: expected a FeasibilityOptions, got {type(self.feasibility).__name__}"
+            )
+
+    def resolve(self, scale: float) -> ResolvedOptions:
+        """These options for a part of size ``scale``: every default that is a share of the
+        part's size (:data:`PART_SHARES`) replaced by its length."""
+        values = {f.name: getattr(self, f.name) for f in fields(self)}
+        for name, share in PART_SHARES.items():
+            if values[name] is None:
+                values[name] = share * scale
+        return ResolvedOptions(**values)
+
+
+@dataclass(frozen=True)
+class ResolvedOptions:
+    """:class:`DesignOptions` for one part: every length known (see there)."""
+
+    min_module_height: float
+    min_gap: float
+    max_modules: int
+    clearance: float
+    tip_module_height: float
+    plate_clearance: float
+    profiles_per_jaw: int
+    tip_margin: float
+    tip_grid: int
+    grid_pairs: int
+    feasibility: FeasibilityOptions
