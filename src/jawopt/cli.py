@@ -379,7 +379,7 @@ def _cmd_solve(args: argparse.Namespace) -> int:
     from jawopt.design import DesignOptions
 
     options = DesignOptions(tip_margin=args.tip_margin)
-    result = design_jaws(inst, top=args.top, closure_method=args.closure, options=options)
+    result = design_jaws(inst, top=args.top, closure=args.closure, options=options)
     if args.json:
         sys.stdout.write(result_to_json(result, instance_name=name))
         return EXIT_OK
@@ -599,7 +599,7 @@ def _cmd_serve(args: argparse.Namespace) -> int:
 def _modules(segments) -> str:
     """One jaw's modules as "edge:z_lo–z_hi" (a dedicated tip module as "tip:…")."""
     return " ".join(
-        f"{m.edge if m.edge >= 0 else 'tip'}:{m.z_lo:.4g}–{m.z_hi:.4g}" for m in segments
+        f"{'tip' if m.is_tip else m.edge}:{m.z_lo:.4g}–{m.z_hi:.4g}" for m in segments
     )
 
 

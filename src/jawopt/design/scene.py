@@ -74,7 +74,7 @@ def design_scene(result: DesignResult, k: int, *, frames: int = 240) -> dict[str
     def modules(segments, x_final: float, plate: float, side: int):
         out = []
         for s in segments:
-            if s.edge < 0:  # the dedicated tip module: face from A down to the set-back corner
+            if s.is_tip:  # the dedicated tip module: face from A down to the set-back corner
                 poly = [
                     (plate, s.z_lo),
                     (d.tip_setback, s.z_lo),

@@ -268,7 +268,7 @@ def _design_result(doc, top: int, closure: str, options):
 
     inst = load_instance_text(json.dumps(doc), source="instance")
     return inst, design_jaws(
-        inst, top=top, closure_method=closure, options=_design_options(options)
+        inst, top=top, closure=closure, options=_design_options(options)
     )
 
 
