@@ -21,7 +21,14 @@ import numpy as np
 from jawopt import load_instance
 from jawopt.design import design_jaws
 from jawopt.generate import random_instance
-from jawopt.mechanics.feasible import clear_memo
+
+try:  # an engine before AnalysisMemo kept the analysis's answers in the process
+    from jawopt.mechanics.feasible import clear_memo
+except ImportError:  # each design_jaws call starts with a fresh memo
+
+    def clear_memo() -> None:
+        pass
+
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -61,19 +61,28 @@ def test_bounded_set_up_designs_what_setting_every_choice_up_designs(seed):
     assert bounded == every
 
 
-def test_a_cleared_memo_gives_the_same_design(instance_paths):
-    """The analysis remembers pushing and fall answers across calls; clear_memo forgets
-    them (benchmarks time first designs with it) and the design is byte for byte the same
-    — as is the one from the remembered answers."""
+def test_a_kept_memo_gives_the_same_design(instance_paths):
+    """A caller may keep the analysis's answers across calls (an AnalysisMemo, as the web
+    tool's solver processes do); the design is byte for byte that of a fresh call, which
+    starts with an empty memo of its own."""
     from jawopt import load_instance
     from jawopt.design import design_jaws, result_to_json
-    from jawopt.mechanics import feasible
+    from jawopt.mechanics.memo import AnalysisMemo
 
     inst = load_instance(next(p for p in instance_paths if p.stem == "square"))
-    feasible.clear_memo()
-    first = result_to_json(design_jaws(inst))
-    assert feasible._MEMO
-    remembered = result_to_json(design_jaws(inst))
-    feasible.clear_memo()
-    assert not feasible._MEMO
+    memo = AnalysisMemo()
+    first = result_to_json(design_jaws(inst, memo=memo))
+    assert len(memo) > 0
+    kept = len(memo)
+    remembered = result_to_json(design_jaws(inst, memo=memo))
+    assert len(memo) == kept  # every answer came from the memo
     assert result_to_json(design_jaws(inst)) == first == remembered
+
+
+def test_the_memo_is_bounded():
+    from jawopt.mechanics.memo import AnalysisMemo
+
+    memo = AnalysisMemo(size=3)
+    for k in range(5):
+        memo.remember((k,), k)
+    assert len(memo) == 3 and (0,) not in memo and memo[(4,)] == 4

@@ -156,6 +156,7 @@ def test_a_set_up_per_row_must_share_the_part_and_speeds():
         rolling_sets_rows(["e_1"], [0.1], 0.0)
 
 
+@pytest.mark.slow
 @fuzz(15)
 @given(st.integers(3, 9), st.integers(0, 10**6), st.floats(0.0, 30.0), st.floats(0.0, 0.2))
 def test_all_pairs_at_once_answer_what_each_pair_alone_answers(n, seed, jaw_range, eps):
@@ -174,6 +175,7 @@ def test_all_pairs_at_once_answer_what_each_pair_alone_answers(n, seed, jaw_rang
     assert together == [feasible_tip_heights(part, i, j, theta_d, **kw) for i, j in tips]
 
 
+@pytest.mark.slow
 @fuzz(10)
 @given(st.integers(3, 9), st.integers(0, 10**6), st.sampled_from([(1,), (1, 2), (4, 8)]))
 def test_the_grid_in_blocks_answers_what_the_whole_grid_at_once_answers(n, seed, blocks):
@@ -187,7 +189,6 @@ def test_the_grid_in_blocks_answers_what_the_whole_grid_at_once_answers(n, seed,
     for name, grid in (("blocks", (*blocks, 10**9)), ("whole", (10**9,))):
         with pytest.MonkeyPatch.context() as mp:
             mp.setattr(feasible_module, "_GRID_BLOCKS", grid)
-            feasible_module._MEMO.clear()
             answers[name] = feasible_tip_heights_many(part, tips, theta_d, **kw)
     assert answers["blocks"] == answers["whole"]
 

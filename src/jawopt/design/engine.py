@@ -37,6 +37,7 @@ from jawopt.design.segments import Module
 from jawopt.errors import InvalidArgumentError, UnknownMethodError
 from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport, analyse_toppling
+from jawopt.mechanics.memo import AnalysisMemo
 
 __all__ = ["Design", "DesignOptions", "DesignResult", "design_jaws"]
 
@@ -130,6 +131,7 @@ def design_jaws(
     top: int = 5,
     closure: str = "lp",
     options: DesignOptions = _DEFAULTS,
+    memo: AnalysisMemo | None = None,
 ) -> DesignResult:
     """Design jaws for an instance: the ``top`` best designs, or a diagnosis.
 
@@ -139,6 +141,9 @@ def design_jaws(
     top : int, how many designs to return, best first
     closure : str, the form-closure backend, a key of :data:`jawopt.closure.METHODS`
     options : DesignOptions, manufacturing limits and search sizes
+    memo : AnalysisMemo or None, answers of the toppling analysis to reuse and extend: a
+        caller that designs the same part again (other options, θ_d, closure) keeps one
+        across calls; by default each call starts afresh
 
     Examples
     --------
@@ -148,7 +153,7 @@ def design_jaws(
     (3, 1)
     """
     _check_arguments(instance, top, closure, options)
-    report = analyse_toppling(instance, options.feasibility)
+    report = analyse_toppling(instance, options.feasibility, memo=memo)
     ctx = SearchContext.create(instance, report, options.resolve(report.part.scale), top, closure)
     reasons: dict[tuple[int, int], str] = {}
     # first every feasible pair at its spans' ends and centres, then the full toppling-tip

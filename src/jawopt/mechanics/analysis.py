@@ -21,6 +21,7 @@ from jawopt.mechanics.feasible import (
     mu_t_values,
 )
 from jawopt.mechanics.functions import TipPair, jamming_height, rolling_height
+from jawopt.mechanics.memo import AnalysisMemo
 from jawopt.part import Part
 
 __all__ = ["ToppleReport", "analyse_toppling", "geometric_functions", "thales_value"]
@@ -96,9 +97,15 @@ def thales_value(part: Part) -> float:
 
 
 def analyse_toppling(
-    instance: Instance, options: FeasibilityOptions = DEFAULT_OPTIONS
+    instance: Instance,
+    options: FeasibilityOptions = DEFAULT_OPTIONS,
+    *,
+    memo: AnalysisMemo | None = None,
 ) -> ToppleReport:
     """Feasible tip heights for every tip-edge pair of an instance.
+
+    ``memo`` keeps the pushing phase's and the fall's answers for later analyses of the
+    same part (:class:`~jawopt.mechanics.memo.AnalysisMemo`; a fresh one when None).
 
     The instance is solved in its canonical frame (pivot at the origin, counter-clockwise
     rotation; a clockwise instance is mirrored).  Edge indices in the result are canonical;
@@ -119,6 +126,7 @@ def analyse_toppling(
             mu_t_min=f.mu_t_min,
             mu_t_max=f.mu_t_max,
             options=options,
+            memo=memo,
         )
     )
     labels = {k: instance.part.input_edge(_to_part_edge(instance, k))[0] for k in range(part.n)}

@@ -41,22 +41,13 @@ import numpy as np
 
 from jawopt.errors import InvalidArgumentError
 from jawopt.mechanics._checks import edge_index, finite, friction, height, non_negative
+from jawopt.mechanics.backends import BACKENDS
 from jawopt.mechanics.contacts import edge_at, theta_t
-from jawopt.mechanics.functions import (
-    TipPair,
-    pinch_sets_rows,
-    rolling_sets_rows,
-    wedge_sets_rows,
-)
+from jawopt.mechanics.functions import TipPair
+from jawopt.mechanics.height_sets import edge_states, feasible_sets, refine, tip_setups
 from jawopt.mechanics.intervals import Intervals
-from jawopt.mechanics.lp_sets import (
-    lp_pinch_set,
-    lp_pushing_safe_set,
-    lp_rest_possible,
-    lp_rolling_set,
-    lp_wedge_set,
-)
-from jawopt.mechanics.phases import pushing_safe_set, rest_possible_fast, rest_windows_many
+from jawopt.mechanics.memo import AnalysisMemo
+from jawopt.mechanics.phases import rest_windows_many
 from jawopt.part import Part
 
 __all__ = [
@@ -66,46 +57,12 @@ __all__ = [
     "PairFeasibility",
     "check_problem",
     "check_tips",
-    "clear_memo",
     "feasible_sets_at",
     "feasible_tip_heights",
     "feasible_tip_heights_many",
     "mu_t_values",
     "tip_heights_at",
 ]
-
-
-def _rows(fn):
-    """A per-angle set function of the LP reference applied row by row (it has no batch):
-    row k is ``fn(pairs[k], thetas[k], z_ap[k])``; ``z_ap`` is one height or one per row."""
-
-    def many(pairs, thetas, z_ap, within=None):  # the LP decides every height: no bounds
-        thetas = np.asarray(thetas, dtype=float)
-        zs = np.broadcast_to(np.asarray(z_ap, dtype=float), thetas.shape)
-        rows = zip(pairs, thetas, zs, strict=True)
-        return [fn(pair, float(t), float(z)) for pair, t, z in rows]
-
-    return many
-
-
-# per backend: rolling, wedge and pinch sets with a set-up per row (batched), pushing-safe
-# set, rest test
-_BACKENDS = {
-    "closed-form": (
-        rolling_sets_rows,
-        wedge_sets_rows,
-        pinch_sets_rows,
-        pushing_safe_set,
-        rest_possible_fast,
-    ),
-    "lp": (
-        _rows(lp_rolling_set),
-        _rows(lp_wedge_set),
-        _rows(lp_pinch_set),
-        lp_pushing_safe_set,
-        lp_rest_possible,
-    ),
-}
 
 
 @dataclass(frozen=True)
@@ -135,8 +92,8 @@ class FeasibilityOptions:
     backend: str = "closed-form"
 
     def __post_init__(self) -> None:
-        if self.backend not in _BACKENDS:
-            raise ValueError(f"backend: expected one of {sorted(_BACKENDS)}, got {self.backend!r}")
+        if self.backend not in BACKENDS:
+            raise ValueError(f"backend: expected one of {sorted(BACKENDS)}, got {self.backend!r}")
         if not (0 < self.theta_step <= math.radians(15)):
             raise ValueError(f"theta_step: expected (0, 15°] in radians, got {self.theta_step}")
         if not self.mu_t_step > 0 or self.z_ap_samples < 1:
@@ -222,27 +179,9 @@ def _facing(part: Part, k: int, theta: float, side: int) -> bool:
     return bool(side * n[0] > 1e-9)
 
 
-def _edge_states(part: Part, k: int, thetas, epsilon: float):
-    """Per angle: whether edge k faces the right jaw (n_x < 0 outward, as :func:`_facing`
-    with side −1), and the lowest and highest heights of its part ε from its vertices
-    (lo > hi when the edge is shorter than 2ε)."""
-    th = np.asarray(thetas, dtype=float)
-    c, s = np.cos(th), np.sin(th)
-    a0, b0 = part.vertices[k % part.n], part.vertices[(k + 1) % part.n]
-    n0 = part.inward_normals[k % part.n]
-    facing = -(c * n0[0] - s * n0[1]) > 1e-9
-    length = float(part.edge_lengths[k % part.n])
-    if 2 * epsilon >= length:
-        return facing, np.full(th.shape, np.inf), np.full(th.shape, -np.inf)
-    u = (b0 - a0) / length
-    p0, p1 = a0 + epsilon * u, b0 - epsilon * u
-    z0, z1 = s * p0[0] + c * p0[1], s * p1[0] + c * p1[1]
-    return facing, np.minimum(z0, z1), np.maximum(z0, z1)
-
-
 def _edge_height_range(part: Part, k: int, thetas: np.ndarray, epsilon: float) -> Intervals:
     """Heights (above the table) that stay on edge k, ε from its vertices, at every θ."""
-    _, lo, hi = _edge_states(part, k, thetas, epsilon)
+    _, lo, hi = edge_states(part, k, thetas, epsilon)
     lo, hi = max(float(lo.max()), 0.0), float(hi.min())
     return Intervals.of((lo, hi)) if hi >= lo else Intervals()
 
@@ -299,10 +238,12 @@ def feasible_tip_heights(
     mu_t_min: float,
     mu_t_max: float,
     options: FeasibilityOptions = DEFAULT_OPTIONS,
+    memo: AnalysisMemo | None = None,
 ) -> PairFeasibility:
     """Feasible (z_A′, z_A) for A′ on e_i and A on e_j (placed part, counter-clockwise θ_d).
 
-    See the module docstring for the conditions and the sampling.
+    See the module docstring for the conditions and the sampling; ``memo`` keeps answers
+    for later calls on the same part (:class:`~jawopt.mechanics.memo.AnalysisMemo`).
     """
     return feasible_tip_heights_many(
         part,
@@ -313,6 +254,7 @@ def feasible_tip_heights(
         mu_t_min=mu_t_min,
         mu_t_max=mu_t_max,
         options=options,
+        memo=memo,
     )[0]
 
 
@@ -326,12 +268,15 @@ def feasible_tip_heights_many(
     mu_t_min: float,
     mu_t_max: float,
     options: FeasibilityOptions = DEFAULT_OPTIONS,
+    memo: AnalysisMemo | None = None,
 ) -> list[PairFeasibility]:
     """:func:`feasible_tip_heights` of several tip-edge pairs ``tips`` = [(i, j), ...] of
     one part, in lockstep: each stage of the height sampling (θ = 0, each block of the
     grid's angles, each zoom round) is one batched evaluation over every pair's heights
     still alive.  Each pair's answer
-    is the one a call for it alone gives."""
+    is the one a call for it alone gives.  ``memo``: as for :func:`feasible_tip_heights`
+    (a fresh one when None)."""
+    memo = AnalysisMemo() if memo is None else memo
     tips = list(tips)
     for tip in tips:
         if not isinstance(tip, tuple | list) or len(tip) != 2:
@@ -345,14 +290,14 @@ def feasible_tip_heights_many(
     out: dict[int, PairFeasibility] = {}
     pending = {}  # pair -> (candidate z_A′ set, exclusions, z_A′ samples)
     for q, (i, j) in enumerate(tips):
-        first = _pushing_stage(part, i, j, theta_d, epsilon, mu_s_max, mus, options)
+        first = _pushing_stage(part, i, j, theta_d, epsilon, mu_s_max, mus, options, memo)
         if isinstance(first, PairFeasibility):
             out[q] = first
         else:
             pending[q] = first
     items = [(q, z) for q, (_, _, zs) in pending.items() for z in zs]
     samples = (
-        _height_samples(part, tips, items, theta_d, epsilon, mu_s_max, mus, tt, options)
+        _height_samples(part, tips, items, theta_d, epsilon, mu_s_max, mus, tt, options, memo)
         if items
         else ()
     )
@@ -365,7 +310,7 @@ def feasible_tip_heights_many(
     return [out[q] for q in range(len(tips))]
 
 
-def _pushing_stage(part, i, j, theta_d, epsilon, mu_s_max, mus, options):
+def _pushing_stage(part, i, j, theta_d, epsilon, mu_s_max, mus, options, memo):
     """Conditions 1–3 for one pair: its PairFeasibility when they fail, otherwise (the
     candidate z_A′ set, the exclusions in words, the z_A′ samples)."""
     if not _facing(part, i, 0.0, +1):
@@ -397,7 +342,7 @@ def _pushing_stage(part, i, j, theta_d, epsilon, mu_s_max, mus, options):
     safe = on_edge
     exclusions = []
     for mu_t in mus:
-        s, fails = _pushing(part, i, j, mu_s_max, mu_t, options.backend)
+        s, fails = _pushing(part, i, j, mu_s_max, mu_t, options.backend, memo)
         for name, where in fails.items():
             cut = safe.intersect(where)
             if not cut.empty:
@@ -415,42 +360,18 @@ def _pushing_stage(part, i, j, theta_d, epsilon, mu_s_max, mus, options):
     return safe, tuple(exclusions), _spread(safe, options.z_ap_samples)
 
 
-# The pushing phase and the fall depend on the pushing edge e_i, never on e_j, so every
-# pair sharing e_i asks the same questions: their answers are remembered, keyed exactly
-# by what they depend on (the outline and COM, e_i, the friction values, the heights and
-# angles; the answers are those of computing again).
-_MEMO: dict[tuple, object] = {}
-_MEMO_SIZE = 4096
-
-
-def clear_memo() -> None:
-    """Forget the remembered answers of the pushing phase and the fall (see ``_MEMO``):
-    the next analysis of a part computes them again, as a fresh process would — for
-    benchmarks that time a part's first design rather than a repeat."""
-    _MEMO.clear()
-
-
-def _remember(key: tuple, value):
-    if len(_MEMO) >= _MEMO_SIZE:
-        _MEMO.pop(next(iter(_MEMO)))  # the oldest
-    _MEMO[key] = value
-    return value
-
-
-def _part_key(part: Part) -> tuple[bytes, bytes]:
-    return part.vertices.tobytes(), part.com.tobytes()
-
-
-def _pushing(part: Part, i: int, j: int, mu_s: float, mu_t: float, backend: str):
+def _pushing(
+    part: Part, i: int, j: int, mu_s: float, mu_t: float, backend: str, memo: AnalysisMemo
+):
     """The pushing-safe set of e_i and its failures (``pushing_safe_set``), per e_i."""
-    key = ("push", backend, *_part_key(part), i, float(mu_s), float(mu_t))
-    if key not in _MEMO:
-        _remember(key, _BACKENDS[backend][3](TipPair(part, i, j, mu_s, mu_t)))
-    safe, fails = _MEMO[key]
+    key = ("push", backend, *memo.part_key(part), i, float(mu_s), float(mu_t))
+    if key not in memo:
+        memo.remember(key, BACKENDS[backend].pushing_safe(TipPair(part, i, j, mu_s, mu_t)))
+    safe, fails = memo[key]
     return safe, dict(fails)
 
 
-def _rest_windows(jobs, theta_hi: float, options, rest_fn):
+def _rest_windows(jobs, theta_hi: float, options, rest_fn, memo: AnalysisMemo):
     """``rest_windows_many`` with the answers of earlier jobs (same part, e_i, friction,
     z_A′, limit and step) reused; the others are computed in one batched call per pushing
     edge (jobs asked twice, by pairs sharing e_i, once)."""
@@ -458,7 +379,7 @@ def _rest_windows(jobs, theta_hi: float, options, rest_fn):
         (
             "rest",
             options.backend,
-            *_part_key(pair.part),
+            *memo.part_key(pair.part),
             pair.i,
             pair.mu_s,
             pair.mu_t,
@@ -470,7 +391,7 @@ def _rest_windows(jobs, theta_hi: float, options, rest_fn):
         )
         for pair, z in jobs
     ]
-    known = {k: _MEMO[k] for k in keys if k in _MEMO}
+    known = {k: memo[k] for k in keys if k in memo}
     todo: dict[int, dict[tuple, tuple]] = {}  # e_i -> {key: job}, in the order first asked
     for k, job in zip(keys, jobs, strict=True):
         if k not in known:
@@ -478,7 +399,7 @@ def _rest_windows(jobs, theta_hi: float, options, rest_fn):
     for group in todo.values():
         fresh = rest_windows_many(list(group.values()), theta_hi, options.rest_step, rest_fn)
         for k, w in zip(group, fresh, strict=True):
-            known[k] = _remember(k, w)
+            known[k] = memo.remember(k, w)
     return [known[k] for k in keys]
 
 
@@ -517,18 +438,29 @@ def tip_heights_at(
     mu_t_min: float,
     mu_t_max: float,
     options: FeasibilityOptions = DEFAULT_OPTIONS,
+    memo: AnalysisMemo | None = None,
 ) -> HeightSample:
-    """Feasible toppling-tip heights for one given pushing-tip height (conditions 4–5)."""
+    """Feasible toppling-tip heights for one given pushing-tip height (conditions 4–5);
+    ``memo`` as for :func:`feasible_tip_heights`."""
     check_problem(part, i, j, theta_d, epsilon, mu_s_max, mu_t_min, mu_t_max)
     z_ap = height(z_ap, part.scale, "z_ap")
     mus = mu_t_values(mu_t_min, mu_t_max, options.mu_t_step)
     return _height_samples(
-        part, [(i, j)], [(0, z_ap)], theta_d, epsilon, mu_s_max, mus, theta_t(part), options
+        part,
+        [(i, j)],
+        [(0, z_ap)],
+        theta_d,
+        epsilon,
+        mu_s_max,
+        mus,
+        theta_t(part),
+        options,
+        AnalysisMemo() if memo is None else memo,
     )[0]
 
 
 def _height_samples(
-    part, tips, items, theta_d, epsilon, mu_s_max, mus, tt, options
+    part, tips, items, theta_d, epsilon, mu_s_max, mus, tt, options, memo: AnalysisMemo
 ) -> tuple[HeightSample, ...]:
     """Conditions 4–5 for several (tip pair, pushing-tip height) ``items`` = [(index into
     ``tips``, z_A′), ...], evaluated in lockstep: every stage (θ = 0, each block of the
@@ -538,10 +470,10 @@ def _height_samples(
     z_aps = [float(z) for _, z in items]
     corners = sorted({(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])})
     limit = max(theta_d, tt) + math.radians(1)
-    rest_fn = _BACKENDS[options.backend][4]
-    setups = _tip_setups(part, tips, mu_s_max, mus)  # built once for every evaluation
+    rest_fn = BACKENDS[options.backend].rest_possible
+    setups = tip_setups(part, tips, mu_s_max, mus)  # built once for every evaluation
     feasible_many = functools.partial(
-        _feasible_sets, part, tuple(tips), epsilon, mu_s_max, tuple(mus), options, setups=setups
+        feasible_sets, part, tuple(tips), epsilon, mu_s_max, tuple(mus), options, setups=setups
     )
 
     results: dict[int, HeightSample] = {}
@@ -558,7 +490,7 @@ def _height_samples(
         for ms, mt in corners
     }
     jobs = [(corner_pairs[qs[n], ms, mt], z_aps[n]) for n in alive for ms, mt in corners]
-    all_windows = _rest_windows(jobs, min(limit, math.pi), options, rest_fn)
+    all_windows = _rest_windows(jobs, min(limit, math.pi), options, rest_fn, memo)
     for q, n in enumerate(alive):
         z_ap = z_aps[n]
         windows = all_windows[q * len(corners) : (q + 1) * len(corners)]
@@ -633,7 +565,7 @@ def _height_samples(
     for n, (per_theta, running) in state.items():
         zoom[n] = (plans[n][2], per_theta, running)
     refined = (
-        _refine(zoom, z_aps, qs, feasible_many)
+        refine(zoom, z_aps, qs, feasible_many)
         if options.refine
         else {n: r for n, (_, _, r) in zoom.items()}
     )
@@ -644,109 +576,8 @@ def _height_samples(
     return tuple(results[n] for n in range(len(z_aps)))
 
 
-def _tip_setups(part, tips, mu_s_max, mus):
-    """The tip set-ups the height sets use: per tip pair the worst case (largest jaw
-    friction) for the wedge and pinch sets, and per sampled jaw friction and tip pair one
-    for rolling."""
-    return (
-        [TipPair(part, i, j, mu_s_max, mus[-1]) for i, j in tips],
-        [[TipPair(part, i, j, mu_s_max, mt) for i, j in tips] for mt in mus],
-    )
-
-
 # the grid's angles per batched call, in order (the last block takes the rest)
 _GRID_BLOCKS = (4, 8, 10**9)
-
-
-def _feasible_sets(
-    part, tips, epsilon, mu_s_max, mus, options, thetas, zs, which, groups=None, setups=None
-) -> list[tuple[Intervals, str]]:
-    """The feasible z_A set at each (θ, z_A′) of tip pair ``tips[which[k]]``, and the
-    reason when it is empty.
-
-    With ``groups`` (one label per entry, entries of a group in θ order) a group's
-    entries after the first where its running intersection is empty are left out of
-    the wedge and pinch sets, the costly part (their result is that of the edge and
-    rolling checks alone, which the caller never reads past the empty one).  ``setups``
-    passes :func:`_tip_setups`, built once by the caller.
-    """
-    roll_fn, wedge_fn, pinch_fn = _BACKENDS[options.backend][:3]
-    thetas = np.asarray(thetas, dtype=float)
-    zs = np.asarray(zs, dtype=float)
-    which = np.asarray(which, dtype=np.intp)
-    count = len(thetas)
-    worst, rolls = _tip_setups(part, tips, mu_s_max, mus) if setups is None else setups
-    # every sampled jaw friction in one evaluation: the rows once per value
-    flat = roll_fn(
-        [row[q] for row in rolls for q in which], np.tile(thetas, len(mus)), np.tile(zs, len(mus))
-    )
-    rolling = [flat[m * count : (m + 1) * count] for m in range(len(mus))]
-    j_of = np.asarray([j for _, j in tips], dtype=np.intp)[which]
-    stage = []  # (set after the edge and rolling checks, reason if empty)
-    running: dict[int, Intervals] = {}
-    dead: set[int] = set()
-    todo = []
-    facing, e_lo, e_hi = np.zeros(count, dtype=bool), np.empty(count), np.empty(count)
-    for j in np.unique(j_of):
-        rows = np.flatnonzero(j_of == j)
-        facing[rows], e_lo[rows], e_hi[rows] = _edge_states(part, int(j), thetas[rows], epsilon)
-    for k, th in enumerate(thetas):
-        deg, j = math.degrees(float(th)), int(j_of[k])
-        if not facing[k]:
-            stage.append((Intervals(), f"e_{j} stops facing the right jaw at θ = {deg:.2f}°"))
-        elif not e_hi[k] >= max(e_lo[k], 0.0):
-            stage.append(
-                (Intervals(), f"e_{j} has no height ε from its vertices at θ = {deg:.2f}°")
-            )
-        else:
-            f = Intervals.of((max(float(e_lo[k]), 0.0), float(e_hi[k])))
-            for sets in rolling:
-                f = f.intersect(sets[k])
-            stage.append(
-                (
-                    f,
-                    ""
-                    if not f.empty
-                    else (
-                        f"rolling is impossible on e_{j} at θ = {deg:.2f}° "
-                        f"(z_A′ = {zs[k]:.4g}): H is above the edge"
-                    ),
-                )
-            )
-        g = -1 if groups is None else int(groups[k])
-        if g in dead:
-            continue
-        if not stage[-1][0].empty:
-            todo.append(k)
-        if groups is not None:
-            running[g] = running.get(g, Intervals.of((-math.inf, math.inf))).intersect(stage[-1][0])
-            if running[g].empty:
-                dead.add(g)
-    wedges, pinches = {}, {}
-    if todo:  # decided only where rolling is possible: the hull of each angle's set
-        bounds = ([stage[k][0].lo for k in todo], [stage[k][0].hi for k in todo])
-        tw = [worst[q] for q in which[todo]]
-        wedges = dict(zip(todo, wedge_fn(tw, thetas[todo], zs[todo], bounds), strict=True))
-        rest = [k for k in todo if not stage[k][0].subtract(wedges[k]).empty]
-        if rest:
-            left = [stage[k][0].subtract(wedges[k]) for k in rest]
-            bounds = ([f.lo for f in left], [f.hi for f in left])
-            tp = [worst[q] for q in which[rest]]
-            pinches = dict(zip(rest, pinch_fn(tp, thetas[rest], zs[rest], bounds), strict=True))
-    out = []
-    for k, (f, why) in enumerate(stage):
-        if f.empty or k not in wedges:
-            out.append((f, why))
-            continue
-        deg = math.degrees(float(thetas[k]))
-        f = f.subtract(wedges[k])
-        if f.empty:
-            out.append((f, f"the tips wedge the part at every rolling height at θ = {deg:.2f}°"))
-            continue
-        f = f.subtract(pinches.get(k, Intervals()))
-        why = f"the part could lift off the table at θ = {deg:.2f}°" if f.empty else ""
-        out.append((f, why))
-    return out
 
 
 def feasible_sets_at(
@@ -770,7 +601,7 @@ def feasible_sets_at(
     z_ap = height(z_ap, part.scale, "z_ap")
     mus = tuple(mu_t_values(mu_t_min, mu_t_max, options.mu_t_step))
     thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
-    sets = _feasible_sets(
+    sets = feasible_sets(
         part,
         ((i, j),),
         epsilon,
@@ -782,45 +613,3 @@ def feasible_sets_at(
         np.zeros(len(thetas), dtype=np.intp),
     )
     return [f for f, _ in sets]
-
-
-def _refine(zoom, z_aps, qs, feasible_many, points: int = 12, rounds: int = 2):
-    """Zoom in on the angles that bind the ends of each height's running set.
-
-    For each end, the sample where it binds (an interior maximum of the lower end, minimum
-    of the upper end) is bracketed by its neighbours; ``points`` angles across the bracket
-    are evaluated, the bracket shrinks around the best of them, and so on for ``rounds``
-    rounds (2° steps become 2°·2/13² ≈ 0.02°).  Every evaluated angle's set is intersected
-    into the result.  All heights and both ends advance together, one batched call per
-    round; each bracket depends only on its own end's samples.
-    """
-    running = {n: r for n, (_, _, r) in zoom.items()}
-    brackets = []  # (height index, sign, a, b)
-    for n, (grid, per_theta, _) in zoom.items():
-        if len(grid) <= 2:
-            continue
-        los = np.array([f.lo for f in per_theta])
-        his = np.array([f.hi for f in per_theta])
-        for values, sign in ((los, 1.0), (his, -1.0)):
-            k = int(np.argmax(sign * values))
-            if 0 < k < len(grid) - 1:
-                brackets.append((n, sign, float(grid[k - 1]), float(grid[k + 1])))
-    for _ in range(rounds):
-        brackets = [br for br in brackets if not running[br[0]].empty]
-        if not brackets:
-            break
-        ts = [np.linspace(a, b, points + 2)[1:-1] for _, _, a, b in brackets]
-        zs = [np.full(points, z_aps[n]) for n, _, _, _ in brackets]
-        which = np.repeat([qs[n] for n, _, _, _ in brackets], points)
-        sets = [f for f, _ in feasible_many(np.concatenate(ts), np.concatenate(zs), which)]
-        nxt = []
-        for q, (n, sign, _, _) in enumerate(brackets):
-            mine = sets[q * points : (q + 1) * points]
-            for f in mine:
-                running[n] = running[n].intersect(f)
-            score = [sign * (f.lo if sign > 0 else f.hi) if not f.empty else math.inf for f in mine]
-            best = int(np.argmax(score))
-            step = ts[q][1] - ts[q][0]
-            nxt.append((n, sign, ts[q][best] - step, ts[q][best] + step))
-        brackets = nxt
-    return running

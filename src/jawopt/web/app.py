@@ -263,12 +263,22 @@ def _design_options(raw: dict[str, Any]):
         raise ApiError(422, "options", f"options: {exc}") from None
 
 
-def _design_result(doc, top: int, closure: str, options):
-    from jawopt.design import design_jaws
+# The toppling analysis's answers a solver process keeps across its solves: a solve goes
+# to the idle process that last solved the same instance (jawopt.web.solver), so a part
+# designed again with other options finds them; bounded, and the process is recycled.
+_ANALYSIS_MEMO = None
 
+
+def _design_result(doc, top: int, closure: str, options):
+    global _ANALYSIS_MEMO
+    from jawopt.design import design_jaws
+    from jawopt.mechanics.memo import AnalysisMemo
+
+    if _ANALYSIS_MEMO is None:
+        _ANALYSIS_MEMO = AnalysisMemo()
     inst = load_instance_text(json.dumps(doc), source="instance")
     return inst, design_jaws(
-        inst, top=top, closure=closure, options=_design_options(options)
+        inst, top=top, closure=closure, options=_design_options(options), memo=_ANALYSIS_MEMO
     )
 
 

@@ -1,0 +1,182 @@
+"""The per-angle feasible sets of the toppling tip, batched (docs/model.md §4.2–4.4).
+
+At each sampled (θ, z_A′) of a tip pair, the heights z_A of the toppling tip that are on
+e_j (ε from its vertices), in the rolling set at every sampled jaw friction, and outside
+the wedge and pinch sets — condition 5 of :mod:`jawopt.mechanics.feasible`, whose
+driven-phase intersection and zoom (:func:`refine`) are built on these.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from jawopt.mechanics.backends import BACKENDS
+from jawopt.mechanics.functions import TipPair
+from jawopt.mechanics.intervals import Intervals
+from jawopt.part import Part
+
+__all__ = ["edge_states", "feasible_sets", "refine", "tip_setups"]
+
+
+def edge_states(part: Part, k: int, thetas, epsilon: float):
+    """Per angle: whether edge k faces the right jaw (n_x < 0 outward), and the lowest
+    and highest heights of its part ε from its vertices (lo > hi when the edge is
+    shorter than 2ε)."""
+    th = np.asarray(thetas, dtype=float)
+    c, s = np.cos(th), np.sin(th)
+    a0, b0 = part.vertices[k % part.n], part.vertices[(k + 1) % part.n]
+    n0 = part.inward_normals[k % part.n]
+    facing = -(c * n0[0] - s * n0[1]) > 1e-9
+    length = float(part.edge_lengths[k % part.n])
+    if 2 * epsilon >= length:
+        return facing, np.full(th.shape, np.inf), np.full(th.shape, -np.inf)
+    u = (b0 - a0) / length
+    p0, p1 = a0 + epsilon * u, b0 - epsilon * u
+    z0, z1 = s * p0[0] + c * p0[1], s * p1[0] + c * p1[1]
+    return facing, np.minimum(z0, z1), np.maximum(z0, z1)
+
+
+def tip_setups(part, tips, mu_s_max, mus):
+    """The tip set-ups the height sets use: per tip pair the worst case (largest jaw
+    friction) for the wedge and pinch sets, and per sampled jaw friction and tip pair one
+    for rolling."""
+    return (
+        [TipPair(part, i, j, mu_s_max, mus[-1]) for i, j in tips],
+        [[TipPair(part, i, j, mu_s_max, mt) for i, j in tips] for mt in mus],
+    )
+
+
+def feasible_sets(
+    part, tips, epsilon, mu_s_max, mus, options, thetas, zs, which, groups=None, setups=None
+) -> list[tuple[Intervals, str]]:
+    """The feasible z_A set at each (θ, z_A′) of tip pair ``tips[which[k]]``, and the
+    reason when it is empty.
+
+    With ``groups`` (one label per entry, entries of a group in θ order) a group's
+    entries after the first where its running intersection is empty are left out of
+    the wedge and pinch sets, the costly part (their result is that of the edge and
+    rolling checks alone, which the caller never reads past the empty one).  ``setups``
+    passes :func:`tip_setups`, built once by the caller.
+    """
+    backend = BACKENDS[options.backend]
+    roll_fn, wedge_fn, pinch_fn = backend.rolling_rows, backend.wedge_rows, backend.pinch_rows
+    thetas = np.asarray(thetas, dtype=float)
+    zs = np.asarray(zs, dtype=float)
+    which = np.asarray(which, dtype=np.intp)
+    count = len(thetas)
+    worst, rolls = tip_setups(part, tips, mu_s_max, mus) if setups is None else setups
+    # every sampled jaw friction in one evaluation: the rows once per value
+    flat = roll_fn(
+        [row[q] for row in rolls for q in which], np.tile(thetas, len(mus)), np.tile(zs, len(mus))
+    )
+    rolling = [flat[m * count : (m + 1) * count] for m in range(len(mus))]
+    j_of = np.asarray([j for _, j in tips], dtype=np.intp)[which]
+    stage = []  # (set after the edge and rolling checks, reason if empty)
+    running: dict[int, Intervals] = {}
+    dead: set[int] = set()
+    todo = []
+    facing, e_lo, e_hi = np.zeros(count, dtype=bool), np.empty(count), np.empty(count)
+    for j in np.unique(j_of):
+        rows = np.flatnonzero(j_of == j)
+        facing[rows], e_lo[rows], e_hi[rows] = edge_states(part, int(j), thetas[rows], epsilon)
+    for k, th in enumerate(thetas):
+        deg, j = math.degrees(float(th)), int(j_of[k])
+        if not facing[k]:
+            stage.append((Intervals(), f"e_{j} stops facing the right jaw at θ = {deg:.2f}°"))
+        elif not e_hi[k] >= max(e_lo[k], 0.0):
+            stage.append(
+                (Intervals(), f"e_{j} has no height ε from its vertices at θ = {deg:.2f}°")
+            )
+        else:
+            f = Intervals.of((max(float(e_lo[k]), 0.0), float(e_hi[k])))
+            for sets in rolling:
+                f = f.intersect(sets[k])
+            stage.append(
+                (
+                    f,
+                    ""
+                    if not f.empty
+                    else (
+                        f"rolling is impossible on e_{j} at θ = {deg:.2f}° "
+                        f"(z_A′ = {zs[k]:.4g}): H is above the edge"
+                    ),
+                )
+            )
+        g = -1 if groups is None else int(groups[k])
+        if g in dead:
+            continue
+        if not stage[-1][0].empty:
+            todo.append(k)
+        if groups is not None:
+            running[g] = running.get(g, Intervals.of((-math.inf, math.inf))).intersect(stage[-1][0])
+            if running[g].empty:
+                dead.add(g)
+    wedges, pinches = {}, {}
+    if todo:  # decided only where rolling is possible: the hull of each angle's set
+        bounds = ([stage[k][0].lo for k in todo], [stage[k][0].hi for k in todo])
+        tw = [worst[q] for q in which[todo]]
+        wedges = dict(zip(todo, wedge_fn(tw, thetas[todo], zs[todo], bounds), strict=True))
+        rest = [k for k in todo if not stage[k][0].subtract(wedges[k]).empty]
+        if rest:
+            left = [stage[k][0].subtract(wedges[k]) for k in rest]
+            bounds = ([f.lo for f in left], [f.hi for f in left])
+            tp = [worst[q] for q in which[rest]]
+            pinches = dict(zip(rest, pinch_fn(tp, thetas[rest], zs[rest], bounds), strict=True))
+    out = []
+    for k, (f, why) in enumerate(stage):
+        if f.empty or k not in wedges:
+            out.append((f, why))
+            continue
+        deg = math.degrees(float(thetas[k]))
+        f = f.subtract(wedges[k])
+        if f.empty:
+            out.append((f, f"the tips wedge the part at every rolling height at θ = {deg:.2f}°"))
+            continue
+        f = f.subtract(pinches.get(k, Intervals()))
+        why = f"the part could lift off the table at θ = {deg:.2f}°" if f.empty else ""
+        out.append((f, why))
+    return out
+
+
+def refine(zoom, z_aps, qs, feasible_many, points: int = 12, rounds: int = 2):
+    """Zoom in on the angles that bind the ends of each height's running set.
+
+    For each end, the sample where it binds (an interior maximum of the lower end, minimum
+    of the upper end) is bracketed by its neighbours; ``points`` angles across the bracket
+    are evaluated, the bracket shrinks around the best of them, and so on for ``rounds``
+    rounds (2° steps become 2°·2/13² ≈ 0.02°).  Every evaluated angle's set is intersected
+    into the result.  All heights and both ends advance together, one batched call per
+    round; each bracket depends only on its own end's samples.
+    """
+    running = {n: r for n, (_, _, r) in zoom.items()}
+    brackets = []  # (height index, sign, a, b)
+    for n, (grid, per_theta, _) in zoom.items():
+        if len(grid) <= 2:
+            continue
+        los = np.array([f.lo for f in per_theta])
+        his = np.array([f.hi for f in per_theta])
+        for values, sign in ((los, 1.0), (his, -1.0)):
+            k = int(np.argmax(sign * values))
+            if 0 < k < len(grid) - 1:
+                brackets.append((n, sign, float(grid[k - 1]), float(grid[k + 1])))
+    for _ in range(rounds):
+        brackets = [br for br in brackets if not running[br[0]].empty]
+        if not brackets:
+            break
+        ts = [np.linspace(a, b, points + 2)[1:-1] for _, _, a, b in brackets]
+        zs = [np.full(points, z_aps[n]) for n, _, _, _ in brackets]
+        which = np.repeat([qs[n] for n, _, _, _ in brackets], points)
+        sets = [f for f, _ in feasible_many(np.concatenate(ts), np.concatenate(zs), which)]
+        nxt = []
+        for q, (n, sign, _, _) in enumerate(brackets):
+            mine = sets[q * points : (q + 1) * points]
+            for f in mine:
+                running[n] = running[n].intersect(f)
+            score = [sign * (f.lo if sign > 0 else f.hi) if not f.empty else math.inf for f in mine]
+            best = int(np.argmax(score))
+            step = ts[q][1] - ts[q][0]
+            nxt.append((n, sign, ts[q][best] - step, ts[q][best] + step))
+        brackets = nxt
+    return running
