@@ -72,7 +72,7 @@ def hand_made() -> list[Instance]:
             [(0, 0), (s, 0), (0.5 * s, 0.4 * s)],
             expected={
                 "design_exists": False,
-                "notes": "apex inside the Thales circle (x-1/2)^2+z^2<1/4 (MODEL.md §8)",
+                "notes": "apex inside the Thales circle (x-1/2)^2+z^2<1/4 (docs/model.md §8)",
             },
         ),
         _make(
@@ -82,12 +82,12 @@ def hand_made() -> list[Instance]:
         ),
         _make(
             "triangle-equilateral",
-            "equilateral triangle (on the e_2 boundary of MODEL.md §8)",
+            "equilateral triangle (on the e_2 boundary of docs/model.md §8)",
             [(0, 0), (s, 0), (0.5 * s, s * math.sqrt(3) / 2)],
         ),
         _make(
             "square",
-            "40 mm square (the unit square of VECTORS.md, scaled)",
+            "40 mm square (the unit square of tests/data/vectors.md, scaled)",
             [(0, 0), (s, 0), (s, s), (0, s)],
         ),
         _make(
@@ -97,7 +97,8 @@ def hand_made() -> list[Instance]:
         ),
         _make(
             "rectangle-2x1",
-            "40 × 20 mm flat rectangle (2 × 1): VECTORS.md says no design topples it to θ_t",
+            "40 × 20 mm flat rectangle (2 × 1): no design topples it to θ_t "
+            "(tests/data/vectors.md)",
             [(0, 0), (40, 0), (40, 20), (0, 20)],
         ),
         _make(

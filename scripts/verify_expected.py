@@ -1,7 +1,7 @@
 """Check bundled instances' design outcomes by an independent method, and record them.
 
 For each instance the design engine runs twice: with the closed-form mechanics (the
-default) and with the contact-mode LPs of MODEL.md §4.1 (``FeasibilityOptions(backend=
+default) and with the contact-mode LPs of docs/model.md §4.1 (``FeasibilityOptions(backend=
 "lp")``, 50–150× slower: minutes per instance).  When both agree on whether a design
 exists and on the best objective (to 1e-6 relative), the outcome is written into the
 instance's ``expected`` block (``design_exists``, ``best_objective`` or

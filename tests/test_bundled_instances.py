@@ -56,6 +56,6 @@ def test_known_theta_t():
     sq = load_instance(next(p for p in INSTANCES if p.stem == "square"))
     assert sq.expected["theta_t_deg"] == pytest.approx(45.0)
     tall = load_instance(next(p for p in INSTANCES if p.stem == "rectangle-1x2"))
-    assert tall.expected["theta_t_deg"] == pytest.approx(26.5651, abs=1e-4)  # VECTORS.md
+    assert tall.expected["theta_t_deg"] == pytest.approx(26.5651, abs=1e-4)  # tests/data/vectors.md
     flat = load_instance(next(p for p in INSTANCES if p.stem == "rectangle-2x1"))
     assert flat.expected["theta_t_deg"] == pytest.approx(63.4349, abs=1e-4)

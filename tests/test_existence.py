@@ -12,7 +12,7 @@ from jawopt.existence import existence_map, existence_point
 
 @pytest.mark.parametrize("friction_deg", [0.0, 10.0])
 def test_no_apex_strictly_inside_the_thales_circle_has_a_design(friction_deg):
-    """MODEL.md §8: an apex inside (x − ½)² + z² = ¼ means an apex angle above 90°, and no
+    """docs/model.md §8: an apex inside (x − ½)² + z² = ¼ means an apex angle above 90°, and no
     toppling moment at θ = 0 for any friction — the full engine must agree at every point."""
     for r in (0.1, 0.3, 0.45, 0.49):
         for a in np.linspace(0.15, math.pi - 0.15, 5):

@@ -1,4 +1,4 @@
-"""Part validation and normalisation (MODEL.md §1)."""
+"""Part validation and normalisation (docs/model.md §1)."""
 
 from __future__ import annotations
 

@@ -1,14 +1,16 @@
-"""The closed forms agree with the contact-mode LPs on random convex parts (MODEL.md §4.2)."""
+"""The closed forms agree with the contact-mode LPs on random convex parts (docs/model.md §4.2)."""
 
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from jawopt.mechanics.agreement import AgreementStats, check_configuration, random_configuration
 
 
+@pytest.mark.slow
 @settings(max_examples=250, deadline=None, derandomize=True)
 @given(seed=st.integers(0, 2**32 - 1))
 def test_closed_forms_agree_with_the_lps(seed):

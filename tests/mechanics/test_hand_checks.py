@@ -34,7 +34,7 @@ def test_rectangle_closed_form(w, theta_deg, mu_t):
     binding vertex is P0 = f_sl ∩ f_pl, which for vertical faces sits at height z_A′ on
     the left face's normal line through A′, so the toppling cone edge (inward normal −u⊥
     tilted by φ_t) must pass above it: projecting P0 along d_t onto the right face gives
-    H = z_A′ + w sin θ + μ_t w cos θ — independent of μ_s and of the COM (VECTORS.md).
+    H = z_A′ + w sin θ + μ_t w cos θ — independent of μ_s and of the COM (tests/data/vectors.md).
     Valid while θ < θ_t (then P slides right) and θ >= φ_s for J = H.
     """
     part = Part.from_vertices([(0, 0), (w, 0), (w, 2 * w), (0, 2 * w)])
@@ -102,6 +102,7 @@ def test_pushing_edge_leans_in_over_the_pivot():
         assert not possible_modes(pair, th, z_ap, below)["rolling"].possible
 
 
+@pytest.mark.slow
 def test_pivot_slides_left_when_k_sum_is_negative():
     """K2: under symmetric closing P slides left iff k_A + k_A′ < 0 (possible when A′ is on
     an edge not incident to P).  Among random configurations, every rolling height with
@@ -132,7 +133,8 @@ def test_pivot_slides_left_when_k_sum_is_negative():
 
 
 def test_rolling_kinematics_matches_the_lp_states():
-    """K2's twist and the K1 slip signs agree with the LP's chosen states (VECTORS case)."""
+    """K2's twist and the K1 slip signs agree with the LP's chosen states (a case of
+    tests/data/vectors.md)."""
     from jawopt.mechanics.contacts import rolling_kinematics
 
     sq = Part.from_vertices([(0, 0), (1, 0), (1, 1), (0, 1)])

@@ -1,4 +1,4 @@
-"""Friction monotonicity claims of MODEL.md §4.3 and docs/mechanics.md, and the LP backend."""
+"""Friction monotonicity claims of docs/model.md §4.3 and docs/mechanics.md, and the LP backend."""
 
 from __future__ import annotations
 
@@ -33,6 +33,7 @@ def _subset(a, b, tol=1e-7):
     return a.subtract(b).length <= tol
 
 
+@pytest.mark.slow
 @settings(max_examples=120, deadline=None, derandomize=True)
 @given(seed=st.integers(0, 2**32 - 1), extra=st.floats(0.01, 0.5))
 def test_full_cone_sets_grow_with_friction(seed, extra):
@@ -52,7 +53,7 @@ def test_full_cone_sets_grow_with_friction(seed, extra):
 @settings(max_examples=150, deadline=None, derandomize=True)
 @given(seed=st.integers(0, 2**32 - 1), extra=st.floats(0.01, 0.5))
 def test_h_monotone_in_mu_s(seed, extra):
-    """H is non-decreasing in μ_s (MODEL.md §4.3, the paper's μ_s* = μ_s,max) for every tip
+    """H is non-decreasing in μ_s (docs/model.md §4.3, the paper's μ_s* = μ_s,max) for every tip
     edge a design can use.  Not for A on the lifting support edge e_0 (a right-chain edge
     only for θ > 0, never a toppling edge since e_j must face the right jaw at θ = 0): there
     seed 19116 moves H down from 1.4e-4 to 9.3e-5 when μ_s rises by 0.5."""
@@ -81,6 +82,7 @@ def test_h_is_not_monotone_in_mu_t():
     assert up and down
 
 
+@pytest.mark.slow
 def test_lp_backend_agrees_with_the_closed_forms():
     sq = Part.from_vertices([(0, 0), (1, 0), (1, 1), (0, 1)])
     kw = dict(epsilon=0.01, mu_s_max=MU, mu_t_min=MU, mu_t_max=MU)

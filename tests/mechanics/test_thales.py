@@ -1,4 +1,4 @@
-"""The existence result for triangles (MODEL.md §8, the paper's §5)."""
+"""The existence result for triangles (docs/model.md §8, the paper's §5)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Known answers of ../shared/design/VECTORS.md, fast path and LP reference alike."""
+"""Known answers of tests/data/vectors.md (what each number means, and its conventions),
+fast path and LP reference alike."""
 
 from __future__ import annotations
 
@@ -259,9 +260,10 @@ def test_theta_f_equals_theta_t_without_offset_or_table_friction():
 
 @pytest.mark.parametrize(("z_ap", "vectors_deg"), [(0.05, 83.55), (0.10, 77.81)])
 def test_second_rest_window(z_ap, vectors_deg):
-    """VECTORS.md gives 83.55° and 77.81°; the LP reference puts the openings at 83.5228° and
-    77.8022°, which our closed form reproduces.  VECTORS' figures read as sampled values
-    (within 0.03°), so the test holds the closed form to the LP and VECTORS to 0.05°."""
+    """The first known-answer table gave 83.55° and 77.81°; the LP reference puts the
+    openings at 83.5228° and 77.8022°, which our closed form reproduces.  The earlier
+    figures read as sampled values (within 0.03°), so the test holds the closed form to the
+    LP and to those figures within 0.05° (tests/data/vectors.md, "Corrections")."""
     pair = TipPair(SQUARE, 3, 1, MU, MU)
     w = rest_windows(pair, z_ap, math.radians(89.9))
     assert math.degrees(w.next_rest) == pytest.approx(vectors_deg, abs=0.05)
