@@ -1,11 +1,21 @@
 """jawopt: design gripper jaws that topple a part to a desired orientation and fixture it.
 
 The public API is the names below; everything else is an implementation detail.
+
+>>> import jawopt
+>>> inst = jawopt.load_instance("instances/square.json")  # doctest: +SKIP
+>>> result = jawopt.design_jaws(inst, top=3)  # doctest: +SKIP
+>>> result.designs[0].objective, result.designs[0].closure.status  # doctest: +SKIP
+
+The design engine and form closure (``design_jaws``, ``DesignOptions``, ``Design``,
+``DesignResult``, ``form_closure``, ``AnalysisMemo``) are imported on first use, so that
+``import jawopt`` stays quick for the commands that never design.
 """
 
 from jawopt._version import __version__
 from jawopt.errors import (
     InstanceFormatError,
+    InvalidArgumentError,
     InvalidFrictionError,
     InvalidInstanceError,
     InvalidPartError,
@@ -22,11 +32,26 @@ from jawopt.part import Part
 from jawopt.poses import StablePose, place_on_edge, pose_on_edge, stable_poses
 from jawopt.tolerances import DEFAULT_TOLERANCES, Tolerances
 
+# name -> module, imported on first use (see the module docstring)
+_LAZY = {
+    "AnalysisMemo": "jawopt.mechanics.memo",
+    "Design": "jawopt.design.engine",
+    "DesignOptions": "jawopt.design.options",
+    "DesignResult": "jawopt.design.engine",
+    "design_jaws": "jawopt.design.engine",
+    "form_closure": "jawopt.closure",
+}
+
 __all__ = [
+    "AnalysisMemo",
     "DEFAULT_TOLERANCES",
+    "Design",
+    "DesignOptions",
+    "DesignResult",
     "Friction",
     "Instance",
     "InstanceFormatError",
+    "InvalidArgumentError",
     "InvalidFrictionError",
     "InvalidInstanceError",
     "InvalidPartError",
@@ -40,7 +65,9 @@ __all__ = [
     "UnknownMethodError",
     "UnstablePoseError",
     "__version__",
+    "design_jaws",
     "dump_instance",
+    "form_closure",
     "load_instance",
     "load_instance_text",
     "place_on_edge",
@@ -48,3 +75,17 @@ __all__ = [
     "save_instance",
     "stable_poses",
 ]
+
+
+def __getattr__(name: str) -> object:
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'jawopt' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -15,7 +15,7 @@ from typing import Any
 from jawopt.errors import InvalidArgumentError
 from jawopt.mechanics.feasible import DEFAULT_OPTIONS, FeasibilityOptions
 
-__all__ = ["PART_SHARES", "DesignOptions", "ResolvedOptions"]
+__all__ = ["DesignOptions", "PART_SHARES", "ResolvedOptions"]
 
 # the defaults given as a share of the part's size (Part.scale), per length option
 PART_SHARES: dict[str, float] = {
