@@ -718,7 +718,7 @@ def _cmd_topple(args: argparse.Namespace) -> int:
     for pair in report.pairs:
         head = f"A′ on e_{report.label(pair.i)}, A on e_{report.label(pair.j)}"
         if not pair.feasible:
-            print(f"\n{head}: no feasible heights — {pair.reason}")
+            print(f"\n{head}: no feasible heights — {report.words(pair.reason)}")
         else:
             z_ap, z_a, tol = pair.best()
             print(f"\n{head}: feasible; best z_A′ = {z_ap:.4g}, z_A = {z_a:.4g} ± {tol:.3g}")
@@ -726,10 +726,10 @@ def _cmd_topple(args: argparse.Namespace) -> int:
             f"  z_A′ candidates (on the edge over the motion, pushing safe): {pair.z_ap_candidates}"
         )
         for s in pair.samples:
-            tail = f"z_A ∈ {s.z_a}" if not s.z_a.empty else f"none: {s.reason}"
+            tail = f"z_A ∈ {s.z_a}" if not s.z_a.empty else f"none: {report.words(s.reason)}"
             print(f"  z_A′ = {s.z_ap:<10.4g} θ_f = {math.degrees(s.theta_f):7.3f}°  {tail}")
-        for line in pair.exclusions:
-            print(f"  excluded: {line}")
+        for why in pair.exclusions:
+            print(f"  excluded: {report.words(why)}")
         if args.theta_deg:
             best = pair.best()
             z_ap = best[0] if best else pair.z_ap_candidates.lo

@@ -134,7 +134,7 @@ def test_pushing_edge_must_face_left_at_theta_d():
     r = feasible_tip_heights(
         SQUARE, 3, 1, math.radians(90), mu_s_max=MU, mu_t_min=MU, mu_t_max=MU, options=COARSE
     )
-    assert not r.feasible and "no longer faces the left jaw" in r.reason
+    assert not r.feasible and "no longer faces the left jaw" in r.reason.text()
 
 
 def test_options_are_validated():

@@ -194,7 +194,8 @@ def test_final_push_against_one_vertical_face(mu_s, mu_t, z_f):
             mu_t_min=mu_t,
             mu_t_max=mu_t,
         )
-        assert ("cannot slide" not in why) == expect, (math.degrees(th), x_c, g, why)
+        slides = why is None or "cannot slide" not in why.text()
+        assert slides == expect, (math.degrees(th), x_c, g, why)
         seen.add(bool(expect))
     if mu_t > 0 and z_f * mu_s < 0.3:
         assert seen == {True, False}  # the sweep crosses the boundary
@@ -218,4 +219,4 @@ def test_final_push_jams_when_the_face_force_line_falls_in_the_table_cone(mu_s, 
         mu_t_min=0.0,
         mu_t_max=0.0,
     )
-    assert ("jams" in why) == jams
+    assert (why is not None and why.what == "jam" and "jams" in why.text()) == jams

@@ -38,6 +38,7 @@ from jawopt.errors import InvalidArgumentError, UnknownMethodError
 from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport, analyse_toppling
 from jawopt.mechanics.memo import AnalysisMemo
+from jawopt.mechanics.reasons import Reason
 
 __all__ = ["Design", "DesignOptions", "DesignResult", "design_jaws"]
 
@@ -104,24 +105,32 @@ class DesignResult:
     ----------
     designs : tuple of Design, best first
     report : ToppleReport, the toppling analysis behind them
-    reasons : dict (i, j) -> str, why each pair gave no design
+    reasons : dict (i, j) -> Reason, why each tip pair (canonical edges) gave no design;
+        :meth:`why_not` puts them in words in the user's numbering
     closure_method : str
     """
 
     designs: tuple[Design, ...]
     report: ToppleReport
-    reasons: dict[tuple[int, int], str]
+    reasons: dict[tuple[int, int], Reason]
     closure_method: str
 
     @property
     def found(self) -> bool:
         return bool(self.designs)
 
+    def why_not(self) -> list[tuple[int, int, str]]:
+        """(e_i, e_j, why) for each tip pair without a design: the edges in the user's
+        numbering, the reason in words."""
+        label = self.report.label
+        return [(label(i), label(j), r.text(label)) for (i, j), r in self.reasons.items()]
+
     def diagnosis(self) -> str:
+        """Why there is no design, in words ("" when there are designs)."""
         if self.designs:
             return ""
         return self.report.diagnosis() or "; ".join(
-            f"e_{i}/e_{j}: {why}" for (i, j), why in self.reasons.items()
+            f"e_{i}/e_{j}: {why}" for i, j, why in self.why_not()
         )
 
 
@@ -155,19 +164,18 @@ def design_jaws(
     _check_arguments(instance, top, closure, options)
     report = analyse_toppling(instance, options.feasibility, memo=memo)
     ctx = SearchContext.create(instance, report, options.resolve(report.part.scale), top, closure)
-    reasons: dict[tuple[int, int], str] = {}
+    reasons: dict[tuple[int, int], Reason] = {}
     # first every feasible pair at its spans' ends and centres, then the full toppling-tip
     # grid for the pairs with the best designs so far (the search budget: see DesignOptions)
     first: dict[int, list[Candidate]] = {}
     for n, pair in enumerate(report.pairs):
-        key = (report.label(pair.i), report.label(pair.j))
         if not pair.feasible:
-            reasons[key] = report.relabel(pair.reason)
+            reasons[pair.i, pair.j] = _given(pair.reason)
             continue
         found, why = PairSearch(ctx, pair).designs(grid=1)
         first[n] = found
         if not found:
-            reasons[key] = report.relabel(why)
+            reasons[pair.i, pair.j] = _given(why)
 
     def best(n: int) -> float:
         return -max((c.design.objective for c in first[n]), default=-1.0)
@@ -179,6 +187,12 @@ def design_jaws(
     candidates = [c for found in first.values() for c in found]
     designs = [_finished(c, ctx.options.tip_margin) for c in _ranked(candidates, ctx)[:top]]
     return DesignResult(tuple(designs), report, reasons, closure)
+
+
+def _given(reason: Reason | None) -> Reason:
+    if reason is None:  # every failing path states its reason
+        raise AssertionError("a tip pair without a design has no reason")
+    return reason
 
 
 def _check_arguments(instance: Any, top: Any, closure: Any, options: Any) -> None:

@@ -75,8 +75,7 @@ def result_to_dict(result: DesignResult, *, instance_name: str = "") -> dict[str
         "designs": [_design(k + 1, d) for k, d in enumerate(result.designs)],
         "diagnosis": result.diagnosis(),
         "pairs_without_design": [
-            {"pushing_edge": i, "toppling_edge": j, "reason": why}
-            for (i, j), why in result.reasons.items()
+            {"pushing_edge": i, "toppling_edge": j, "reason": why} for i, j, why in result.why_not()
         ],
     }
 

@@ -36,6 +36,7 @@ from jawopt.design.slices import part_right_extent, rotated_vertices
 from jawopt.instance import Friction
 from jawopt.mechanics.contacts import edges_at
 from jawopt.mechanics.phases import final_push
+from jawopt.mechanics.reasons import Phase, Reason
 from jawopt.part import Part
 
 if TYPE_CHECKING:
@@ -102,7 +103,7 @@ class GraspCache:
 
     def __init__(self, part: Part, theta_d: float, friction: Friction, closure: str):
         self.part, self.theta_d, self.friction, self.method = part, theta_d, friction, closure
-        self._pushes: dict[tuple[Module, ...], str] = {}
+        self._pushes: dict[tuple[Module, ...], Reason | None] = {}
         self._faces: dict[tuple[Module, ...], tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
         self._columns: dict[tuple[Module, ...], NDArray[np.float64]] = {}
         # the axes and the last directions the LP refuted with (unit rows)
@@ -150,8 +151,8 @@ class GraspCache:
             )
         return self._columns[key]
 
-    def final_push(self, left: Profile) -> str:
-        """Why the left jaw's flush faces cannot make the final push ("" when they can)."""
+    def final_push(self, left: Profile) -> Reason | None:
+        """Why the left jaw's flush faces cannot make the final push (None when they can)."""
         key = left.segments
         if key not in self._pushes:
             fr = self.friction
@@ -175,7 +176,9 @@ class Candidate(NamedTuple):
     finish: Callable[[], tuple[float, tuple[float, float]]]
 
 
-def pair_profiles(st: TipSetup, top: int, grasps: GraspCache) -> tuple[list[Candidate], str]:
+def pair_profiles(
+    st: TipSetup, top: int, grasps: GraspCache
+) -> tuple[list[Candidate], Reason | None]:
     """Pair one tip choice's profiles best-first by total contact length; keep the pairs in
     form closure (at most ``top``, of at most 400 pairs tried), or say why there are none."""
     from jawopt.design.engine import Design
@@ -260,8 +263,14 @@ def pair_profiles(st: TipSetup, top: int, grasps: GraspCache) -> tuple[list[Cand
                 heapq.heappush(heap, (-(lefts[na].length + rights[nb].length), na, nb))
     if not out:
         why = last.reason if last is not None else "no profile pair"
-        return [], f"no module arrangement is in form closure ({why})"
-    return out, ""
+        return [], Reason.of(
+            Phase.GRASP,
+            "not-closed",
+            f"no module arrangement is in form closure ({why})",
+            edges=(pair.i, pair.j),
+            theta=theta_d,
+        )
+    return out, None
 
 
 def _labelled(label: Callable[[int], int], s: Module) -> Module:

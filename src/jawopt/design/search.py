@@ -33,6 +33,7 @@ from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport
 from jawopt.mechanics.contacts import edge_at
 from jawopt.mechanics.feasible import HeightSample, PairFeasibility
+from jawopt.mechanics.reasons import Edge, Phase, Reason
 from jawopt.part import Part
 
 __all__ = [
@@ -45,6 +46,8 @@ __all__ = [
     "TipSetup",
     "tip_choices",
 ]
+
+_NO_PROFILE = Reason.of(Phase.JAWS, "manufacturing", "no jaw profile fits the manufacturing limits")
 
 TipChoice = tuple[HeightSample, float, tuple[float, float]]
 """(z_A′ sample, z_A, the feasible z_A span it lies in)."""
@@ -189,7 +192,7 @@ class LeftJaw:
     vertices over the motion's refined angles."""
 
     profiles: PassingProfiles | None
-    why: str
+    why: Reason | None
     vertices: NDArray[np.float64]
 
     @property
@@ -234,7 +237,7 @@ class PairSearch:
     pair: PairFeasibility
     lefts: dict[float, LeftJaw] = field(default_factory=dict)
 
-    def designs(self, grid: int | None = None) -> tuple[list[Candidate], str]:
+    def designs(self, grid: int | None = None) -> tuple[list[Candidate], Reason | None]:
         """Designs of the pair: tip choices are set up and paired in order of their
         bound — the sum of their two best profiles — until the next bound cannot beat the
         ``top``-th design found.  A choice is set up only when an upper bound of its bound
@@ -264,7 +267,7 @@ class PairSearch:
             todo.append((sample, z_a, span))
         return self._best_first(todo)
 
-    def _best_first(self, todo: list[TipChoice]) -> tuple[list[Candidate], str]:
+    def _best_first(self, todo: list[TipChoice]) -> tuple[list[Candidate], Reason | None]:
         """Tip choices finished best bound first until the next bound cannot beat the
         top-th design.  A choice is set up (its right jaw's candidate segments refined
         between the motion's samples, its profiles found) only when it reaches the front
@@ -279,8 +282,8 @@ class PairSearch:
             heap.append((-bound, n, None))
         heapq.heapify(heap)
         found: list[Candidate] = []
-        failed: dict[int, str] = {}
-        finish_why = ""
+        failed: dict[int, Reason] = {}
+        finish_why: Reason | None = None
         while heap:
             neg_bound, n, st = heapq.heappop(heap)
             if len(found) >= top:
@@ -300,7 +303,7 @@ class PairSearch:
         # with no design every choice was set up: the reason is the first choice's that
         # failed to set up, else the first finished choice's
         why = failed[min(failed)] if failed else finish_why
-        return found, ("" if found else why)
+        return found, (None if found else why)
 
     def best_samples(self, choices: list[TipChoice]) -> set[float]:
         """The two z_A′ samples with the longest best left profile (failures last; ties to
@@ -387,7 +390,15 @@ class PairSearch:
             lefts = left_jaw.refined()
             a_mod = pushing_module(lefts)
         if a_mod is None:
-            why = f"the pushing module cannot be flush on e_{pair.i} at z_A′"
+            why = Reason.of(
+                Phase.JAWS,
+                "no-pushing-module",
+                "the pushing module cannot be flush on ",
+                Edge(pair.i),
+                " at z_A′",
+                edges=(pair.i,),
+                heights=(z_ap, z_ap),
+            )
             return LeftJaw(None, why, vertices)
         sin_i = abs(edge_at(part, pair.i, theta_d).direction[1])
         a_mod = CandidateSegment("L", pair.i, z_ap, a_mod.z_hi, (a_mod.z_hi - z_ap) / sin_i)
@@ -399,13 +410,13 @@ class PairSearch:
             k=opts.profiles_per_jaw,
         )
         if not profiles:
-            return LeftJaw(None, "no jaw profile fits the manufacturing limits", vertices)
+            return LeftJaw(None, _NO_PROFILE, vertices)
         passing = PassingProfiles(profiles, ctx.grasps.final_push)
         if not passing.has(0):
             return LeftJaw(None, ctx.grasps.final_push(profiles[0]), vertices)
-        return LeftJaw(passing, "", vertices)
+        return LeftJaw(passing, None, vertices)
 
-    def tip_frame(self, sample: HeightSample, z_a: float) -> _Frame | str:
+    def tip_frame(self, sample: HeightSample, z_a: float) -> _Frame | Reason:
         """The jaw motion of one tip choice and both jaws' final positions, (motion,
         x_left, x_right, whether the toppling tip is flush on e_j) — or why it fails."""
         ctx = self.ctx
@@ -420,9 +431,14 @@ class PairSearch:
         clearance = ctx.options.clearance
         x_right = x_max + clearance if math.isfinite(x_max) else float(motion.x_right[-1]) - scale
         if x_right > motion.x_right[-1] + 1e-12:
-            return (
+            return Reason.of(
+                Phase.JAWS,
+                "tip-in-clearance",
                 "the toppling tip ends inside the clearance of the part in the final "
-                "grasp (the right jaw would have to back away)"
+                "grasp (the right jaw would have to back away)",
+                edges=(self.pair.j,),
+                theta=theta_d,
+                heights=(z_a, z_a),
             )
         return motion, x_left, x_right, False
 
@@ -443,7 +459,7 @@ class PairSearch:
         ctx = self.ctx
         left = self.lefts.get(sample.z_ap)
         frame = self.tip_frame(sample, z_a)
-        if left is None or left.profiles is None or isinstance(frame, str):
+        if left is None or left.profiles is None or isinstance(frame, Reason):
             return math.inf, None
         motion, _, x_right, _ = frame
         right_jaw = JawCandidates(
@@ -465,7 +481,7 @@ class PairSearch:
         z_a: float,
         span: tuple[float, float],
         prepared: tuple[_Frame, JawCandidates] | None = None,
-    ) -> tuple[TipSetup | None, str]:
+    ) -> tuple[TipSetup | None, Reason | None]:
         """Set one tip choice up (see :class:`TipSetup`), or (None, why it fails).
 
         What depends on the pushing tip alone — the left jaw's profiles and their final
@@ -476,7 +492,7 @@ class PairSearch:
         ctx, pair, opts = self.ctx, self.pair, self.ctx.options
         part, theta_d, scale = ctx.part, ctx.theta_d, ctx.part.scale
         frame, right_jaw = prepared or (self.tip_frame(sample, z_a), None)
-        if isinstance(frame, str):
+        if isinstance(frame, Reason):
             return None, frame
         motion, x_left, x_right, flush_tip = frame
         if sample.z_ap not in self.lefts:
@@ -517,7 +533,7 @@ class PairSearch:
             k=opts.profiles_per_jaw,
         )
         if not right_profiles:
-            return None, "no jaw profile fits the manufacturing limits"
+            return None, _NO_PROFILE
         setup = TipSetup(
             ctx.report,
             pair,
@@ -533,7 +549,7 @@ class PairSearch:
             opts.plate_clearance,
             left.vertices,
         )
-        return setup, ""
+        return setup, None
 
 
 def _segments_bound(jaw: JawCandidates, part: Part, edge: int, theta_d: float) -> float:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +21,7 @@ from jawopt.mechanics.feasible import (
 )
 from jawopt.mechanics.functions import TipPair, jamming_height, rolling_height
 from jawopt.mechanics.memo import AnalysisMemo
+from jawopt.mechanics.reasons import Reason
 from jawopt.part import Part
 
 __all__ = ["ToppleReport", "analyse_toppling", "geometric_functions", "thales_value"]
@@ -75,17 +75,16 @@ class ToppleReport:
             )
         first = self.pairs[0]
         return f"every tip pair fails; e.g. e_{self.label(first.i)}/e_{self.label(first.j)}: " + (
-            self.relabel(first.reason)
+            self.words(first.reason)
         )
 
     def label(self, k: int) -> int:
         """The user's edge index for a canonical edge."""
         return self.edge_labels[k]
 
-    def relabel(self, text: str) -> str:
-        """A message of the analysis (which names canonical edges "e_k") in the user's
-        edge numbering."""
-        return re.sub(r"\be_(\d+)\b", lambda m: f"e_{self.label(int(m.group(1)))}", text)
+    def words(self, reason: Reason | None) -> str:
+        """A reason of the analysis in words, in the user's edge numbering ("" for None)."""
+        return "" if reason is None else reason.text(self.label)
 
 
 def thales_value(part: Part) -> float:

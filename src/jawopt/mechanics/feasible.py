@@ -48,6 +48,7 @@ from jawopt.mechanics.height_sets import edge_states, feasible_sets, refine, tip
 from jawopt.mechanics.intervals import Intervals
 from jawopt.mechanics.memo import AnalysisMemo
 from jawopt.mechanics.phases import rest_windows_many
+from jawopt.mechanics.reasons import Edge, Phase, Reason
 from jawopt.part import Part
 
 __all__ = [
@@ -117,14 +118,14 @@ class HeightSample:
     z_a : Intervals, feasible heights of A
     theta_f : float, end of the driven phase (max over the friction corners)
     theta_end : float, min(θ_f, θ_d)
-    reason : str, why ``z_a`` is empty ("" when it is not)
+    reason : Reason or None, why ``z_a`` is empty (None when it is not)
     """
 
     z_ap: float
     z_a: Intervals
     theta_f: float
     theta_end: float
-    reason: str = ""
+    reason: Reason | None = None
 
 
 @dataclass(frozen=True)
@@ -136,16 +137,17 @@ class PairFeasibility:
     i, j : int, canonical edge indices of the placed part
     z_ap_candidates : Intervals, z_A′ heights that pass conditions 1–3
     samples : tuple of HeightSample
-    reason : str, the first condition that fails for every height ("" when feasible)
-    exclusions : tuple of str, what removed each excluded height range, in words
+    reason : Reason or None, the first condition that fails for every height (None when
+        feasible)
+    exclusions : tuple of Reason, what removed each excluded height range
     """
 
     i: int
     j: int
     z_ap_candidates: Intervals
     samples: tuple[HeightSample, ...] = ()
-    reason: str = ""
-    exclusions: tuple[str, ...] = field(default=())
+    reason: Reason | None = None
+    exclusions: tuple[Reason, ...] = field(default=())
 
     @property
     def feasible(self) -> bool:
@@ -305,7 +307,7 @@ def feasible_tip_heights_many(
     for q, (safe, exclusions, zs) in pending.items():
         mine = samples[pos : pos + len(zs)]
         pos += len(zs)
-        reason = "" if any(not s.z_a.empty for s in mine) else mine[0].reason
+        reason = None if any(not s.z_a.empty for s in mine) else mine[0].reason
         out[q] = PairFeasibility(*tips[q], safe, mine, reason, exclusions)
     return [out[q] for q in range(len(tips))]
 
@@ -314,31 +316,50 @@ def _pushing_stage(part, i, j, theta_d, epsilon, mu_s_max, mus, options, memo):
     """Conditions 1–3 for one pair: its PairFeasibility when they fail, otherwise (the
     candidate z_A′ set, the exclusions in words, the z_A′ samples)."""
     if not _facing(part, i, 0.0, +1):
-        return PairFeasibility(
-            i, j, Intervals(), reason=f"e_{i} does not face the left jaw at θ = 0"
+        why = Reason.of(
+            Phase.SETUP,
+            "not-facing",
+            Edge(i),
+            " does not face the left jaw at θ = 0",
+            edges=(i,),
+            theta=0.0,
         )
+        return PairFeasibility(i, j, Intervals(), reason=why)
     if not _facing(part, i, theta_d, +1):
-        return PairFeasibility(
-            i,
-            j,
-            Intervals(),
-            reason=f"e_{i} no longer faces the left jaw at θ_d = {math.degrees(theta_d):.2f}° "
+        why = Reason.of(
+            Phase.SETUP,
+            "stops-facing",
+            Edge(i),
+            f" no longer faces the left jaw at θ_d = {math.degrees(theta_d):.2f}° "
             "(θ_d ≥ θ_max of the pushing edge)",
+            edges=(i,),
+            theta=theta_d,
         )
+        return PairFeasibility(i, j, Intervals(), reason=why)
     if not _facing(part, j, 0.0, -1):
-        return PairFeasibility(
-            i, j, Intervals(), reason=f"e_{j} does not face the right jaw at θ = 0"
+        why = Reason.of(
+            Phase.SETUP,
+            "not-facing",
+            Edge(j),
+            " does not face the right jaw at θ = 0",
+            edges=(j,),
+            theta=0.0,
         )
+        return PairFeasibility(i, j, Intervals(), reason=why)
     n_theta = max(2, math.ceil(theta_d / (options.theta_step / 4)) + 1)
     on_edge = _edge_height_range(part, i, np.linspace(0.0, theta_d, n_theta), epsilon)
     if on_edge.empty:
-        return PairFeasibility(
-            i,
-            j,
-            Intervals(),
-            reason=f"no height of e_{i} stays on the edge (ε = {epsilon:g} from its vertices) "
+        why = Reason.of(
+            Phase.SETUP,
+            "off-edge",
+            "no height of ",
+            Edge(i),
+            f" stays on the edge (ε = {epsilon:g} from its vertices) "
             f"while the part turns to θ_d = {math.degrees(theta_d):.2f}°",
+            edges=(i,),
+            theta=theta_d,
         )
+        return PairFeasibility(i, j, Intervals(), reason=why)
     safe = on_edge
     exclusions = []
     for mu_t in mus:
@@ -346,17 +367,32 @@ def _pushing_stage(part, i, j, theta_d, epsilon, mu_s_max, mus, options, memo):
         for name, where in fails.items():
             cut = safe.intersect(where)
             if not cut.empty:
-                exclusions.append(f"pushing: {name} at μ_t = {mu_t:.4g} for z_A′ in {cut}")
+                exclusions.append(
+                    Reason.of(
+                        Phase.PUSHING,
+                        name,
+                        f"pushing: {name} at μ_t = {mu_t:.4g} for z_A′ in {cut}",
+                        edges=(i,),
+                        theta=0.0,
+                        heights=(cut.lo, cut.hi),
+                        friction=mu_t,
+                    )
+                )
         safe = safe.intersect(s)
     if safe.empty:
-        return PairFeasibility(
-            i,
-            j,
-            on_edge,
-            reason="pushing fails at every height of e_"
-            f"{i} that stays on the edge: " + "; ".join(exclusions),
-            exclusions=tuple(exclusions),
+        words = "; ".join(e.text() for e in exclusions)
+        why = Reason.of(
+            Phase.PUSHING,
+            "pushing-fails",
+            "pushing fails at every height of ",
+            Edge(i),
+            " that stays on the edge: " + words,
+            edges=(i,),
+            theta=0.0,
+            heights=(on_edge.lo, on_edge.hi),
+            details=tuple(exclusions),
         )
+        return PairFeasibility(i, j, on_edge, reason=why, exclusions=tuple(exclusions))
     return safe, tuple(exclusions), _spread(safe, options.z_ap_samples)
 
 
@@ -504,8 +540,15 @@ def _height_samples(
                     Intervals(),
                     th_f,
                     th_end,
-                    f"the fall from θ_f = {math.degrees(th_f):.2f}° stops early: the part can "
-                    f"rest on P and A′ at θ = {math.degrees(early):.2f}° < θ_d",
+                    Reason.of(
+                        Phase.FALL,
+                        "fall-stops",
+                        f"the fall from θ_f = {math.degrees(th_f):.2f}° stops early: the part "
+                        f"can rest on P and A′ at θ = {math.degrees(early):.2f}° < θ_d",
+                        edges=tips[qs[n]],
+                        theta=early,
+                        heights=(z_ap, z_ap),
+                    ),
                 )
                 continue
         # the driven phase is [0, θ_f): at θ_f itself N_A reaches 0 and the mode changes, so
@@ -551,9 +594,15 @@ def _height_samples(
                         th_f,
                         th_end,
                         why
-                        or (
-                            f"no height of e_{tips[qs[n]][1]} works at all angles up to "
-                            f"θ = {math.degrees(th):.2f}°"
+                        or Reason.of(
+                            Phase.TOPPLING,
+                            "no-common-height",
+                            "no height of ",
+                            Edge(tips[qs[n]][1]),
+                            f" works at all angles up to θ = {math.degrees(th):.2f}°",
+                            edges=tips[qs[n]],
+                            theta=float(th),
+                            heights=(z_aps[n], z_aps[n]),
                         ),
                     )
                     del state[n]
@@ -571,7 +620,16 @@ def _height_samples(
     )
     for n, running in refined.items():
         th_f, th_end, _ = plans[n]
-        reason = "" if not running.empty else "refinement between samples closed the gap"
+        reason = (
+            None
+            if not running.empty
+            else Reason.of(
+                Phase.TOPPLING,
+                "refined-away",
+                "refinement between samples closed the gap",
+                edges=tips[qs[n]],
+            )
+        )
         results[n] = HeightSample(z_aps[n], running, th_f, th_end, reason)
     return tuple(results[n] for n in range(len(z_aps)))
 

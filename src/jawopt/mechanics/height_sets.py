@@ -15,6 +15,7 @@ import numpy as np
 from jawopt.mechanics.backends import BACKENDS
 from jawopt.mechanics.functions import TipPair
 from jawopt.mechanics.intervals import Intervals
+from jawopt.mechanics.reasons import Edge, Phase, Reason
 from jawopt.part import Part
 
 __all__ = ["edge_states", "feasible_sets", "refine", "tip_setups"]
@@ -50,7 +51,7 @@ def tip_setups(part, tips, mu_s_max, mus):
 
 def feasible_sets(
     part, tips, epsilon, mu_s_max, mus, options, thetas, zs, which, groups=None, setups=None
-) -> list[tuple[Intervals, str]]:
+) -> list[tuple[Intervals, Reason | None]]:
     """The feasible z_A set at each (θ, z_A′) of tip pair ``tips[which[k]]``, and the
     reason when it is empty.
 
@@ -84,26 +85,44 @@ def feasible_sets(
     for k, th in enumerate(thetas):
         deg, j = math.degrees(float(th)), int(j_of[k])
         if not facing[k]:
-            stage.append((Intervals(), f"e_{j} stops facing the right jaw at θ = {deg:.2f}°"))
-        elif not e_hi[k] >= max(e_lo[k], 0.0):
-            stage.append(
-                (Intervals(), f"e_{j} has no height ε from its vertices at θ = {deg:.2f}°")
+            why = Reason.of(
+                Phase.TOPPLING,
+                "stops-facing",
+                Edge(j),
+                f" stops facing the right jaw at θ = {deg:.2f}°",
+                edges=(j,),
+                theta=float(th),
             )
+            stage.append((Intervals(), why))
+        elif not e_hi[k] >= max(e_lo[k], 0.0):
+            why = Reason.of(
+                Phase.TOPPLING,
+                "off-edge",
+                Edge(j),
+                f" has no height ε from its vertices at θ = {deg:.2f}°",
+                edges=(j,),
+                theta=float(th),
+            )
+            stage.append((Intervals(), why))
         else:
             f = Intervals.of((max(float(e_lo[k]), 0.0), float(e_hi[k])))
             for sets in rolling:
                 f = f.intersect(sets[k])
-            stage.append(
-                (
-                    f,
-                    ""
-                    if not f.empty
-                    else (
-                        f"rolling is impossible on e_{j} at θ = {deg:.2f}° "
-                        f"(z_A′ = {zs[k]:.4g}): H is above the edge"
-                    ),
+            why = (
+                None
+                if not f.empty
+                else Reason.of(
+                    Phase.TOPPLING,
+                    "no-rolling",
+                    "rolling is impossible on ",
+                    Edge(j),
+                    f" at θ = {deg:.2f}° (z_A′ = {zs[k]:.4g}): H is above the edge",
+                    edges=(j,),
+                    theta=float(th),
+                    heights=(float(zs[k]), float(zs[k])),
                 )
             )
+            stage.append((f, why))
         g = -1 if groups is None else int(groups[k])
         if g in dead:
             continue
@@ -131,12 +150,26 @@ def feasible_sets(
             continue
         deg = math.degrees(float(thetas[k]))
         f = f.subtract(wedges[k])
+        j = int(j_of[k])
         if f.empty:
-            out.append((f, f"the tips wedge the part at every rolling height at θ = {deg:.2f}°"))
+            wedge = Reason.of(
+                Phase.TOPPLING,
+                "wedge",
+                f"the tips wedge the part at every rolling height at θ = {deg:.2f}°",
+                edges=(j,),
+                theta=float(thetas[k]),
+            )
+            out.append((f, wedge))
             continue
         f = f.subtract(pinches.get(k, Intervals()))
-        why = f"the part could lift off the table at θ = {deg:.2f}°" if f.empty else ""
-        out.append((f, why))
+        lift = Reason.of(
+            Phase.TOPPLING,
+            "lift-off",
+            f"the part could lift off the table at θ = {deg:.2f}°",
+            edges=(j,),
+            theta=float(thetas[k]),
+        )
+        out.append((f, lift if f.empty else None))
     return out
 
 

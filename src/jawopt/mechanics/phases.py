@@ -31,6 +31,7 @@ from jawopt.mechanics.cones import (
 from jawopt.mechanics.contacts import edge_at, theta_t
 from jawopt.mechanics.functions import TipPair
 from jawopt.mechanics.intervals import Intervals, cells_where
+from jawopt.mechanics.reasons import Phase, Reason
 
 __all__ = [
     "RestWindows",
@@ -369,9 +370,9 @@ def final_push(
     mu_s_max: float,
     mu_t_min: float,
     mu_t_max: float,
-) -> str:
+) -> Reason | None:
     """Whether the left jaw's flush faces can push the part along the table at θ_d (the
-    fixturing phase, MODEL.md §3.4); "" when they can, otherwise why not.
+    fixturing phase, MODEL.md §3.4); None when they can, otherwise why not.
 
     The part stands on P only (the pivot; nothing else touches the table at θ_d < θ_max)
     and touches the left jaw at ``points`` (both ends of every flush face, inward normals
@@ -395,7 +396,12 @@ def final_push(
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     normals = np.asarray(normals, dtype=float).reshape(-1, 2)
     if len(points) == 0:
-        return "the left jaw has no flush face to push with"
+        return Reason.of(
+            Phase.FINAL_PUSH,
+            "no-face",
+            "the left jaw has no flush face to push with",
+            theta=theta_d,
+        )
     scale = part.scale
     c, s = math.cos(theta_d), math.sin(theta_d)
     com_x = c * part.com[0] - s * part.com[1]
@@ -426,12 +432,22 @@ def final_push(
         not jam_excluded(np.concatenate(table)[None], pushing[None])[0]
         and in_cone(np.array([[0.0, 0.0, 0.0, 1.0]]), cols)[0]
     ):
-        return "the final push jams: the table and the left jaw's faces wedge the part at θ_d"
+        return Reason.of(
+            Phase.FINAL_PUSH,
+            "jam",
+            "the final push jams: the table and the left jaw's faces wedge the part at θ_d",
+            theta=theta_d,
+            friction=mu_t_max,
+        )
     p_col = wrench(np.array([[-mu_s_max, 1.0]]), zeros, scale)  # (−μ_s N, N) at P
     cols = np.concatenate([p_col, *face_cols(mu_t_min)], axis=0).T[None]
     if not in_cone(b, cols)[0]:
-        return (
+        return Reason.of(
+            Phase.FINAL_PUSH,
+            "no-sliding",
             "the final push fails: the left jaw's faces cannot slide the part along the "
-            f"table at θ_d (table friction {mu_s_max:.3g}, jaw friction {mu_t_min:.3g})"
+            f"table at θ_d (table friction {mu_s_max:.3g}, jaw friction {mu_t_min:.3g})",
+            theta=theta_d,
+            friction=mu_t_min,
         )
-    return ""
+    return None
