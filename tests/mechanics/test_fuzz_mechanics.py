@@ -38,9 +38,9 @@ from jawopt.mechanics import (
     tip_heights_at,
     wedge_set,
 )
-from jawopt.mechanics import feasible as feasible_module
 from jawopt.mechanics import functions as functions_module
 from jawopt.mechanics import phases as phases_module
+from jawopt.mechanics import sequence as sequence_module
 from jawopt.mechanics.feasible import feasible_tip_heights_many
 from jawopt.mechanics.functions import (
     pinch_sets,
@@ -79,6 +79,7 @@ def _inside(s: Intervals, lo: float, hi: float, tol: float) -> bool:
     return all(lo - tol <= a <= b <= hi + tol for a, b in s)
 
 
+@pytest.mark.slow
 @fuzz(150)
 @given(set_ups())
 def test_height_sets_are_well_formed_and_on_the_edge(setup):
@@ -124,6 +125,7 @@ def row_set_ups(draw):
     return rows
 
 
+@pytest.mark.slow
 @fuzz(40)
 @given(row_set_ups())
 def test_a_set_up_per_row_answers_what_each_row_alone_answers(rows):
@@ -188,7 +190,7 @@ def test_the_grid_in_blocks_answers_what_the_whole_grid_at_once_answers(n, seed,
     answers = {}
     for name, grid in (("blocks", (*blocks, 10**9)), ("whole", (10**9,))):
         with pytest.MonkeyPatch.context() as mp:
-            mp.setattr(feasible_module, "_GRID_BLOCKS", grid)
+            mp.setattr(sequence_module, "_GRID_BLOCKS", grid)
             answers[name] = feasible_tip_heights_many(part, tips, theta_d, **kw)
     assert answers["blocks"] == answers["whole"]
 

@@ -1,0 +1,127 @@
+"""What the toppling analysis answers, and how it samples (docs/model.md §4.4).
+
+:class:`HeightSample` — the feasible toppling-tip heights for one pushing-tip height;
+:class:`PairFeasibility` — those of one tip-edge pair; :class:`FeasibilityOptions` — the
+sampling choices.  Computed by :mod:`jawopt.mechanics.feasible` walking the phases of
+:mod:`jawopt.mechanics.sequence`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from jawopt.mechanics.backends import BACKENDS
+from jawopt.mechanics.intervals import Intervals
+from jawopt.mechanics.reasons import Reason
+
+__all__ = ["DEFAULT_OPTIONS", "FeasibilityOptions", "HeightSample", "PairFeasibility"]
+
+
+@dataclass(frozen=True)
+class FeasibilityOptions:
+    """Sampling choices (documented in docs/mechanics.md).
+
+    Attributes
+    ----------
+    theta_step : float, radians (default 2°)
+    mu_t_step : float, spacing of the fixed grid of jaw-friction values (multiples of the
+        step inside [μ_t,min, μ_t,max], plus both ends) at which the rolling set is
+        intersected; a fixed grid makes widening the range add samples, never move them
+    z_ap_samples : int, pushing-tip heights tried (spaced geometrically up from the bottom)
+    rest_step : float, radians, scan step for the rest windows (default 0.25°)
+    refine : bool, batched zoom on the angles that bind the ends of the feasible set
+    backend : "closed-form" (default) or "lp"
+        How each height set is computed: the closed forms of
+        :mod:`jawopt.mechanics.functions` or the contact-mode LPs
+        (:mod:`jawopt.mechanics.lp_sets`, the slow reference).
+    """
+
+    theta_step: float = math.radians(2.0)
+    mu_t_step: float = 0.1
+    z_ap_samples: int = 6
+    rest_step: float = math.radians(0.25)
+    refine: bool = True
+    backend: str = "closed-form"
+
+    def __post_init__(self) -> None:
+        if self.backend not in BACKENDS:
+            raise ValueError(f"backend: expected one of {sorted(BACKENDS)}, got {self.backend!r}")
+        if not (0 < self.theta_step <= math.radians(15)):
+            raise ValueError(f"theta_step: expected (0, 15°] in radians, got {self.theta_step}")
+        if not self.mu_t_step > 0 or self.z_ap_samples < 1:
+            raise ValueError(
+                f"mu_t_step must be > 0 and z_ap_samples >= 1, got {self.mu_t_step}, "
+                f"{self.z_ap_samples}"
+            )
+
+
+DEFAULT_OPTIONS = FeasibilityOptions()
+
+
+@dataclass(frozen=True)
+class HeightSample:
+    """Feasible toppling-tip heights for one pushing-tip height.
+
+    Attributes
+    ----------
+    z_ap : float
+    z_a : Intervals, feasible heights of A
+    theta_f : float, end of the driven phase (max over the friction corners)
+    theta_end : float, min(θ_f, θ_d)
+    reason : Reason or None, why ``z_a`` is empty (None when it is not)
+    """
+
+    z_ap: float
+    z_a: Intervals
+    theta_f: float
+    theta_end: float
+    reason: Reason | None = None
+
+
+@dataclass(frozen=True)
+class PairFeasibility:
+    """The feasible tip heights of one tip-edge pair (e_i, e_j).
+
+    Attributes
+    ----------
+    i, j : int, canonical edge indices of the placed part
+    z_ap_candidates : Intervals, z_A′ heights that pass conditions 1–3
+    samples : tuple of HeightSample
+    reason : Reason or None, the first condition that fails for every height (None when
+        feasible)
+    exclusions : tuple of Reason, what removed each excluded height range
+    """
+
+    i: int
+    j: int
+    z_ap_candidates: Intervals
+    samples: tuple[HeightSample, ...] = ()
+    reason: Reason | None = None
+    exclusions: tuple[Reason, ...] = field(default=())
+
+    @property
+    def feasible(self) -> bool:
+        return any(not s.z_a.empty for s in self.samples)
+
+    @property
+    def feasible_z_ap(self) -> Intervals:
+        """The sampled z_A′ values with a non-empty z_A set (as degenerate intervals)."""
+        return Intervals.from_spans((s.z_ap, s.z_ap) for s in self.samples if not s.z_a.empty)
+
+    def best(self) -> tuple[float, float, float] | None:
+        """(z_A′, z_A, tolerance): the sample and height with the widest z_A margin.
+
+        The tolerance is the half-width of the widest feasible z_A span (its centre is the
+        chosen z_A); ties go to the lower z_A′ (a longer pushing module).
+        """
+        best = None
+        for s in self.samples:
+            span = s.z_a.widest()
+            if span is None:
+                continue
+            tolerance = 0.5 * (span[1] - span[0])
+            key = (round(tolerance, 12), -s.z_ap)
+            if best is None or key > best[0]:
+                best = (key, (s.z_ap, 0.5 * (span[0] + span[1]), tolerance))
+        return None if best is None else best[1]

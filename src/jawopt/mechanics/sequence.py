@@ -1,0 +1,560 @@
+"""The closing as a sequence of phases, each owning its conditions (docs/model.md §3, §4).
+
+The toppling analysis walks a :class:`PhaseSequence`: first its *pair phases*, each of
+which narrows a tip pair's candidate pushing-tip heights z_A′ or says why none is left,
+then, for the z_A′ samples of the pairs still alive, its *height phases*, each of which
+narrows every sample's state or decides it.  The first phase that fails a candidate is its
+diagnosis, so the order is the order of the closing:
+
+==================  =======================  ===============================================
+phase               class                    decides
+==================  =======================  ===============================================
+set-up              :class:`Setup`           e_i faces the left jaw at 0 and θ_d, e_j the
+                                             right jaw at 0; a z_A′ stays on e_i (ε) to θ_d
+pushing             :class:`Pushing`         at θ = 0 the part slides: no premature rolling,
+                                             no jam, for every sampled jaw friction
+toppling (θ = 0)    :class:`ToppleStart`     a z_A exists at θ = 0 (cheap: most heights fail
+                                             here, before the fall is worth scanning)
+fall                :class:`Fall`            θ_f (the driven phase's end) and that the fall
+                                             from θ_f does not come to rest before θ_d
+toppling            :class:`Toppling`        a z_A works at every sampled θ of [0, θ_end):
+                                             rolls, does not wedge, does not lift off
+==================  =======================  ===============================================
+
+The design search then decides the jaws' phases (:class:`~jawopt.mechanics.reasons.Phase`
+``JAWS``, ``FINAL_PUSH``, ``GRASP``) per tip choice, profile and profile pair
+(:mod:`jawopt.design.search`, :mod:`jawopt.design.grasp`).
+
+A new phase (say, a landing on the next face in place of the fall) is one new class with
+a ``phase`` and a ``narrow`` method, and a sequence that lists it; nothing else changes.
+The phases of one batch run in lockstep: each stage is one batched evaluation over every
+candidate still alive, and a candidate that fails is evaluated no further.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from jawopt.mechanics.backends import BACKENDS
+from jawopt.mechanics.contacts import edge_at
+from jawopt.mechanics.functions import TipPair
+from jawopt.mechanics.height_sets import edge_states, feasible_sets, refine, tip_setups
+from jawopt.mechanics.heights import FeasibilityOptions, HeightSample, PairFeasibility
+from jawopt.mechanics.intervals import Intervals
+from jawopt.mechanics.memo import AnalysisMemo
+from jawopt.mechanics.phases import rest_windows_many
+from jawopt.mechanics.reasons import Edge, Phase, Reason
+from jawopt.part import Part
+
+__all__ = [
+    "DEFAULT_SEQUENCE",
+    "Fall",
+    "HeightPhase",
+    "HeightState",
+    "PairPhase",
+    "PairState",
+    "PhaseSequence",
+    "Problem",
+    "Pushing",
+    "Setup",
+    "ToppleStart",
+    "Toppling",
+]
+
+_THETA_F_GAP = 1e-6  # radians
+# the grid's angles per batched call, in order (the last block takes the rest)
+_GRID_BLOCKS = (4, 8, 10**9)
+
+
+@dataclass(frozen=True)
+class Problem:
+    """What every phase of one analysis sees: the placed part, the rotation, the
+    clearance, the friction samples, the sampling options and the memo."""
+
+    part: Part
+    tips: tuple[tuple[int, int], ...]
+    theta_d: float
+    epsilon: float
+    mu_s_max: float
+    mus: tuple[float, ...]
+    theta_t: float
+    options: FeasibilityOptions
+    memo: AnalysisMemo
+    feasible_many: Callable[..., list[tuple[Intervals, Reason | None]]] = field(
+        init=False, repr=False, compare=False
+    )
+
+    def __post_init__(self) -> None:
+        # the per-angle feasible sets of the tips, with their set-ups built once
+        setups = tip_setups(self.part, self.tips, self.mu_s_max, self.mus)
+        many = functools.partial(
+            feasible_sets,
+            self.part,
+            self.tips,
+            self.epsilon,
+            self.mu_s_max,
+            self.mus,
+            self.options,
+            setups=setups,
+        )
+        object.__setattr__(self, "feasible_many", many)
+
+
+@dataclass
+class PairState:
+    """One tip pair as the pair phases narrow it (``result`` once decided)."""
+
+    q: int  # index into Problem.tips
+    i: int
+    j: int
+    candidates: Intervals = field(default_factory=Intervals)
+    exclusions: tuple[Reason, ...] = ()
+    z_aps: list[float] = field(default_factory=list)
+    result: PairFeasibility | None = None
+
+    def fail(self, reason: Reason, candidates: Intervals | None = None) -> None:
+        """Decide the pair: no height works, for ``reason``."""
+        cands = Intervals() if candidates is None else candidates
+        self.result = PairFeasibility(
+            self.i, self.j, cands, reason=reason, exclusions=self.exclusions
+        )
+
+
+@dataclass
+class HeightState:
+    """One (tip pair, pushing-tip height) as the height phases narrow it."""
+
+    q: int  # index into Problem.tips
+    z_ap: float
+    theta_f: float = 0.0
+    theta_end: float = 0.0
+    per_theta: list[Intervals] = field(default_factory=list)  # the sets at the grid's angles
+    running: Intervals = field(default_factory=Intervals)  # their intersection so far
+    grid: NDArray[np.float64] | None = None
+    result: HeightSample | None = None
+
+    def decide(self, z_a: Intervals, reason: Reason | None) -> None:
+        self.result = HeightSample(self.z_ap, z_a, self.theta_f, self.theta_end, reason)
+
+
+class PairPhase(Protocol):
+    """A phase decided per tip pair: narrows ``states`` (every one still undecided) in
+    place — their candidate z_A′ set, exclusions and samples — or decides them."""
+
+    phase: ClassVar[Phase]
+
+    def narrow(self, pb: Problem, states: list[PairState]) -> None: ...
+
+
+class HeightPhase(Protocol):
+    """A phase decided per (tip pair, z_A′): narrows ``states`` (every one still
+    undecided) in place, or decides them."""
+
+    phase: ClassVar[Phase]
+
+    def narrow(self, pb: Problem, states: list[HeightState]) -> None: ...
+
+
+def _facing(part: Part, k: int, theta: float, side: int) -> bool:
+    n = edge_at(part, k, theta).normal
+    return bool(side * n[0] > 1e-9)
+
+
+def _edge_height_range(part: Part, k: int, thetas: NDArray[np.float64], eps: float) -> Intervals:
+    """Heights (above the table) that stay on edge k, ε from its vertices, at every θ."""
+    _, lo, hi = edge_states(part, k, thetas, eps)
+    lo_, hi_ = max(float(lo.max()), 0.0), float(hi.min())
+    return Intervals.of((lo_, hi_)) if hi_ >= lo_ else Intervals()
+
+
+@dataclass(frozen=True)
+class Setup:
+    """Condition 1–2: e_i faces the left jaw at θ = 0 and at θ_d, e_j faces the right jaw
+    at θ = 0, and some z_A′ stays on e_i, ε from its vertices, while the part turns to θ_d
+    (a fixed height on the jaw: the intersection of the edge's height ranges)."""
+
+    phase: ClassVar[Phase] = Phase.SETUP
+
+    def narrow(self, pb: Problem, states: list[PairState]) -> None:
+        for st in states:
+            why = self._why(pb, st.i, st.j)
+            if isinstance(why, Reason):
+                st.fail(why)
+            else:
+                st.candidates = why
+
+    @staticmethod
+    def _why(pb: Problem, i: int, j: int) -> Reason | Intervals:
+        part, theta_d = pb.part, pb.theta_d
+        if not _facing(part, i, 0.0, +1):
+            return Reason.of(
+                Phase.SETUP,
+                "not-facing",
+                Edge(i),
+                " does not face the left jaw at θ = 0",
+                edges=(i,),
+                theta=0.0,
+            )
+        if not _facing(part, i, theta_d, +1):
+            return Reason.of(
+                Phase.SETUP,
+                "stops-facing",
+                Edge(i),
+                f" no longer faces the left jaw at θ_d = {math.degrees(theta_d):.2f}° "
+                "(θ_d ≥ θ_max of the pushing edge)",
+                edges=(i,),
+                theta=theta_d,
+            )
+        if not _facing(part, j, 0.0, -1):
+            return Reason.of(
+                Phase.SETUP,
+                "not-facing",
+                Edge(j),
+                " does not face the right jaw at θ = 0",
+                edges=(j,),
+                theta=0.0,
+            )
+        n_theta = max(2, math.ceil(theta_d / (pb.options.theta_step / 4)) + 1)
+        on_edge = _edge_height_range(part, i, np.linspace(0.0, theta_d, n_theta), pb.epsilon)
+        if on_edge.empty:
+            return Reason.of(
+                Phase.SETUP,
+                "off-edge",
+                "no height of ",
+                Edge(i),
+                f" stays on the edge (ε = {pb.epsilon:g} from its vertices) "
+                f"while the part turns to θ_d = {math.degrees(theta_d):.2f}°",
+                edges=(i,),
+                theta=theta_d,
+            )
+        return on_edge
+
+
+@dataclass(frozen=True)
+class Pushing:
+    """Condition 3: pushing at θ = 0 is safe — the part slides, neither rolls early nor
+    jams — for every sampled jaw friction at μ_s,max; then the z_A′ samples are spread over
+    what is left (:func:`spread`)."""
+
+    phase: ClassVar[Phase] = Phase.PUSHING
+
+    def narrow(self, pb: Problem, states: list[PairState]) -> None:
+        for st in states:
+            i, j, on_edge = st.i, st.j, st.candidates
+            safe = on_edge
+            exclusions = []
+            for mu_t in pb.mus:
+                s, fails = _pushing(pb, i, j, mu_t)
+                for name, where in fails.items():
+                    cut = safe.intersect(where)
+                    if not cut.empty:
+                        exclusions.append(
+                            Reason.of(
+                                Phase.PUSHING,
+                                name,
+                                f"pushing: {name} at μ_t = {mu_t:.4g} for z_A′ in {cut}",
+                                edges=(i,),
+                                theta=0.0,
+                                heights=(cut.lo, cut.hi),
+                                friction=mu_t,
+                            )
+                        )
+                safe = safe.intersect(s)
+            st.exclusions = tuple(exclusions)
+            if safe.empty:
+                words = "; ".join(e.text() for e in exclusions)
+                why = Reason.of(
+                    Phase.PUSHING,
+                    "pushing-fails",
+                    "pushing fails at every height of ",
+                    Edge(i),
+                    " that stays on the edge: " + words,
+                    edges=(i,),
+                    theta=0.0,
+                    heights=(on_edge.lo, on_edge.hi),
+                    details=tuple(exclusions),
+                )
+                st.fail(why, on_edge)
+                continue
+            st.candidates = safe
+            st.z_aps = spread(safe, pb.options.z_ap_samples)
+
+
+def _pushing(pb: Problem, i: int, j: int, mu_t: float) -> tuple[Intervals, dict[str, Intervals]]:
+    """The pushing-safe set of e_i and its failures (the backend's ``pushing_safe``),
+    remembered per e_i: every pair sharing e_i asks the same."""
+    part, mu_s, backend, memo = pb.part, pb.mu_s_max, pb.options.backend, pb.memo
+    key = ("push", backend, *memo.part_key(part), i, float(mu_s), float(mu_t))
+    if key not in memo:
+        memo.remember(key, BACKENDS[backend].pushing_safe(TipPair(part, i, j, mu_s, mu_t)))
+    safe, fails = memo[key]
+    return safe, dict(fails)
+
+
+def spread(safe: Intervals, count: int) -> list[float]:
+    """``count`` pushing-tip heights over the candidate set, denser near its bottom.
+
+    Lower pushing tips give a lower rolling function and a longer pushing module, but the
+    lowest height is a degenerate limit (H = J at z_A′ = 0), so the useful heights tend to
+    sit just above the bottom: the samples are the bottom and the heights a fraction
+    1/2^m of the way up (m = count − 2 … 0), mapped along the set's length.
+    """
+    total = safe.length
+    if count == 1 or total == 0:
+        return [safe.lo]
+    fractions = [0.0] + [2.0**-m for m in range(count - 2, -1, -1)]
+    out = []
+    for f in fractions:
+        t = f * total
+        for a, b in safe:
+            if t <= (b - a) + 1e-15:
+                out.append(min(a + t, b))
+                break
+            t -= b - a
+    return sorted(set(out))
+
+
+@dataclass(frozen=True)
+class ToppleStart:
+    """Condition 5 at θ = 0 alone: a toppling-tip height exists where the push begins.
+    Cheap, and most heights fail here, before the fall's rest windows are worth scanning;
+    the set found is the first sample of :class:`Toppling`'s grid."""
+
+    phase: ClassVar[Phase] = Phase.TOPPLING
+
+    def narrow(self, pb: Problem, states: list[HeightState]) -> None:
+        firsts = pb.feasible_many(
+            np.zeros(len(states)), [s.z_ap for s in states], [s.q for s in states]
+        )
+        for st, (f, why) in zip(states, firsts, strict=True):
+            st.per_theta, st.running = [f], f
+            if f.empty:
+                st.theta_f, st.theta_end = pb.theta_t, 0.0
+                st.decide(f, why)
+
+
+@dataclass(frozen=True)
+class Fall:
+    """Condition 4: θ_f, where the driven phase ends (N_A reaches 0; the largest over the
+    friction corners), and — when θ_d lies beyond it — that the fall from θ_f does not
+    stop early: no rest on {P, A′} in (θ_f, θ_d) at any friction corner (the smallest)."""
+
+    phase: ClassVar[Phase] = Phase.FALL
+
+    def narrow(self, pb: Problem, states: list[HeightState]) -> None:
+        part, tips, theta_d, mu_s_max, mus = pb.part, pb.tips, pb.theta_d, pb.mu_s_max, pb.mus
+        corners = sorted({(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])})
+        limit = max(theta_d, pb.theta_t) + math.radians(1)
+        corner_pairs = {
+            (q, ms, mt): TipPair(part, *tips[q], ms, mt)
+            for q in {st.q for st in states}
+            for ms, mt in corners
+        }
+        jobs = [(corner_pairs[st.q, ms, mt], st.z_ap) for st in states for ms, mt in corners]
+        all_windows = _rest_windows(pb, jobs, min(limit, math.pi))
+        for n, st in enumerate(states):
+            windows = all_windows[n * len(corners) : (n + 1) * len(corners)]
+            st.theta_f = max(w.theta_f for w in windows)
+            st.theta_end = min(st.theta_f, theta_d)
+            if theta_d > st.theta_f:
+                early = min(w.next_rest for w in windows)
+                if early < theta_d:
+                    why = Reason.of(
+                        Phase.FALL,
+                        "fall-stops",
+                        f"the fall from θ_f = {math.degrees(st.theta_f):.2f}° stops early: "
+                        f"the part can rest on P and A′ at θ = {math.degrees(early):.2f}° < θ_d",
+                        edges=tips[st.q],
+                        theta=early,
+                        heights=(st.z_ap, st.z_ap),
+                    )
+                    st.decide(Intervals(), why)
+
+
+def _rest_windows(pb: Problem, jobs: list[tuple[TipPair, float]], theta_hi: float) -> list[Any]:
+    """``rest_windows_many`` with the answers of earlier jobs (same part, e_i, friction,
+    z_A′, limit and step) reused; the others are computed in one batched call per pushing
+    edge (jobs asked twice, by pairs sharing e_i, once)."""
+    options, memo = pb.options, pb.memo
+    rest_fn = BACKENDS[options.backend].rest_possible
+    keys = [
+        (
+            "rest",
+            options.backend,
+            *memo.part_key(pair.part),
+            pair.i,
+            pair.mu_s,
+            pair.mu_t,
+            pair.v_l,
+            pair.v_r,
+            float(z),
+            theta_hi,
+            options.rest_step,
+        )
+        for pair, z in jobs
+    ]
+    known = {k: memo[k] for k in keys if k in memo}
+    todo: dict[int, dict[tuple[Any, ...], tuple[TipPair, float]]] = {}  # e_i -> {key: job}
+    for k, job in zip(keys, jobs, strict=True):
+        if k not in known:
+            todo.setdefault(job[0].i, {}).setdefault(k, job)
+    for group in todo.values():
+        fresh = rest_windows_many(list(group.values()), theta_hi, options.rest_step, rest_fn)
+        for k, w in zip(group, fresh, strict=True):
+            known[k] = memo.remember(k, w)
+    return [known[k] for k in keys]
+
+
+@dataclass(frozen=True)
+class Toppling:
+    """Condition 5 over the driven phase: for each θ in the sampled [0, θ_end) (up to
+    θ_f − 1e-6 rad, where N_A reaches 0, or to θ_d itself when θ_d < θ_f), z_A on e_j with
+    ε clearance, in the rolling set for every sampled μ_t (at μ_s,max), outside the wedge
+    set and outside the pinch set (at μ_s,max, μ_t,max); the grid is evaluated in blocks
+    of angles and then zoomed on the angles that bind the set's ends (:func:`refine`)."""
+
+    phase: ClassVar[Phase] = Phase.TOPPLING
+
+    def narrow(self, pb: Problem, states: list[HeightState]) -> None:
+        for st in states:
+            st.grid = self._grid(pb, st)
+        alive = {n: st for n, st in enumerate(states)}
+        start = 1  # θ = 0, always the first sample, is ToppleStart's
+        for size in _GRID_BLOCKS:
+            order = [n for n, st in alive.items() if start < len(st.grid)]
+            if not order:
+                break
+            parts = [alive[n].grid[start : start + size] for n in order]
+            thetas = np.concatenate(parts)
+            zs = np.concatenate(
+                [np.full(len(t), alive[n].z_ap) for n, t in zip(order, parts, strict=True)]
+            )
+            groups = np.concatenate([np.full(len(t), n) for n, t in zip(order, parts, strict=True)])
+            which = np.asarray([states[n].q for n in groups], dtype=np.intp)
+            flat = pb.feasible_many(thetas, zs, which, groups)
+            pos = 0
+            for n, part_thetas in zip(order, parts, strict=True):
+                st = alive[n]
+                for th, (f, why) in zip(
+                    part_thetas, flat[pos : pos + len(part_thetas)], strict=True
+                ):
+                    st.per_theta.append(f)
+                    st.running = st.running.intersect(f)
+                    if st.running.empty:
+                        st.decide(st.running, why or self._no_common_height(pb, st, float(th)))
+                        del alive[n]
+                        break
+                pos += len(part_thetas)
+            start += size
+        zoom = {n: (st.grid, st.per_theta, st.running) for n, st in alive.items()}
+        refined = (
+            refine(zoom, [st.z_ap for st in states], [st.q for st in states], pb.feasible_many)
+            if pb.options.refine
+            else {n: r for n, (_, _, r) in zoom.items()}
+        )
+        for n, running in refined.items():
+            st = alive[n]
+            reason = (
+                None
+                if not running.empty
+                else Reason.of(
+                    Phase.TOPPLING,
+                    "refined-away",
+                    "refinement between samples closed the gap",
+                    edges=pb.tips[st.q],
+                )
+            )
+            st.decide(running, reason)
+
+    @staticmethod
+    def _grid(pb: Problem, st: HeightState) -> NDArray[np.float64]:
+        """The driven phase's angles: [0, θ_f) — at θ_f itself N_A reaches 0 and the mode
+        changes, so the last sample sits just short of it (θ_d itself when θ_d < θ_f) —
+        every ``theta_step``, and θ_t."""
+        th_f, th_end = st.theta_f, st.theta_end
+        top = th_end - _THETA_F_GAP if th_f <= pb.theta_d else th_end
+        return np.unique(
+            np.concatenate(
+                [
+                    np.linspace(0.0, top, max(2, math.ceil(top / pb.options.theta_step) + 1)),
+                    [th for th in (pb.theta_t,) if 0 < th < top],
+                ]
+            )
+        )
+
+    @staticmethod
+    def _no_common_height(pb: Problem, st: HeightState, theta: float) -> Reason:
+        i, j = pb.tips[st.q]
+        return Reason.of(
+            Phase.TOPPLING,
+            "no-common-height",
+            "no height of ",
+            Edge(j),
+            f" works at all angles up to θ = {math.degrees(theta):.2f}°",
+            edges=(i, j),
+            theta=theta,
+            heights=(st.z_ap, st.z_ap),
+        )
+
+
+@dataclass(frozen=True)
+class PhaseSequence:
+    """The phases the analysis walks, in order (see the module docstring)."""
+
+    pair_phases: tuple[PairPhase, ...]
+    height_phases: tuple[HeightPhase, ...]
+
+    @property
+    def phases(self) -> tuple[Phase, ...]:
+        """The phases in the order they are decided, each once, then the jaws'."""
+        seen = [p.phase for p in (*self.pair_phases, *self.height_phases)]
+        tail = (Phase.JAWS, Phase.FINAL_PUSH, Phase.GRASP)
+        return tuple(dict.fromkeys([*seen, *tail]))
+
+    def heights(self, pb: Problem, items: list[tuple[int, float]]) -> list[HeightSample]:
+        """The height phases for (index into ``pb.tips``, z_A′) ``items``, in lockstep."""
+        states = [HeightState(q, z) for q, z in items]
+        for phase in self.height_phases:
+            alive = [st for st in states if st.result is None]
+            if not alive:
+                break
+            phase.narrow(pb, alive)
+        missing = [st for st in states if st.result is None]
+        if missing:
+            raise AssertionError(f"the height phases left {len(missing)} heights undecided")
+        return [st.result for st in states if st.result is not None]
+
+    def pairs(self, pb: Problem) -> list[PairFeasibility]:
+        """Every tip pair of ``pb``: the pair phases, then the height phases for the
+        z_A′ samples of the pairs still alive; a pair whose every sample fails gets its
+        first sample's reason."""
+        states = [PairState(q, i, j) for q, (i, j) in enumerate(pb.tips)]
+        for phase in self.pair_phases:
+            alive = [st for st in states if st.result is None]
+            if not alive:
+                break
+            phase.narrow(pb, alive)
+        pending = [st for st in states if st.result is None]
+        items = [(st.q, z) for st in pending for z in st.z_aps]
+        samples = self.heights(pb, items) if items else []
+        pos = 0
+        for st in pending:
+            mine = tuple(samples[pos : pos + len(st.z_aps)])
+            pos += len(st.z_aps)
+            reason = None if any(not s.z_a.empty for s in mine) else mine[0].reason
+            st.result = PairFeasibility(st.i, st.j, st.candidates, mine, reason, st.exclusions)
+        return [st.result for st in states if st.result is not None]
+
+
+DEFAULT_SEQUENCE = PhaseSequence(
+    pair_phases=(Setup(), Pushing()),
+    height_phases=(ToppleStart(), Fall(), Toppling()),
+)
+"""The paper's closing: set-up, pushing, toppling, fall (the jaws' phases follow)."""
