@@ -66,7 +66,9 @@ def engine_cpu(bodies, clients: int) -> None:
     """CPU seconds of each design, as the server runs it — one after another in a solver
     process forked from one that imported what the solver's fork server imports — against
     the budget the target allows."""
-    import jawopt.web.warm  # noqa: F401  (the fork server's warm-up)
+    from jawopt.web.warm import warm
+
+    warm()  # the fork server's warm-up
 
     instances = [load_instance_text(b) for b in bodies]
     cpu = sorted(_forked_cpu(instances))

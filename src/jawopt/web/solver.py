@@ -26,7 +26,7 @@ from typing import Any
 
 __all__ = ["SolverBusy", "SolverDied", "SolverFailed", "SolverPool", "SolverTimeout"]
 
-_PRELOAD = ["jawopt.web.warm", "jawopt.exports", "jawopt.io"]
+_PRELOAD = ["jawopt.web._preload", "jawopt.exports", "jawopt.io"]
 
 
 class SolverBusy(Exception):

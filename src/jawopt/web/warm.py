@@ -1,6 +1,8 @@
-"""Imported by the solver's fork server: load every module a solve needs and fill the
-engine's caches (index plans of the cone tests, the LP set-up) once, so that each
-per-request solver process, forked from it, starts warm.
+"""The solver's warm-up: load every module a solve needs and fill the engine's caches
+(index plans of the cone tests, the LP set-up) once, in the fork server, so that each
+per-request solver process, forked from it, starts warm.  :func:`warm` does it; the fork
+server runs it through :mod:`jawopt.web._preload` (importing a module is the only hook
+multiprocessing's fork server offers).
 
 It also draws and exports the warm-up design in memory: matplotlib and ezdxf build their
 font caches on first use (and save them under ``~/.cache`` when there is none yet), so
@@ -10,10 +12,11 @@ from __future__ import annotations
 
 import warnings
 
-__all__: list[str] = []
+__all__ = ["warm"]
 
 
-def _warm() -> None:
+def warm() -> None:
+    """Import and exercise the engine, the drawings and the exports once (see above)."""
     import clarabel  # noqa: F401
     import networkx  # noqa: F401
     import scipy.sparse
@@ -65,6 +68,3 @@ def _warm_exports(result) -> None:
     write_stl(result, io.BytesIO(), design=0)
     for fmt in ("png", "svg"):
         drawing.render(result, io.BytesIO(), design=0, fmt=fmt)
-
-
-_warm()
