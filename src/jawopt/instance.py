@@ -1,4 +1,4 @@
-"""A design problem: part, initial pose, desired rotation, clearance and friction (MODEL.md §1)."""
+"""A design problem: part, initial pose, rotation, clearance and friction (docs/model.md §1)."""
 
 from __future__ import annotations
 
@@ -46,34 +46,40 @@ class Friction:
     def __post_init__(self) -> None:
         if self.unit not in ("degrees", "coefficient"):
             raise InvalidFrictionError(
-                f"friction.unit: expected 'degrees' or 'coefficient', got {self.unit!r}"
+                f"friction.unit: expected 'degrees' or 'coefficient', got {self.unit!r}",
+                field="friction.unit",
             )
         suffix = "_deg" if self.unit == "degrees" else ""
         for name in ("table_max", "jaw_min", "jaw_max"):
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise InvalidFrictionError(
-                    f"friction.{name}{suffix}: expected a finite number, got {value!r}"
+                    f"friction.{name}{suffix}: expected a finite number, got {value!r}",
+                    field=f"friction.{name}{suffix}",
                 )
             if value < 0:
                 raise InvalidFrictionError(
                     f"friction.{name}{suffix}: must be ≥ 0, got {value}; "
-                    "friction cannot be negative"
+                    "friction cannot be negative",
+                    field=f"friction.{name}{suffix}",
                 )
             if self.unit == "degrees" and value > _MAX_HALF_ANGLE_DEG:
                 raise InvalidFrictionError(
                     f"friction.{name}{suffix}: a cone half-angle must be ≤ {_MAX_HALF_ANGLE_DEG}°, "
-                    f"got {value}"
+                    f"got {value}",
+                    field=f"friction.{name}{suffix}",
                 )
             if self.unit == "coefficient" and value > MAX_FRICTION_COEFFICIENT:
                 raise InvalidFrictionError(
                     f"friction.{name}: a coefficient must be ≤ {MAX_FRICTION_COEFFICIENT:.4f} "
-                    f"(tan {_MAX_HALF_ANGLE_DEG:g}°, the same limit as for angles), got {value}"
+                    f"(tan {_MAX_HALF_ANGLE_DEG:g}°, the same limit as for angles), got {value}",
+                    field=f"friction.{name}",
                 )
         if self.jaw_max < self.jaw_min:
             raise InvalidFrictionError(
                 f"friction.jaw_max{suffix}: must be ≥ jaw_min{suffix}, got "
-                f"{self.jaw_max} < {self.jaw_min}; the jaw friction range is empty"
+                f"{self.jaw_max} < {self.jaw_min}; the jaw friction range is empty",
+                field=f"friction.jaw_max{suffix}",
             )
 
     @classmethod
@@ -107,7 +113,7 @@ class Friction:
 
 @dataclass(frozen=True, eq=False)
 class Instance:
-    """One design problem, validated (MODEL.md §1).
+    """One design problem, validated (docs/model.md §1).
 
     Edge indices are in the numbering of the outline as the user gave it (edge k joins
     vertices k and k + 1); :attr:`support_edge` is the same edge in the part's canonical
@@ -152,27 +158,37 @@ class Instance:
     def __post_init__(self) -> None:
         object.__setattr__(self, "vertices", _as_tuple_points(self.vertices))
         if self.com is not None:
-            object.__setattr__(self, "com", tuple(float(c) for c in np.ravel(self.com)))
+            try:
+                com = tuple(float(c) for c in np.ravel(self.com))
+            except (TypeError, ValueError):  # not numbers: the Part says so, naming the field
+                Part.from_vertices(self.vertices, self.com, tol=self.tol)
+                raise
+            object.__setattr__(self, "com", com)
         _ = self.part  # validates the outline and the COM
         for name in ("expected", "generator"):
             value = getattr(self, name)
             if value is not None:
                 object.__setattr__(self, name, MappingProxyType(dict(value)))
         if not (isinstance(self.epsilon, (int, float)) and math.isfinite(self.epsilon)):
-            raise InvalidInstanceError(f"epsilon: expected a finite number, got {self.epsilon!r}")
+            raise InvalidInstanceError(
+                f"epsilon: expected a finite number, got {self.epsilon!r}", field="epsilon"
+            )
         if self.epsilon < 0:
             raise InvalidInstanceError(
-                f"epsilon: the vertex clearance radius must be ≥ 0, got {self.epsilon}"
+                f"epsilon: the vertex clearance radius must be ≥ 0, got {self.epsilon}",
+                field="epsilon",
             )
         if (self.rotation_deg is None) == (self.target_edge is None):
             raise InvalidRotationError(
                 "rotation: give exactly one of rotation_deg (signed degrees, counter-clockwise "
                 "positive) or target_edge (the edge to rest on)"
-                f"; got rotation_deg={self.rotation_deg!r}, target_edge={self.target_edge!r}"
+                f"; got rotation_deg={self.rotation_deg!r}, target_edge={self.target_edge!r}",
+                field="rotation_deg",
             )
         if self.target_direction not in ("ccw", "cw"):
             raise InvalidRotationError(
-                f"target_direction: expected 'ccw' or 'cw', got {self.target_direction!r}"
+                f"target_direction: expected 'ccw' or 'cw', got {self.target_direction!r}",
+                field="target_direction",
             )
         _ = self.support_edge  # raises for a bad index or an unstable pose
         _ = self.rotation  # raises for an impossible rotation
@@ -189,7 +205,7 @@ class Instance:
         try:
             return self.part.edge_from_input(self.initial_edge)
         except IndexError as exc:
-            raise InvalidRotationError(f"initial_edge: {exc}") from None
+            raise InvalidRotationError(f"initial_edge: {exc}", field="initial_edge") from None
 
     @cached_property
     def placed(self) -> Part:
@@ -217,31 +233,36 @@ class Instance:
             try:
                 target = self.part.edge_from_input(self.target_edge)
             except IndexError as exc:
-                raise InvalidRotationError(f"target_edge: {exc}") from None
+                raise InvalidRotationError(f"target_edge: {exc}", field="target_edge") from None
             rel = (target - self.support_edge) % self.part.n
             want = self.part.n - 1 if self.target_direction == "ccw" else 1
             if rel != want:
                 raise InvalidRotationError(
                     f"target_edge: tipping {self.target_direction} about one pivot from edge "
                     f"{self.initial_edge} can only bring the part to rest on the neighbouring "
-                    f"edge {self._neighbour_input(want)}, got {self.target_edge}"
+                    f"edge {self._neighbour_input(want)}, got {self.target_edge}",
+                    field="target_edge",
                 )
             return ccw_limit if self.target_direction == "ccw" else -cw_limit
         value = self.rotation_deg
         if not (isinstance(value, (int, float)) and math.isfinite(value)):
-            raise InvalidRotationError(f"rotation_deg: expected a finite number, got {value!r}")
+            raise InvalidRotationError(
+                f"rotation_deg: expected a finite number, got {value!r}", field="rotation_deg"
+            )
         theta = math.radians(value)
         if abs(theta) <= 1e-12:
             raise InvalidRotationError(
                 "rotation_deg: the desired rotation must be non-zero, got 0; the part already "
-                "rests in the initial orientation"
+                "rests in the initial orientation",
+                field="rotation_deg",
             )
         limit = ccw_limit if theta > 0 else cw_limit
         if abs(theta) > limit + 1e-12:
             side = "counter-clockwise about the left" if theta > 0 else "clockwise about the right"
             raise InvalidRotationError(
                 f"rotation_deg: tipping {side} end of the support edge can turn the part at most "
-                f"{math.degrees(limit):.4f}° before the next edge lands on the table, got {value}°"
+                f"{math.degrees(limit):.4f}° before the next edge lands on the table, got {value}°",
+                field="rotation_deg",
             )
         return theta
 
@@ -265,7 +286,7 @@ class Instance:
 
         For a clockwise rotation the instance is mirrored (x -> -x) and re-placed so that
         the mirrored right end of the support edge is the pivot at the origin; the engine's
-        design is mirrored back afterwards (MODEL.md §1).
+        design is mirrored back afterwards (docs/model.md §1).
         """
         if not self.clockwise:
             return self.placed

@@ -1,4 +1,4 @@
-"""The part: a convex planar outline with a centre of mass (MODEL.md §1)."""
+"""The part: a convex planar outline with a centre of mass (docs/model.md §1)."""
 
 from __future__ import annotations
 
@@ -93,10 +93,13 @@ class Part:
             try:
                 c = np.array(com, dtype=float).reshape(-1)
             except (TypeError, ValueError):
-                raise InvalidPartError(f"com: expected two numbers (x, z), got {com!r}") from None
+                raise InvalidPartError(
+                    f"com: expected two numbers (x, z), got {com!r}", field="com"
+                ) from None
             if c.shape != (2,) or not np.isfinite(c).all():
                 raise InvalidPartError(
-                    f"com: expected two finite numbers (x, z), got {np.asarray(com).tolist()}"
+                    f"com: expected two finite numbers (x, z), got {np.asarray(com).tolist()}",
+                    field="com",
                 )
         depth = _inside_depth(v, c)
         scale = characteristic_length(v)
@@ -105,7 +108,8 @@ class Part:
             raise InvalidPartError(
                 f"com: the centre of mass must lie strictly inside the part, got "
                 f"{c.tolist()} ({where}"
-                f", signed distance {depth:.6g}); move it inside or omit it to use the centroid"
+                f", signed distance {depth:.6g}); move it inside or omit it to use the centroid",
+                field="com",
             )
         return cls(_frozen(v), _frozen(c), _frozen_int(source), int(n_input))
 

@@ -20,7 +20,7 @@ class StablePose:
     """The part resting on one edge.
 
     The pose maps a point p of the part (in the part's own frame) to the world frame of
-    MODEL.md §2: ``p_W = R(rotation) @ p + translation``, which puts the support edge on
+    docs/model.md §2: ``p_W = R(rotation) @ p + translation``, which puts the support edge on
     the table (z = 0) with its left end (the pivot P for counter-clockwise toppling) at
     the origin.
 
@@ -90,7 +90,7 @@ def stable_poses(
     """Every stable resting pose, in the order "Next stable pose" cycles them.
 
     The order is the order in which the part meets the edges when it tips over
-    counter-clockwise (tips to the left, MODEL.md §2): from edge ``start`` the next edge
+    counter-clockwise (tips to the left, docs/model.md §2): from edge ``start`` the next edge
     to land on the table is ``start - 1``, then ``start - 2`` and so on.  The first pose
     is the stable edge met first from ``start`` (``start`` itself when it is stable).
 
@@ -126,7 +126,7 @@ def place_on_edge(part: Part, edge: int, *, tol: Tolerances = DEFAULT_TOLERANCES
     """The part in the world frame resting on ``edge``, renumbered so that edge is edge 0.
 
     Vertex 0 is the pivot P at the origin, vertex 1 the right end of the support edge,
-    and the other vertices follow counter-clockwise (MODEL.md §2: e_1 = [v_1 = P, v_2]).
+    and the other vertices follow counter-clockwise (docs/model.md §2: e_1 = [v_1 = P, v_2]).
 
     Raises
     ------
@@ -139,7 +139,8 @@ def place_on_edge(part: Part, edge: int, *, tol: Tolerances = DEFAULT_TOLERANCES
         raise UnstablePoseError(
             f"initial_edge: the part cannot rest on edge {pose.edge}: its centre of mass "
             f"projects at {pose.com_fraction:.4f} of the edge's length (stable needs a value "
-            f"strictly between 0 and 1); stable edges are {stable}"
+            f"strictly between 0 and 1); stable edges are {stable}",
+            field="initial_edge",
         )
     placed = part.transformed(pose.rotation, pose.translation).reindexed(pose.edge)
     # snap the support edge exactly onto the table

@@ -237,3 +237,83 @@ def test_serve_passes_the_cache_size_and_refuses_a_negative_one(monkeypatch, cap
     with pytest.raises(SystemExit) as exit_:
         main(["serve", "--cache-mib", "-1"])
     assert exit_.value.code == 2 and "expected a length" in capsys.readouterr().err
+
+
+# the field of an error is data the page reads (never parsed from the message)
+_FIELD_CASES = [
+    ({"vertices": [[0, 0], [1, 0]]}, "vertices"),
+    ({"vertices": [[0, 0], [1, "a"], [0, 1]]}, "vertices"),
+    ({"vertices": [[0, 0], [40, 0], [40, 40], [20, 5], [0, 40]]}, "vertices"),
+    ({"vertices": [[0, 0], [40, 0], [40, 0], [0, 40]]}, "vertices"),
+    ({"com": [100, 100]}, "com"),
+    ({"com": [20, "x"]}, "com"),
+    ({"friction": {"jaw_min_deg": 20, "jaw_max_deg": 10}}, "friction"),
+    ({"friction": {"table_max": -1}}, "friction"),
+    ({"friction": {"table_max": 0.1, "jaw_max_deg": 5}}, "friction"),
+    (
+        {"vertices": [[0, 0], [10, 0], [9, 1]], "initial_edge": 1, "rotation_deg": 10},
+        "initial_edge",
+    ),
+    ({"initial_edge": 9}, "initial_edge"),
+    ({"rotation_deg": 95}, "rotation_deg"),
+    ({"rotation_deg": -95}, "rotation_deg"),
+    ({"rotation_deg": None}, "rotation_deg"),
+    ({"rotation_deg": None, "target_edge": 1}, "target_edge"),
+    ({"target_direction": "up"}, "target_direction"),
+    ({"epsilon": -1}, "epsilon"),
+    ({"epsilon": "wide"}, "epsilon"),
+]
+
+
+def _with(change):
+    doc = {**SQUARE, **change}
+    return {k: v for k, v in doc.items() if v is not None}
+
+
+@pytest.mark.parametrize(("change", "field"), _FIELD_CASES)
+def test_design_error_field_is_the_exceptions_field(client, change, field):
+    """The API's field is the (top-level name of the) field the library's error states."""
+    from jawopt.errors import JawoptError
+    from jawopt.io import load_instance_text
+
+    doc = _with(change)
+    with pytest.raises(JawoptError) as info:
+        load_instance_text(json.dumps(doc))
+    assert info.value.field.split(".")[0] == field
+    r = client.post("/api/design", json={"instance": doc})
+    assert r.status_code == 422, r.text
+    assert err(r)["field"] == field
+
+
+@pytest.mark.parametrize(
+    ("body", "field"),
+    [
+        ({"closure": "simplex"}, "closure"),
+        ({"top": 0}, "top"),
+        ({"options": {"tip_margin": "x"}}, "options"),
+        ({"options": {"tip_margin": -1}}, "options"),
+        ({"instance": "square"}, "instance"),
+    ],
+)
+def test_request_errors_name_the_request_field(client, body, field):
+    r = client.post("/api/design", json={"instance": SQUARE, **body})
+    assert r.status_code == 422 and err(r)["field"] == field
+
+
+def test_part_error_field_is_the_exceptions_field(client):
+    r = client.post("/api/part", json={"vertices": [[0, 0], [1, 0], [0, 1]], "com": [0.5, 0.5]})
+    assert (
+        r.status_code == 422 and err(r)["field"] == "com" and "on the outline" in err(r)["message"]
+    )
+    r = client.post("/api/part", json={"vertices": [[0, 0], [1, 0], [1, 0], [0, 1]]})
+    assert r.status_code == 422 and err(r)["field"] == "vertices"
+
+
+def test_every_error_field_has_a_place_on_the_page(client):
+    """Each field the API sends is a data-field target of a message on the page."""
+    import re
+
+    page = client.get("/").text
+    targets = {w for group in re.findall(r'data-field="([^"]*)"', page) for w in group.split()}
+    sent = {f for _, f in _FIELD_CASES} | {"closure", "top", "options", "instance", "design"}
+    assert sent <= targets, sent - targets

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-pytestmark = pytest.mark.browser
+pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
 
 def at(page, x, z):
@@ -187,6 +187,22 @@ def test_empty_friction_range_is_reported_next_to_friction(page):
     assert part_points(page) == before  # the drawing and settings stay
     assert page.input_value("#mu-t-min") == "20"
     # Chromium logs the 422 answer itself as a console error; nothing else may appear
+    assert all("status of 422" in e for e in page.errors), page.errors
+    page.errors.clear()
+
+
+def test_a_server_error_outlines_the_input_its_field_names(page):
+    """The server's error names its field as data; the page puts the message next to it
+    and outlines the input (until it is edited)."""
+    load_example(page, "pentagon-regular")
+    page.fill("#epsilon", "-1")
+    page.click("#design")
+    wait_until(page, lambda: page.inner_text("#friction-msg") != "")
+    assert "epsilon" in page.inner_text("#friction-msg")
+    assert "invalid" in page.get_attribute("#epsilon", "class")
+    assert "invalid" not in (page.get_attribute("#mu-s", "class") or "")
+    page.fill("#epsilon", "0")
+    assert "invalid" not in page.get_attribute("#epsilon", "class")
     assert all("status of 422" in e for e in page.errors), page.errors
     page.errors.clear()
 

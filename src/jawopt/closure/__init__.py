@@ -1,4 +1,4 @@
-"""Form closure of frictionless point contacts in the plane (MODEL.md §6).
+"""Form closure of frictionless point contacts in the plane (docs/model.md §6).
 
 A set of contacts immobilises a rigid part to first order (form closure) iff the origin
 lies strictly inside the convex hull of their wrenches (Mishra, Schwartz & Sharir 1987).
@@ -74,7 +74,8 @@ def _backend(method: str) -> Backend:
         return METHODS[method]
     except (KeyError, TypeError):
         raise UnknownMethodError(
-            f"method: expected one of {sorted(METHODS)}, got {method!r}"
+            f"method: expected one of {sorted(METHODS)}, got {method!r}",
+            field="method",
         ) from None
 
 
@@ -289,7 +290,7 @@ def form_closure(
 
 
 def form_closure_batch(
-    wrench_sets: Iterable[ArrayLike] | ArrayLike,
+    wrench_sets: Iterable[ArrayLike],
     *,
     method: str = "lp",
     tol: Tolerances = DEFAULT_TOLERANCES,

@@ -199,15 +199,20 @@ def _check_arguments(instance: Any, top: Any, closure: Any, options: Any) -> Non
     if not isinstance(instance, Instance):
         raise InvalidArgumentError(
             f"instance: expected a jawopt Instance, got {type(instance).__name__}; load one "
-            "with jawopt.load_instance(path) or build it with jawopt.Instance(...)"
+            "with jawopt.load_instance(path) or build it with jawopt.Instance(...)",
+            field="instance",
         )
     if not isinstance(top, numbers.Integral) or isinstance(top, bool) or top < 1:
-        raise InvalidArgumentError(f"top: expected a whole number of designs >= 1, got {top!r}")
+        raise InvalidArgumentError(
+            f"top: expected a whole number of designs >= 1, got {top!r}", field="top"
+        )
     if not isinstance(closure, str) or closure not in METHODS:
-        raise UnknownMethodError(f"closure: expected one of {sorted(METHODS)}, got {closure!r}")
+        raise UnknownMethodError(
+            f"closure: expected one of {sorted(METHODS)}, got {closure!r}", field="closure"
+        )
     if not isinstance(options, DesignOptions):
         raise InvalidArgumentError(
-            f"options: expected a DesignOptions, got {type(options).__name__}"
+            f"options: expected a DesignOptions, got {type(options).__name__}", field="options"
         )
 
 

@@ -87,14 +87,20 @@ class DesignOptions:
             if v is None:
                 continue
             if not (_real(v) and math.isfinite(v) and v >= 0):
-                raise InvalidArgumentError(f"{name}: expected a length >= 0, got {v!r}")
+                raise InvalidArgumentError(
+                    f"{name}: expected a length >= 0, got {v!r}", field=name
+                )
         for name, least in _COUNTS.items():
             v = getattr(self, name)
             if not _whole(v) or v < least:
-                raise InvalidArgumentError(f"{name}: expected a whole number >= {least}, got {v!r}")
+                raise InvalidArgumentError(
+                    f"{name}: expected a whole number >= {least}, got {v!r}", field=name
+                )
         if not isinstance(self.feasibility, FeasibilityOptions):
             raise InvalidArgumentError(
-                f"feasibility: expected a FeasibilityOptions, got {type(self.feasibility).__name__}"
+                "feasibility: expected a FeasibilityOptions, got "
+                f"{type(self.feasibility).__name__}",
+                field="feasibility",
             )
 
     def resolve(self, scale: float) -> ResolvedOptions:

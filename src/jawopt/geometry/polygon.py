@@ -71,7 +71,7 @@ def edge_lengths(vertices: ArrayLike) -> NDArray[np.float64]:
 def inward_normals(vertices: ArrayLike) -> NDArray[np.float64]:
     """Unit inward normal of each edge of a counter-clockwise polygon, (n, 2) float.
 
-    The edge direction turned by +90° (MODEL.md §2).
+    The edge direction turned by +90° (docs/model.md §2).
     """
     d = edge_directions(vertices)
     return np.column_stack([-d[:, 1], d[:, 0]])
@@ -113,24 +113,28 @@ def as_vertex_array(vertices: ArrayLike) -> NDArray[np.float64]:
         v = np.array(vertices, dtype=float)
     except (TypeError, ValueError) as exc:
         raise InvalidPartError(
-            f"vertices: expected an (n, 2) array of numbers, got {vertices!r} ({exc})"
+            f"vertices: expected an (n, 2) array of numbers, got {vertices!r} ({exc})",
+            field="vertices",
         ) from None
     if v.size == 0:
         v = v.reshape(0, 2)
     if v.ndim != 2 or v.shape[1] != 2:
         raise InvalidPartError(
-            f"vertices: expected an (n, 2) array of (x, z) points, got shape {v.shape}"
+            f"vertices: expected an (n, 2) array of (x, z) points, got shape {v.shape}",
+            field="vertices",
         )
     if v.shape[0] < 3:
         raise InvalidPartError(
             f"vertices: a polygon needs at least 3 vertices, got {v.shape[0]}; "
-            "give the outline's corners in order"
+            "give the outline's corners in order",
+            field="vertices",
         )
     bad = np.flatnonzero(~np.isfinite(v).all(axis=1))
     if bad.size:
         raise InvalidPartError(
             f"vertices: every coordinate must be a finite number, got {v[bad[0]].tolist()} "
-            f"at vertex {int(bad[0])}"
+            f"at vertex {int(bad[0])}",
+            field="vertices",
         )
     return v
 
@@ -172,25 +176,29 @@ def normalize_polygon(
     if i.size:
         raise InvalidPartError(
             f"vertices: vertex {int(i[0])} and vertex {int(j[0])} coincide at "
-            f"{v[i[0]].tolist()}; give each corner once"
+            f"{v[i[0]].tolist()}; give each corner once",
+            field="vertices",
         )
     spread = np.linalg.svd(v - v.mean(axis=0), compute_uv=False)
     if spread[1] <= eps:
         raise InvalidPartError(
             "vertices: the outline has zero area (all vertices lie on one line); "
-            "the vertices must enclose a region"
+            "the vertices must enclose a region",
+            field="vertices",
         )
     ring = shapely.LinearRing(v)
     if not ring.is_simple:
         raise InvalidPartError(
             "vertices: the outline intersects itself; list the corners in order around "
-            "the part (a convex outline is required)"
+            "the part (a convex outline is required)",
+            field="vertices",
         )
     area = signed_area(v)
     if abs(area) <= eps * scale:
         raise InvalidPartError(
             f"vertices: the outline has zero area (|area| = {abs(area):.3g}); "
-            "the vertices must enclose a region"
+            "the vertices must enclose a region",
+            field="vertices",
         )
     source = np.arange(n)
     if area < 0:
@@ -204,6 +212,7 @@ def normalize_polygon(
             f"{k}); jawopt needs the convex projection of the part. Its convex hull is "
             f"{np.round(hull, 12).tolist()}",
             hull=hull,
+            field="vertices",
         )
     keep = turns > tol.collinear
     if not keep.all():
@@ -216,5 +225,7 @@ def normalize_polygon(
         )
         v, source = v[keep], source[keep]
     if v.shape[0] < 3:  # pragma: no cover - zero area is caught above
-        raise InvalidPartError("vertices: fewer than 3 non-collinear vertices remain")
+        raise InvalidPartError(
+            "vertices: fewer than 3 non-collinear vertices remain", field="vertices"
+        )
     return v, source

@@ -6,13 +6,13 @@ import json
 import os
 import re
 from pathlib import Path
-from typing import Any
 
 from pydantic import ValidationError
+from pydantic_core import ErrorDetails
 
-from jawopt.errors import InstanceFormatError, JawoptError
+from jawopt.errors import InstanceFormatError, JawoptError, Problem
 from jawopt.instance import Friction, Instance
-from jawopt.io.schema import ExpectedModel, FrictionModel, InstanceDocument
+from jawopt.io.schema import ExpectedModel, FieldCheckError, FrictionModel, InstanceDocument
 
 __all__ = [
     "dump_instance",
@@ -24,21 +24,33 @@ __all__ = [
 ]
 
 
-def _describe(errors: list[dict[str, Any]]) -> tuple[str, ...]:
-    lines = []
+def _describe(errors: list[ErrorDetails]) -> tuple[tuple[str, ...], tuple[Problem, ...]]:
+    """pydantic's errors as the problem lines and as (field, message) data; the field is
+    pydantic's ``loc``, plus the field a model-level check blames (:class:`FieldCheckError`)."""
+    lines: list[str] = []
+    issues: list[Problem] = []
     for e in errors:
-        loc = ".".join(str(p) for p in e["loc"] if p != "__root__")
+        path = [str(p) for p in e["loc"] if p != "__root__"]
+        loc = ".".join(path)
         msg = e["msg"].removeprefix("Value error, ")
         got = e.get("input")
         got_text = "" if e["type"] in ("missing", "value_error") else f", got {got!r}"
         if len(got_text) > 120:
             got_text = got_text[:117] + "..."
-        inner = re.match(r"^([A-Za-z_]\w*): ", msg)
-        if loc and inner:  # a model-level check naming its field: friction.jaw_max: ...
-            lines.append(f"{loc}.{msg}{got_text}")
+        cause = (e.get("ctx") or {}).get("error")
+        if isinstance(cause, FieldCheckError):  # a model-level check blaming one field
+            field = ".".join([*path, cause.field])
+            if cause.named:  # friction.jaw_max_deg: ...; (document): initial_edge: ...
+                head = f"{loc}.{cause.field}" if loc else f"(document): {cause.field}"
+                lines.append(f"{head}: {cause.message}{got_text}")
+                issues.append(Problem(field, cause.message + got_text))
+            else:
+                lines.append(f"{loc or '(document)'}: {msg}{got_text}")
+                issues.append(Problem(field, msg + got_text))
         else:
             lines.append(f"{loc or '(document)'}: {msg}{got_text}")
-    return tuple(lines)
+            issues.append(Problem(loc or None, msg + got_text))
+    return tuple(lines), tuple(issues)
 
 
 def instance_from_document(doc: InstanceDocument) -> Instance:
@@ -101,22 +113,27 @@ def load_instance_text(text: str | bytes, *, source: str = "<text>") -> Instance
         try:
             text = bytes(text).decode("utf-8")
         except UnicodeDecodeError as exc:
-            problem = f"(document): not UTF-8 text ({exc.reason} at byte {exc.start})"
+            what = f"not UTF-8 text ({exc.reason} at byte {exc.start})"
+            problem = f"(document): {what}"
             raise InstanceFormatError(
                 f"{source}: not a valid jawopt instance:\n  {problem}; save the file as UTF-8 JSON",
                 (problem,),
+                issues=(Problem(None, what),),
             ) from None
     try:
         doc = InstanceDocument.model_validate_json(text)
     except ValidationError as exc:
-        problems = _describe(exc.errors())
+        problems, issues = _describe(exc.errors())
         if any(e["type"] == "json_invalid" for e in exc.errors()):
             try:
                 json.loads(text)
             except json.JSONDecodeError as jexc:
                 problems = (f"(document): not valid JSON: {jexc}",)
+                issues = (Problem(None, f"not valid JSON: {jexc}"),)
         raise InstanceFormatError(
-            f"{source}: not a valid jawopt instance:\n  " + "\n  ".join(problems), problems
+            f"{source}: not a valid jawopt instance:\n  " + "\n  ".join(problems),
+            problems,
+            issues=issues,
         ) from None
     try:
         return instance_from_document(doc)
@@ -134,6 +151,7 @@ def load_instance(path: str | os.PathLike[str]) -> Instance:
         raise InstanceFormatError(
             f"{p}: cannot read the instance file ({exc.strerror or exc})",
             (f"(file): {exc.strerror or exc}",),
+            issues=(Problem(None, f"{exc.strerror or exc}"),),
         ) from None
     return load_instance_text(text, source=str(p))
 

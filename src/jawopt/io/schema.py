@@ -36,6 +36,27 @@ Point = tuple[Finite, Finite]
 Coefficient = Annotated[NonNegative, Field(le=MAX_FRICTION_COEFFICIENT)]
 
 
+class FieldCheckError(ValueError):
+    """A check across fields of a model that blames one of them, as data.
+
+    pydantic reports a model-level check at the model (``loc`` ``()`` or ``("friction",)``);
+    this error says which field inside it is at fault, so that the loader builds the
+    problem's field from ``loc`` + :attr:`field` rather than from the text.
+
+    Attributes
+    ----------
+    field : str, the field of the model (``"jaw_max_deg"``, ``"initial_edge"``)
+    message : str, what is wrong with it, without the field
+    named : bool
+        True when the text starts with the field (``"jaw_max_deg: must be ≥ …"``); False
+        when the text reads as a whole (``"give exactly one of rotation_deg or …"``).
+    """
+
+    def __init__(self, field: str, message: str, *, named: bool = True) -> None:
+        super().__init__(f"{field}: {message}" if named else message)
+        self.field, self.message, self.named = field, message, named
+
+
 class _Model(BaseModel):
     # cache_strings="keys": pydantic keeps JSON strings in a process-wide cache (16 384
     # entries); the values here (names, descriptions) come from users and rarely repeat,
@@ -80,7 +101,9 @@ class FrictionModel(_Model):
                 f"give jaw{suffix} (both bounds) or jaw_min{suffix}/jaw_max{suffix}, not both"
             )
         if jmin is not None and jmax is not None and jmax < jmin:
-            raise ValueError(f"jaw_max{suffix}: must be ≥ jaw_min{suffix}, got {jmax} < {jmin}")
+            raise FieldCheckError(
+                f"jaw_max{suffix}", f"must be ≥ jaw_min{suffix}, got {jmax} < {jmin}"
+            )
         return self
 
     def resolved(self) -> tuple[float, float, float, str]:
@@ -124,7 +147,7 @@ class ExpectedModel(_Model):
 
 
 class InstanceDocument(_Model):
-    """One design problem (MODEL.md §1)."""
+    """One design problem (docs/model.md §1)."""
 
     format: Literal["jawopt-instance"] = FORMAT_NAME
     version: Literal[1] = SCHEMA_VERSION
@@ -154,15 +177,17 @@ class InstanceDocument(_Model):
     @model_validator(mode="after")
     def _one_rotation(self) -> InstanceDocument:
         if (self.rotation_deg is None) == (self.target_edge is None):
-            raise ValueError(
+            raise FieldCheckError(
+                "rotation_deg",
                 "give exactly one of rotation_deg (signed degrees, counter-clockwise positive) "
-                "or target_edge (the edge to rest on)"
+                "or target_edge (the edge to rest on)",
+                named=False,
             )
         n = len(self.vertices)
         for name in ("initial_edge", "target_edge"):
             k = getattr(self, name)
             if k is not None and k >= n:
-                raise ValueError(f"{name}: must be < the number of vertices ({n}), got {k}")
+                raise FieldCheckError(name, f"must be < the number of vertices ({n}), got {k}")
         return self
 
 

@@ -24,14 +24,7 @@ from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, Field
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from jawopt.errors import (
-    InstanceFormatError,
-    InvalidFrictionError,
-    InvalidPartError,
-    InvalidRotationError,
-    JawoptError,
-    UnstablePoseError,
-)
+from jawopt.errors import InstanceFormatError, JawoptError
 from jawopt.io import load_instance_text
 from jawopt.web.cache import CachedResult, ResultCache, instance_key, request_key
 from jawopt.web.solver import SolverBusy, SolverDied, SolverFailed, SolverPool, SolverTimeout
@@ -90,12 +83,11 @@ class ApiError(Exception):
         self.status, self.field, self.message = status, field, message
 
 
-_FIELDS = {
-    InvalidPartError: "vertices",
-    UnstablePoseError: "initial_edge",
-    InvalidRotationError: "rotation_deg",
-    InvalidFrictionError: "friction",
-}
+def _page_field(field: str | None, default: str) -> str:
+    """Where the page shows an error: the top-level name of the error's dotted field
+    (``exc.field``: "friction.jaw_max_deg" -> "friction", "vertices.1.1" -> "vertices"),
+    or ``default`` for an error that names no field."""
+    return field.split(".", 1)[0] if field else default
 
 
 def _instance(doc: dict[str, Any], config: ServerConfig):
@@ -117,19 +109,15 @@ def _instance(doc: dict[str, Any], config: ServerConfig):
     try:
         inst = load_instance_text(text, source="instance")
     except InstanceFormatError as exc:
-        first = exc.problems[0] if exc.problems else str(exc)
-        parts = [p.strip() for p in first.split(":")]
-        if parts and parts[0] == "(document)" and len(parts) > 2:
-            parts = parts[1:]  # a check across fields names its field after the marker
-        field = parts[0].split(".")[0] if parts and parts[0] else "instance"
+        field = _page_field(exc.field, "instance")
         raise ApiError(422, field, "; ".join(exc.problems) or str(exc)) from None
     except JawoptError as exc:
-        field = next((f for cls, f in _FIELDS.items() if isinstance(exc, cls)), "instance")
+        field = _page_field(exc.field, "instance")
         raise ApiError(422, field, str(exc).removeprefix("instance: ")) from None
     try:
         _ = inst.rotation  # validated lazily: ask now
     except JawoptError as exc:
-        raise ApiError(422, "rotation_deg", str(exc)) from None
+        raise ApiError(422, _page_field(exc.field, "rotation_deg"), str(exc)) from None
     return inst
 
 
@@ -166,8 +154,7 @@ def _part_info(req: PartRequest, config: ServerConfig) -> dict[str, Any]:
             warnings.simplefilter("ignore")  # dropped collinear vertices: reported below
             part = Part.from_vertices(np.array(v, dtype=float), com)
     except JawoptError as exc:
-        field = "com" if "com" in str(exc).split(":", 1)[0].lower() else "vertices"
-        raise ApiError(422, field, str(exc)) from None
+        raise ApiError(422, _page_field(exc.field, "vertices"), str(exc)) from None
     poses = []
     for pose in stable_poses(part):
         placed = place_on_edge(part, pose.edge)
@@ -291,8 +278,8 @@ def _solve(doc: dict[str, Any], top: int, closure: str, options: dict[str, Any])
     inst, result = _design_result(doc, top, closure, options)
     body = {
         "result": result_to_dict(result, instance_name=inst.name),
-        "part": part_scene(result),
-        "scenes": [design_scene(result, k) for k in range(len(result.designs))],
+        "part": part_scene(result).to_dict(),
+        "scenes": [design_scene(result, k).to_dict() for k in range(len(result.designs))],
     }
     return CachedResult(_json_bytes(body), pickle.dumps((inst.name, inst.units, result)))
 
@@ -365,11 +352,12 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
 
     @app.exception_handler(RequestValidationError)
     async def _invalid_request(request: Request, exc: RequestValidationError):
-        problems = []
+        problems, fields = [], []
         for e in exc.errors():
             loc = [str(p) for p in e.get("loc", ()) if p != "body"]
             problems.append((".".join(loc) or "body", e.get("msg", "invalid")))
-        field = problems[0][0].split(".")[0] if problems else "body"
+            fields.append(loc[0] if loc else "body")  # the request's field, from pydantic's loc
+        field = fields[0] if fields else "body"
         message = "; ".join(f"{where}: {msg}" for where, msg in problems) or "invalid request"
         return _error(422, field, message)
 

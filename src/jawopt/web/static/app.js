@@ -104,28 +104,61 @@ function fitView(points) {
 }
 
 // ---------- messages ----------
+// An error names its field as data (the server's {error: {field, message}}, or a check on
+// this page): a dotted field of the instance or request ("friction", "friction.jaw_max_deg",
+// "epsilon", "options.tip_margin", "top"). Its message goes to the .msg whose data-field
+// lists the field's first name; the inputs it is about are outlined (.invalid).
+const FIELD_INPUTS = {
+  friction: ["mu-s", "mu-t-min", "mu-t-max"],
+  "friction.table_max": ["mu-s"], "friction.table_max_deg": ["mu-s"],
+  "friction.jaw_min": ["mu-t-min"], "friction.jaw_min_deg": ["mu-t-min"],
+  "friction.jaw_max": ["mu-t-max"], "friction.jaw_max_deg": ["mu-t-max"],
+  "friction.jaw": ["mu-t-min", "mu-t-max"], "friction.jaw_deg": ["mu-t-min", "mu-t-max"],
+  epsilon: ["epsilon"], top: ["top"], closure: ["closure"],
+  options: ["min-height", "min-gap", "max-modules", "tip-margin"],
+  "options.min_module_height": ["min-height"], "options.min_gap": ["min-gap"],
+  "options.max_modules": ["max-modules"], "options.tip_margin": ["tip-margin"],
+};
+function msgFor(field) {
+  const name = String(field || "").split(".")[0];
+  return (name && document.querySelector(`.msg[data-field~="${CSS.escape(name)}"]`)) || null;
+}
+function inputsFor(field) {
+  // the most specific entry: "friction.jaw_max_deg", else "friction"
+  for (let f = String(field || ""); f; f = f.slice(0, Math.max(0, f.lastIndexOf(".")))) {
+    if (Object.hasOwn(FIELD_INPUTS, f)) return FIELD_INPUTS[f];
+  }
+  return [];
+}
 function showError(field, message) {
-  const target = document.querySelector(`.msg[data-field="${field}"]`) || $("design-msg");
+  const target = msgFor(field) || $("design-msg");
   target.classList.remove("ok");
   target.textContent = message;
+  const folded = target.closest("details");
+  if (folded) folded.open = true;
+  for (const id of inputsFor(field)) $(id).classList.add("invalid");
 }
-function clearErrors() { for (const m of document.querySelectorAll(".msg")) { m.textContent = ""; m.classList.remove("ok"); } }
+function clearErrors() {
+  for (const m of document.querySelectorAll(".msg")) { m.textContent = ""; m.classList.remove("ok"); }
+  for (const i of document.querySelectorAll(".invalid")) i.classList.remove("invalid");
+}
 function note(field, message) {
-  const target = document.querySelector(`.msg[data-field="${field}"]`);
+  const target = msgFor(field) || $("design-msg");
   target.textContent = message; target.classList.add("ok");
 }
+document.addEventListener("input", (e) => { if (e.target.classList) e.target.classList.remove("invalid"); });
 
 // ---------- the instance the page describes ----------
 function frictionDoc() {
   const deg = document.querySelector('input[name="units"]:checked').value === "deg";
   const vals = ["mu-s", "mu-t-min", "mu-t-max"].map((id) => $(id).value);
   const bad = [];
-  ["mu-s", "mu-t-min", "mu-t-max"].forEach((id, k) => {
+  ["table_max", "jaw_min", "jaw_max"].forEach((key, k) => {
     const ok = vals[k] !== "" && Number.isFinite(Number(vals[k]));
-    $(id).classList.toggle("invalid", !ok);
-    if (!ok) bad.push(id);
+    $(["mu-s", "mu-t-min", "mu-t-max"][k]).classList.toggle("invalid", !ok);
+    if (!ok) bad.push(`friction.${key}${deg ? "_deg" : ""}`);
   });
-  if (bad.length) throw { field: "friction", message: "friction: every value must be a number" };
+  if (bad.length) throw { field: bad[0], message: "friction: every value must be a number" };
   const [s, tmin, tmax] = vals.map(Number);
   return deg ? { table_max_deg: s, jaw_min_deg: tmin, jaw_max_deg: tmax }
     : { table_max: s, jaw_min: tmin, jaw_max: tmax };
@@ -233,6 +266,8 @@ function drawDesign() {
   el("circle", { cx: com[0], cy: com[1], r: u * 1.6, fill: "#1d2733" }, g);
   for (const [side, jaw, at] of [["L", sc.left, frame.left], ["R", sc.right, frame.right]]) {
     const grp = el("g", { "data-role": "jaw", "data-side": side }, jaws);
+    // the plate's thickness: jawopt.design.scene.PLATE_THICKNESS of the part's size (the
+    // scene's wire format does not carry it; tests/design/test_schedule.py pins the two)
     const sign = side === "L" ? -1 : 1, thick = part.scale * 0.12;
     const px = at + jaw.plate;
     const plate = [[px, 0], [px + sign * thick, 0], [px + sign * thick, sc.top], [px, sc.top]].map(user);
