@@ -49,6 +49,7 @@ def test_a_design_without_its_toppling_tip_fails(hexagon):
     assert "do not both hold" in run.reason
 
 
+@pytest.mark.slow
 def test_corners_cover_the_friction_ranges(hexagon):
     inst, result = hexagon
     runs = simulate_corners(result, inst)

@@ -2,7 +2,9 @@
 
 pymunk (Chipmunk2D) with a static table, the part as a dynamic polygon (its mass, COM and
 moment of inertia), and the two jaws as kinematic bodies carrying the designed plate and
-modules.  The gripper is position-controlled the way a real one would run this design:
+modules.  The gripper is position-controlled the way a real one would run this design,
+following the design's closing schedule (:mod:`jawopt.design.schedule`; each phase says
+how it drives the jaws).  The default one:
 
 1. both jaws close symmetrically at ``speed`` until their separation is the design's at
    θ_end (the end of the driven toppling, where the toppling tip lets go);
@@ -21,10 +23,11 @@ began.  Everything is in the engine's canonical frame (pivot P at the origin at 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from jawopt.design.engine import DesignResult
-from jawopt.design.scene import design_scene
+from jawopt.design.scene import DesignScene, design_scene, plate_thickness
 
 __all__ = ["SimulationOptions", "SimulationResult", "simulate_corners", "simulate_design"]
 
@@ -33,23 +36,28 @@ __all__ = ["SimulationOptions", "SimulationResult", "simulate_corners", "simulat
 class SimulationOptions:
     """Attributes
     ----------
-    speed : float or None, each jaw's closing speed (default 2 % of the part's size per s)
+    speed : float or None, each jaw's closing speed (default: the schedule's, 2 % of the
+        part's size per s)
     gravity : float or None, (default 50 part sizes per s², so the closing is slow: one
         part size of travel takes as long as a fall of 625 sizes)
     dt : float, time step (s)
-    dwell : float, seconds the jaws rest after the driven toppling
+    dwell : float or None, seconds the jaws rest after the driven toppling (default: the
+        schedule's, 1.5 s)
     tolerance_deg : float, the pass band around θ_d, and the allowed turning back
-    squeeze : float, final closing past the design's separation, as a fraction of the
-        part's size (the jaws must press to hold)
+    squeeze : float or None, final closing past the design's separation, as a fraction of
+        the part's size (the jaws must press to hold; default: the schedule's, 0.002)
     trajectory : bool, keep (t, θ, x_P, z_P, x_L, x_R) every 10 steps
+
+    The phases and their other parameters are the design's closing schedule's
+    (``Design.motion.schedule``, :data:`jawopt.design.schedule.DEFAULT_SCHEDULE`).
     """
 
     speed: float | None = None
     gravity: float | None = None
     dt: float = 1.0 / 400.0
-    dwell: float = 1.5
+    dwell: float | None = None
     tolerance_deg: float = 2.0
-    squeeze: float = 0.002
+    squeeze: float | None = None
     trajectory: bool = False
 
 
@@ -63,8 +71,9 @@ class SimulationResult:
     reason : str, why it failed ("" when it passed)
     final_angle_deg, target_deg : float
     peak_penetration : float, deepest contact overlap seen (instance units)
-    phase_times : dict phase -> seconds, when each began ("push": A′ touches; "topple": A
-        touches; "dwell"; "close"; "hold")
+    phase_times : dict phase -> seconds, when each began after the start (the schedule's
+        names; the default's: "push": A′ touches; "topple": A touches; "dwell"; "close";
+        "hold")
     mu_s, mu_t : float, the friction values of this run
     trajectory : tuple of (t, θ_deg, x_P, z_P, x_L, x_R), empty unless asked for
     """
@@ -93,13 +102,18 @@ def simulate_design(
 
     if not result.designs:
         raise ValueError("no design to simulate: " + result.diagnosis())
-    scene = design_scene(result, k, frames=400)
+    scene = design_scene(result, k, frames=_FRAMES)
     d = result.designs[k]
     part = result.report.part
     size = part.scale
-    speed = options.speed if options.speed is not None else 0.02 * size
+    overrides = {"dwell": options.dwell, "squeeze": options.squeeze}
+    schedule = d.motion.schedule.override(
+        **{name: v for name, v in overrides.items() if v is not None}
+    )
+    speed = options.speed if options.speed is not None else schedule.speed * size
     g = options.gravity if options.gravity is not None else 50.0 * size
     target = math.degrees(result.report.theta_d)
+    view = _View(scene, speed, size, d.theta_end)
 
     space = pymunk.Space()
     space.gravity = (0.0, -g)
@@ -117,29 +131,17 @@ def simulate_design(
     shape.friction = 1.0
     space.add(body, shape)
 
-    # the jaws start clear of the part: the left one a little closer, so that its tip
-    # touches first (the pushing phase), the right one further out
-    motion = [f for f in scene["frames"] if f["phase"] in ("topple", "fall")]
-    gap = 0.1 * size
+    # the jaws start clear of the part where the schedule's first phase puts them (the
+    # default: the left one a little closer, so that its tip touches first — the pushing
+    # phase — the right one further out)
     jaws = {}
-    for key, sign, start in (
-        ("left", -1.0, motion[0]["left"] - gap),
-        ("right", 1.0, motion[0]["right"] + 2 * gap),
-    ):
+    thick = plate_thickness(size)
+    for key, start in zip(("left", "right"), schedule.phases[0].sim_start(view), strict=True):
         jb = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         jb.position = (start, 0.0)
-        jaw = scene[key]
-        x0 = jaw["plate"]
-        thick = 0.12 * size
-        polys = [
-            [
-                (x0, 0.0),
-                (x0 + sign * thick, 0.0),
-                (x0 + sign * thick, scene["top"]),
-                (x0, scene["top"]),
-            ]
-        ]
-        polys += [m["polygon"] for m in jaw["modules"]]
+        jaw = scene.left if key == "left" else scene.right
+        polys: list[Sequence[tuple[float, float]]] = [jaw.plate_outline(scene.top, thick)]
+        polys += [m.polygon for m in jaw.modules]
         shapes = []
         for poly in polys:
             ps = pymunk.Poly(jb, [tuple(p) for p in poly], radius=0.0)
@@ -147,11 +149,6 @@ def simulate_design(
             shapes.append(ps)
         space.add(jb, *shapes)
         jaws[key] = (jb, shapes)
-
-    theta_end = math.degrees(d.theta_end)
-    at_end = min(motion, key=lambda f: abs(f["theta_deg"] - theta_end))
-    sep_dwell = at_end["right"] - at_end["left"]
-    sep_final = scene["right"]["final"] - scene["left"]["final"] - options.squeeze * size
 
     owner = {s: key for key in jaws for s in jaws[key][1]}
     owner[table] = "table"
@@ -171,51 +168,40 @@ def simulate_design(
         body.each_arbiter(visit)
         return who, deepest
 
-    phase, times = "approach", {}
+    phases = schedule.phases
+    current, stage = 0, 0  # the phase running and its stage (sim_stages)
+    phase, times = phases[0].sim_stages[0][0], {}
     theta_max = 0.0
     penetration = 0.0
     traj = []
     t = 0.0
     t_limit = 4 * (abs(jaws["right"][0].position.x - jaws["left"][0].position.x) / speed) + 10
-    dwell_until = None
     reason = ""
     step = 0
     while t < t_limit:
-        sep = jaws["right"][0].position.x - jaws["left"][0].position.x
-        if phase in ("approach", "push", "topple"):
-            v = speed if sep > sep_dwell else 0.0
-            if v == 0.0:
-                phase, dwell_until = "dwell", t + options.dwell
-                times["dwell"] = t
-        elif phase == "dwell":
-            v = 0.0
-            if t >= dwell_until:
-                phase = "close"
-                times["close"] = t
-        elif phase == "close":
-            v = speed if sep > sep_final else 0.0
-            if v == 0.0:
-                phase = "hold"
-                times["hold"] = t
-                hold_until = t + 1.0
-        else:
-            v = 0.0
-            if t >= hold_until:
+        view.t = t
+        view.separation = jaws["right"][0].position.x - jaws["left"][0].position.x
+        closing = phases[current].control(view)
+        if closing is None:  # the phase is over: the jaws stand still, the next one begins
+            closing = (0.0, 0.0)
+            if current + 1 == len(phases):
                 break
-        jaws["left"][0].velocity = (v, 0.0)
-        jaws["right"][0].velocity = (-v, 0.0)
+            current, stage = current + 1, 0
+            phase = phases[current].sim_stages[0][0]
+            times[phase] = view.since = t
+        jaws["left"][0].velocity = (closing[0], 0.0)
+        jaws["right"][0].velocity = (-closing[1], 0.0)
         space.step(options.dt)
         t += options.dt
         step += 1
         theta = math.degrees(body.angle)
         who, deepest = contacts()
         penetration = max(penetration, deepest)
-        if phase == "approach" and "left" in who:
-            phase = "push"
-            times["push"] = t
-        if phase == "push" and "right" in who:
-            phase = "topple"
-            times["topple"] = t
+        stages = phases[current].sim_stages
+        while stage + 1 < len(stages) and stages[stage + 1][1] in who:  # a stage begins
+            stage += 1
+            phase = stages[stage][0]
+            times[phase] = t
         theta_max = max(theta_max, theta)
         if not reason and theta < theta_max - options.tolerance_deg:
             reason = (
@@ -246,7 +232,7 @@ def simulate_design(
         )
     if not reason and not held:
         reason = "the jaws do not both hold the part at the end"
-    if not reason and "topple" not in times:
+    if not reason and "topple" not in times:  # the default schedule's toppling stage
         reason = "the toppling tip never touched the part"
     return SimulationResult(
         passed=not reason,
@@ -259,6 +245,32 @@ def simulate_design(
         mu_t=mu_t,
         trajectory=tuple(traj),
     )
+
+
+_FRAMES = 400  # the scene's motion frames the simulation reads the design's separations from
+
+
+class _View:
+    """What the schedule's phases see of a running simulation (schedule.SimView)."""
+
+    def __init__(self, scene: DesignScene, speed: float, size: float, theta_end: float):
+        self.t = self.since = 0.0
+        self.separation = math.inf
+        self.speed, self.size, self.theta_end = speed, size, theta_end
+        self.final_separation = scene.right.final - scene.left.final
+        self._motion = scene.motion_frames
+        self._at: dict[float, float] = {}
+
+    def separation_at(self, theta: float) -> float:
+        """The design's separation at the motion frame nearest θ (radians)."""
+        if theta not in self._at:
+            deg = math.degrees(theta)
+            f = min(self._motion, key=lambda f: abs(f.theta_deg - deg))
+            self._at[theta] = f.right - f.left
+        return self._at[theta]
+
+    def first_frame(self) -> tuple[float, float]:
+        return self._motion[0].left, self._motion[0].right
 
 
 def simulate_corners(

@@ -48,8 +48,8 @@ def test_flush_faces_lie_on_the_part_and_modules_stay_outside(solved):
         for poly, m in jaw.modules:
             # never inside the part (beyond round-off of the 1e-9 scene coordinates)
             assert poly.intersection(held).area <= 1e-8 * held.area
-            if m["kind"] == "flush":
-                for p in m["face"]:
+            if m.shape.kind == "flush":
+                for p in m.face:
                     assert (
                         held.exterior.distance(shapely.Point(p)) < 1e-6 * result.report.part.scale
                     )
@@ -106,6 +106,7 @@ def test_jaw_mesh_rejects_a_bad_thickness(solved):
         jaw_mesh(jaw_solids(result)[0], 0.0)
 
 
+@pytest.mark.slow
 def test_pictures_are_written_and_readable(solved, tmp_path):
     _, result = solved
     render(result, tmp_path / "a.svg")
@@ -136,6 +137,7 @@ def test_mirrored_instance_exports_the_mirror_image():
     assert shapely.symmetric_difference(flip(br.profile), ml.profile).area < 1e-6
 
 
+@pytest.mark.slow
 def test_cli_export_writes_every_format(tmp_path):
     inst = ROOT / "instances" / "square.json"
     out = subprocess.run(

@@ -1,8 +1,9 @@
-"""Where the jaws are, relative to the part, over the whole closing (MODEL.md §3, §5).
+"""Where the jaws are, relative to the part, over the whole closing (docs/model.md §3, §5).
 
 Positions are in the *pivot frame*: origin at P (which slides along the table), axes
 aligned with the world.  Each jaw's position is the x of its tip (A′ on the left jaw, A
-on the right jaw) in that frame.
+on the right jaw) in that frame.  The phases and what the jaws do in each are the closing
+schedule's (:mod:`jawopt.design.schedule`); under the default one:
 
 * Pushing and driven toppling (0 <= θ <= θ_end): both tips touch their edges, so
   X_L(θ) = x_A′(θ) and X_R(θ) = x_A(θ) — the points of e_i and e_j at the tips' heights.
@@ -21,6 +22,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from jawopt.design.schedule import (
+    DEFAULT_SCHEDULE,
+    ClosingSchedule,
+    MotionState,
+    Track,
+    TrackView,
+)
+from jawopt.geometry.transforms import rotate_many
 from jawopt.part import Part
 
 __all__ = ["JawMotion", "jaw_motion"]
@@ -37,6 +46,9 @@ class JawMotion:
     x_right : (T,) float, X_R(θ)
     theta_end : float, end of the driven phase (min(θ_f, θ_d))
     slide : (T,) float, Δx_P(θ) (0 before θ_end)
+    schedule : ClosingSchedule, the schedule the motion follows
+    spans : tuple of (lo, hi) per phase of the schedule, the samples ``lo:hi`` it covers
+        (empty for a phase that turns the part through no angle)
     """
 
     thetas: NDArray[np.float64]
@@ -44,6 +56,8 @@ class JawMotion:
     x_right: NDArray[np.float64]
     theta_end: float
     slide: NDArray[np.float64]
+    schedule: ClosingSchedule = DEFAULT_SCHEDULE
+    spans: tuple[tuple[int, int], ...] = ()
 
 
 def jaw_motion(
@@ -55,48 +69,78 @@ def jaw_motion(
     theta_end: float,
     theta_d: float,
     step: float = math.radians(0.1),
+    *,
+    schedule: ClosingSchedule = DEFAULT_SCHEDULE,
 ) -> JawMotion:
     """Sample the jaws' motion for tips at heights z_A′ on e_i and z_A on e_j.
 
-    The default step (0.1°), with samples at θ_d − step/2^k (k = 1..12) where the part
-    closes onto the flush faces, keeps what a module could hide between samples below 1e-8
-    of the part's area (checked with shapely on a 4× finer grid); at a uniform 1° a vertex
-    sweeping across a face just before θ_d hid 1e-6.
+    Each phase of ``schedule`` that turns the part is sampled over its θ interval at about
+    ``step`` and says where the jaws are (:meth:`SchedulePhase.track`).  The default step
+    (0.1°), with samples at θ_d − step/2^k (k = 1..12) in the last such phase, where the
+    part closes onto the flush faces, keeps what a module could hide between samples below
+    1e-8 of the part's area (checked with shapely on a 4× finer grid); at a uniform 1° a
+    vertex sweeping across a face just before θ_d hid 1e-6.
     """
-    n_drive = max(2, math.ceil(theta_end / step) + 1)
-    drive = np.linspace(0.0, theta_end, n_drive)
-    fall = np.empty(0)
-    if theta_d > theta_end + 1e-12:
-        fall = np.linspace(theta_end, theta_d, max(2, math.ceil((theta_d - theta_end) / step) + 1))[
-            1:
-        ]
+    samples: dict[int, NDArray[np.float64]] = {}  # phase index -> its samples
+    for p, phase in enumerate(schedule.phases):
+        interval = phase.theta_interval(theta_end, theta_d)
+        if interval is not None:
+            lo, hi = interval
+            grid = np.linspace(lo, hi, max(2, math.ceil((hi - lo) / step) + 1))
+            samples[p] = grid[1:] if samples else grid  # lo ended the phase before
+    if not samples:
+        raise ValueError("the schedule has no phase that turns the part")
     # the part closes onto the flush faces as θ -> θ_d: sample ever closer to θ_d so that a
     # vertex sweeping across a face just before the end is seen
+    last = max(samples)
     near = theta_d - step * 2.0 ** -np.arange(1, 13)
-    near = near[near > (fall[0] if fall.size else drive[-1])]
-    if fall.size:
-        fall = np.unique(np.concatenate([fall, near]))
-    else:
-        drive = np.unique(np.concatenate([drive, near]))
-    thetas = np.concatenate([drive, fall])
-    x_left, k_left = _tip_track(part, i, thetas, z_ap)
-    x_right, _ = _tip_track(part, j, drive, z_a)
-    slide = np.zeros(len(thetas))
-    if fall.size:
-        k_ap = k_left[len(drive) - 1 :]  # θ_end (the last driven sample) and the fall
-        steps = np.diff(thetas[len(drive) - 1 :])
-        slide[len(drive) :] = np.cumsum(0.5 * (k_ap[1:] + k_ap[:-1]) * steps)
-        x_right = np.concatenate([x_right, x_right[-1] - slide[len(drive) :]])
-    return JawMotion(thetas, x_left, x_right, float(theta_end), slide)
+    near = near[near > (samples[last][0] if len(samples) > 1 else samples[last][-1])]
+    samples[last] = np.unique(np.concatenate([samples[last], near]))
+    thetas = np.concatenate(list(samples.values()))
+    x_left, k_left = _tip_track(part, i, thetas, z_ap)  # L on A′, wherever a phase needs it
+
+    def right_on_edge(
+        angles: NDArray[np.float64],
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        return _tip_track(part, j, angles, z_a)
+
+    tracks: list[Track] = []
+    spans: list[tuple[int, int]] = []
+    at, start = 0, None
+    for p, phase in enumerate(schedule.phases):
+        if p not in samples:
+            spans.append((at, at))
+            continue
+        th = samples[p]
+        end = at + len(th)
+        track = phase.track(TrackView(th, x_left[at:end], k_left[at:end], start, right_on_edge))
+        tracks.append(track)
+        spans.append((at, end))
+        start = MotionState(
+            float(th[-1]),
+            float(track.x_left[-1]),
+            float(track.x_right[-1]),
+            float(track.slide[-1]),
+            float(k_left[end - 1]),
+        )
+        at = end
+    return JawMotion(
+        thetas,
+        np.concatenate([t.x_left for t in tracks]),
+        np.concatenate([t.x_right for t in tracks]),
+        float(theta_end),
+        np.concatenate([t.slide for t in tracks]),
+        schedule,
+        tuple(spans),
+    )
 
 
-def _tip_track(part: Part, k: int, thetas, z: float):
+def _tip_track(
+    part: Part, k: int, thetas: NDArray[np.float64], z: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """x of the point of edge k at height z, and K2's k there, at each θ (vectorised)."""
-    c, s = np.cos(thetas), np.sin(thetas)
     a0, b0 = part.vertices[k], part.vertices[(k + 1) % part.n]
-    n0 = part.inward_normals[k]
-    ax, az = c * a0[0] - s * a0[1], s * a0[0] + c * a0[1]
-    bx, bz = c * b0[0] - s * b0[1], s * b0[0] + c * b0[1]
-    nx, nz = c * n0[0] - s * n0[1], s * n0[0] + c * n0[1]
+    turned = rotate_many(np.stack([a0, b0, part.inward_normals[k]]), thetas)  # (T, 3, 2)
+    (ax, az), (bx, bz), (nx, nz) = (turned[:, q].T for q in range(3))
     x = ax + (z - az) / (bz - az) * (bx - ax)
     return x, z - x * nz / nx

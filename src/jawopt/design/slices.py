@@ -2,7 +2,7 @@
 
 A jaw translates horizontally and every module is x-monotone from its plate, so a module
 meets the part iff at some height z its slice reaches into the part's slice at z
-(MODEL.md §5).  These functions give the part's slice [x_min, x_max] at many heights and
+(docs/model.md §5).  These functions give the part's slice [x_min, x_max] at many heights and
 angles at once.
 """
 
@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from jawopt.geometry.transforms import rotate_many
 from jawopt.part import Part
 
 __all__ = ["part_right_extent", "part_slices", "rotated_vertices"]
@@ -18,10 +19,7 @@ __all__ = ["part_right_extent", "part_slices", "rotated_vertices"]
 
 def rotated_vertices(part: Part, thetas: ArrayLike) -> NDArray[np.float64]:
     """The placed part's vertices rotated by each θ about P, (T, n, 2)."""
-    th = np.atleast_1d(np.asarray(thetas, dtype=float))
-    c, s = np.cos(th)[:, None], np.sin(th)[:, None]
-    v = part.vertices
-    return np.stack([c * v[:, 0] - s * v[:, 1], s * v[:, 0] + c * v[:, 1]], axis=-1)
+    return rotate_many(part.vertices, thetas)
 
 
 def part_slices(

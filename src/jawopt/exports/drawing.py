@@ -10,12 +10,11 @@ from __future__ import annotations
 
 import math
 import os
-from typing import Any
 
 import numpy as np
 
 from jawopt.design.engine import DesignResult
-from jawopt.design.scene import design_scene, part_scene
+from jawopt.design.scene import DesignScene, Frame, design_scene, part_scene, plate_thickness
 from jawopt.geometry.transforms import rotation_matrix
 
 __all__ = ["draw_frame", "frame_at", "render", "render_gif", "render_strip"]
@@ -24,18 +23,13 @@ _FLUSH = ("#8fb8ff", "#1c4fa8")
 _TIP = ("#ffd8a8", "#d9480f")
 
 
-def frame_at(scene: dict[str, Any], theta_deg: float | None) -> dict[str, Any]:
+def frame_at(scene: DesignScene, theta_deg: float | None) -> Frame:
     """The jaws' positions at θ (degrees) over the toppling and fall, or the final grasp
     when ``theta_deg`` is None; θ = 0 gives the moment the pushing tip first touches."""
     if theta_deg is None:
-        return {
-            "theta_deg": scene["frames"][-1]["theta_deg"],
-            "left": scene["left"]["final"],
-            "right": scene["right"]["final"],
-            "phase": "final grasp",
-        }
-    motion = [f for f in scene["frames"] if f["phase"] in ("topple", "fall")]
-    th = np.array([f["theta_deg"] for f in motion])
+        return scene.final_frame()
+    motion = scene.motion_frames
+    th = np.array([f.theta_deg for f in motion])
     if not th[0] - 1e-9 <= theta_deg <= th[-1] + 1e-9:
         raise ValueError(
             f"theta-deg: expected an angle in [{th[0]:g}, {th[-1]:g}]° (the motion), got "
@@ -43,9 +37,10 @@ def frame_at(scene: dict[str, Any], theta_deg: float | None) -> dict[str, Any]:
         )
     k = int(np.clip(np.searchsorted(th, theta_deg), 1, len(th) - 1))
     a = 0.0 if th[k] == th[k - 1] else (theta_deg - th[k - 1]) / (th[k] - th[k - 1])
-    lerp = lambda key: (1 - a) * motion[k - 1][key] + a * motion[k][key]  # noqa: E731
-    phase = motion[k]["phase"] if a > 0.5 else motion[k - 1]["phase"]
-    return {"theta_deg": theta_deg, "left": lerp("left"), "right": lerp("right"), "phase": phase}
+    left = (1 - a) * motion[k - 1].left + a * motion[k].left
+    right = (1 - a) * motion[k - 1].right + a * motion[k].right
+    phase = motion[k].phase if a > 0.5 else motion[k - 1].phase
+    return Frame(theta_deg, left, right, phase, of_motion=True)
 
 
 def _rot(points, deg):
@@ -56,11 +51,11 @@ def draw_frame(
     ax,
     result: DesignResult,
     k: int,
-    frame: dict[str, Any] | None = None,
+    frame: Frame | None = None,
     *,
     dims: bool = True,
     title: str | None = None,
-    scene=None,
+    scene: DesignScene | None = None,
 ) -> None:
     """Draw design ``k`` at one frame (default: the final grasp) on a matplotlib axes."""
     from matplotlib.patches import FancyArrowPatch, Polygon
@@ -68,19 +63,19 @@ def draw_frame(
     scene = scene or design_scene(result, k)
     part = part_scene(result)
     frame = frame or frame_at(scene, None)
-    mirrored = part["mirrored"]
-    length = part["vertices"][1][0]
+    mirrored = part.mirrored
+    length = part.vertices[1][0]
     user = (lambda x: length - x) if mirrored else (lambda x: x)
 
     def pts(p):
         p = np.asarray(p, dtype=float)
         return np.column_stack([user(p[:, 0]), p[:, 1]])
 
-    scale = part["scale"]
-    th = frame["theta_deg"]
+    scale = part.scale
+    th = frame.theta_deg
     ax.add_patch(
         Polygon(
-            pts(part["vertices"]),
+            pts(part.vertices),
             closed=True,
             fill=True,
             fc="#f1f3f5",
@@ -90,28 +85,25 @@ def draw_frame(
             zorder=1,
         )
     )
-    turned = pts(_rot(part["vertices"], th))
+    turned = pts(_rot(part.vertices, th))
     ax.add_patch(Polygon(turned, closed=True, fc="#dbe9ff", ec="#1f6feb", lw=1.4, zorder=3))
-    com = pts(_rot([part["com"]], th))[0]
+    com = pts(_rot([part.com], th))[0]
     ax.plot(*com, marker="o", color="#1d2733", ms=4, zorder=4)
-    thick = 0.12 * scale
+    thick = plate_thickness(scale)
     all_x = list(turned[:, 0])
-    for side, key, sign in (("L", "left", -1.0), ("R", "right", 1.0)):
-        jaw = scene[key]
-        at = frame[key]
-        x0 = at + jaw["plate"]
-        plate = pts(
-            [(x0, 0), (x0 + sign * thick, 0), (x0 + sign * thick, scene["top"]), (x0, scene["top"])]
-        )
+    for side, jaw, at in (("L", scene.left, frame.left), ("R", scene.right, frame.right)):
+        sign = jaw.back
+        x0 = at + jaw.plate
+        plate = pts(jaw.plate_outline(scene.top, thick, at=at))
         ax.add_patch(Polygon(plate, closed=True, fc="#cfd6de", ec="#6b7785", lw=0.8, zorder=2))
         all_x += list(plate[:, 0])
-        for n, m in enumerate(jaw["modules"]):
-            poly = pts([(x + at, z) for x, z in m["polygon"]])
-            fc, ec = _TIP if m["kind"] == "tip" else _FLUSH
+        for n, m in enumerate(jaw.modules):
+            poly = pts([(x + at, z) for x, z in m.polygon])
+            fc, ec = _TIP if m.kind == "tip" else _FLUSH
             ax.add_patch(Polygon(poly, closed=True, fc=fc, ec=ec, lw=0.9, zorder=2))
             if dims:
                 # the trapezoid: plate-bottom, face-bottom, face-top, plate-top
-                (px, zlo), (fx_lo, _), (fx_hi, zhi) = m["polygon"][:3]
+                (px, zlo), (fx_lo, _), (fx_hi, zhi) = m.polygon[:3]
                 protrusion = max(abs(fx_lo - px), abs(fx_hi - px))
                 angle = math.degrees(math.atan2(fx_hi - fx_lo, zhi - zlo)) if zhi > zlo else 0.0
                 angle = round(angle, 1) or 0.0  # no "-0.0°"
@@ -128,7 +120,7 @@ def draw_frame(
                     arrowprops={"arrowstyle": "-", "color": ec, "lw": 0.5},
                     zorder=6,
                 )
-        tip = pts([(at + jaw["tip"][0], jaw["tip"][1])])[0]
+        tip = pts([(at + jaw.tip[0], jaw.tip[1])])[0]
         direction = (1.0 if side == "L" else -1.0) * (-1.0 if mirrored else 1.0)
         ax.add_patch(
             FancyArrowPatch(
@@ -145,12 +137,12 @@ def draw_frame(
     pad = 0.45 * scale if dims else 0.1 * scale
     ax.plot([lo - pad, hi + pad], [0, 0], color="#4a5563", lw=1.2, zorder=2)
     ax.set_xlim(lo - pad, hi + pad)
-    ax.set_ylim(-0.08 * scale, scene["top"] * 1.05)
+    ax.set_ylim(-0.08 * scale, scene.top * 1.05)
     ax.set_aspect("equal")
     ax.set_xlabel("x")
     ax.set_ylabel("z")
     ax.tick_params(labelsize=7)
-    ax.set_title(title or f"design {k + 1}: θ = {th:.4g}° ({frame['phase']})", fontsize=9)
+    ax.set_title(title or f"design {k + 1}: θ = {th:.4g}° ({frame.phase})", fontsize=9)
 
 
 def render(
@@ -212,8 +204,8 @@ def render_strip(
     if frames < 2:
         raise ValueError(f"frames: expected at least 2, got {frames}")
     scene = design_scene(result, design)
-    motion = [f for f in scene["frames"] if f["phase"] in ("topple", "fall")]
-    angles = np.linspace(motion[0]["theta_deg"], motion[-1]["theta_deg"], frames - 1)
+    motion = scene.motion_frames
+    angles = np.linspace(motion[0].theta_deg, motion[-1].theta_deg, frames - 1)
     cols = min(frames, 4)
     rows = math.ceil(frames / cols)
     fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.8 * rows), squeeze=False)
@@ -239,7 +231,7 @@ def render_gif(
 
     _check(result, design)
     scene = design_scene(result, design)
-    seq = scene["frames"]
+    seq = scene.frames
     idx = np.unique(np.linspace(0, len(seq) - 1, max(2, frames)).round().astype(int))
     fig, ax = plt.subplots(figsize=(6, 4))
 

@@ -16,9 +16,24 @@ import shapely
 from shapely.geometry import Polygon
 
 from jawopt.design.engine import DesignResult
-from jawopt.design.scene import design_scene
+from jawopt.design.scene import ModuleShape, design_scene
+from jawopt.design.scene import plate_thickness as scene_plate_thickness
 
-__all__ = ["JawSolid", "jaw_solids"]
+__all__ = ["JawSolid", "PlacedModule", "jaw_solids"]
+
+
+@dataclass(frozen=True)
+class PlacedModule:
+    """A module of a jaw at the final grasp.
+
+    Attributes
+    ----------
+    shape : ModuleShape, its scene record (kind, edge, z, contact_length; jaw frame)
+    face : ((x, z), (x, z)), the contact face's two ends in the user's frame
+    """
+
+    shape: ModuleShape
+    face: tuple[tuple[float, float], tuple[float, float]]
 
 
 @dataclass(frozen=True)
@@ -29,14 +44,14 @@ class JawSolid:
     ----------
     side : "L" or "R"
     plate : Polygon
-    modules : tuple of (Polygon, dict), each module's outline and its scene record
-        (kind, edge, z, contact_length, and ``face``: the contact face's two ends)
+    modules : tuple of (Polygon, PlacedModule), each module's outline and its record (the
+        scene's ModuleShape and the contact face's two ends)
     profile : Polygon, plate ∪ modules
     """
 
     side: str
     plate: Polygon
-    modules: tuple[tuple[Polygon, dict], ...]
+    modules: tuple[tuple[Polygon, PlacedModule], ...]
     profile: Polygon
 
 
@@ -45,13 +60,14 @@ def jaw_solids(
 ) -> tuple[JawSolid, JawSolid]:
     """The left and right jaws of design ``k`` at the final grasp.
 
-    ``plate_thickness`` defaults to 12 % of the part's size.
+    ``plate_thickness`` defaults to the scene's, 12 % of the part's size
+    (:func:`jawopt.design.scene.plate_thickness`).
     """
     scene = design_scene(result, k)
     part = result.report.part
     mirrored = result.report.mirrored
     length = float(part.vertices[1][0])
-    thick = plate_thickness if plate_thickness is not None else 0.12 * part.scale
+    thick = plate_thickness if plate_thickness is not None else scene_plate_thickness(part.scale)
     if not (math.isfinite(thick) and thick > 0):
         raise ValueError(f"plate_thickness: expected a length > 0, got {plate_thickness!r}")
 
@@ -59,25 +75,22 @@ def jaw_solids(
         return length - x if mirrored else x
 
     out = []
-    for side, sign in (("L", -1.0), ("R", 1.0)):
-        jaw = scene["left" if side == "L" else "right"]
-        at = jaw["final"]
-        x0 = at + jaw["plate"]
-        plate = _poly(
-            [
-                (x0, 0.0),
-                (x0 + sign * thick, 0.0),
-                (x0 + sign * thick, scene["top"]),
-                (x0, scene["top"]),
-            ],
-            user,
-        )
+    for side in ("L", "R"):
+        jaw = scene.left if side == "L" else scene.right
+        at = jaw.final
+        plate = _poly(jaw.plate_outline(scene.top, thick, at=at), user)
         mods = tuple(
             (
-                _poly([(x + at, z) for x, z in m["polygon"]], user),
-                {**m, "face": [(user(x + at), z) for x, z in m["polygon"][1:3]]},
+                _poly([(x + at, z) for x, z in m.polygon], user),
+                PlacedModule(
+                    m,
+                    (
+                        (user(m.polygon[1][0] + at), m.polygon[1][1]),
+                        (user(m.polygon[2][0] + at), m.polygon[2][1]),
+                    ),
+                ),
             )
-            for m in jaw["modules"]
+            for m in jaw.modules
         )
         profile = shapely.union_all([plate, *(p for p, _ in mods)])
         if profile.geom_type != "Polygon":  # every module stands on its plate

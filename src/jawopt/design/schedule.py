@@ -1,0 +1,413 @@
+"""The gripper's closing schedule: its phases, in order, and the parameters they run with.
+
+One value says how the gripper runs a design, and each phase carries its own code for the
+three places that follow the schedule:
+
+* the jaw motion in the pivot frame (:func:`jawopt.design.motion.jaw_motion`): a phase that
+  turns the part spans an interval of θ (:meth:`SchedulePhase.theta_interval`) and says
+  where the two jaws are over it (:meth:`SchedulePhase.track`);
+* the animation (:func:`jawopt.design.scene.design_scene`): the frames it adds
+  (:meth:`SchedulePhase.scene_frames`);
+* the rigid-body check (:func:`jawopt.simulate.simulate_design`): how it drives the jaws —
+  each jaw's closing speed, until the phase is over (:meth:`SchedulePhase.control`) — and
+  the names under which the run records when it and its stages began
+  (:attr:`SchedulePhase.sim_stages`).
+
+The default schedule, :data:`DEFAULT_SCHEDULE` (close, dwell, close, hold):
+
+1. :class:`Drive` — the jaws approach at θ = 0, the left tip A′ pushes, then both tips
+   topple the part up to θ_end, each on its edge.  The simulation starts the jaws clear of
+   the part and closes both at the closing speed until their separation is the design's at
+   θ_end (stages "approach", "push" when the left jaw touches, "topple" when the right does).
+2. :class:`Fall` — both jaws rest while gravity carries the part from θ_end to θ_d onto the
+   left jaw (L stays on A′, P slides by ∫ k_A′ dθ, R — at rest in the world — moves left in
+   the pivot frame by as much); the simulation dwells ``dwell`` seconds ("dwell").
+3. :class:`Close` — the final closing at θ_d: R closes onto its flush position.  The
+   simulation closes both jaws to the final grasp's separation less ``squeeze`` of the
+   part's size, so that they press ("close").
+4. :class:`Hold` — the simulation holds ``seconds`` before it judges ("hold").
+
+A new schedule — say, the right jaw keeps closing during the fall — is one new phase class
+here (its θ interval and jaw tracks, its frames, its control) and one new
+:class:`ClosingSchedule` value with it in place of :class:`Fall`; the motion, the scene and
+the simulation follow the schedule they are given.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, ClassVar, NamedTuple, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from jawopt.errors import InvalidArgumentError
+
+if TYPE_CHECKING:
+    from jawopt.design.motion import JawMotion
+
+__all__ = [
+    "Close",
+    "ClosingSchedule",
+    "DEFAULT_SCHEDULE",
+    "Drive",
+    "Fall",
+    "FrameSpec",
+    "Hold",
+    "MotionState",
+    "SceneView",
+    "SchedulePhase",
+    "SimView",
+    "Track",
+    "TrackView",
+]
+
+Closing = tuple[float, float]
+"""Each jaw's closing speed (left, right), toward the part, in instance units per second."""
+
+
+# ---------- what a phase sees of the three consumers ----------
+
+
+@dataclass(frozen=True)
+class MotionState:
+    """The jaw motion at the last sample of the phase before: where the next one starts.
+
+    Attributes
+    ----------
+    theta : float, radians
+    x_left, x_right : float, the jaws' positions in the pivot frame
+    slide : float, Δx_P so far
+    k_left : float, K2's k at A′ there
+    """
+
+    theta: float
+    x_left: float
+    x_right: float
+    slide: float
+    k_left: float
+
+
+@dataclass(frozen=True, eq=False)
+class TrackView:
+    """What a phase that turns the part sees of the jaw motion being sampled.
+
+    Attributes
+    ----------
+    thetas : (m,) float, the phase's samples (radians, increasing)
+    left : (m,) float, the x of A′ (the point of e_i at height z_A′) at those angles
+    k_left : (m,) float, K2's k at A′ there
+    start : MotionState or None (the first phase)
+    right_on_edge : callable, angles (m,) -> (x, k): the x of A (the point of e_j at height
+        z_A) and K2's k there, for a phase where the right tip stays on its edge
+    """
+
+    thetas: NDArray[np.float64]
+    left: NDArray[np.float64]
+    k_left: NDArray[np.float64]
+    start: MotionState | None
+    right_on_edge: Callable[[NDArray[np.float64]], tuple[NDArray[np.float64], NDArray[np.float64]]]
+
+
+class Track(NamedTuple):
+    """A phase's jaw positions (pivot frame) and Δx_P at its samples, each (m,) float."""
+
+    x_left: NDArray[np.float64]
+    x_right: NDArray[np.float64]
+    slide: NDArray[np.float64]
+
+
+class FrameSpec(NamedTuple):
+    """One animation frame before rounding: θ (radians), X_L, X_R (pivot frame), the phase's
+    name, and whether it is a sample of the jaw motion (not an approach or closing step)."""
+
+    theta: float
+    x_left: float
+    x_right: float
+    phase: str
+    of_motion: bool = False
+
+
+@dataclass(frozen=True, eq=False)
+class SceneView:
+    """What a phase sees of the design being drawn.
+
+    Attributes
+    ----------
+    motion : JawMotion, the design's jaw motion (sampled under this schedule)
+    samples : (F,) int, the motion's samples the animation shows (increasing)
+    phase : int, the index of the phase asking (into the schedule's phases)
+    size : float, the part's size (``Part.scale``)
+    theta_d : float, radians
+    final : (x_left, x_right), the jaws' positions in the final grasp
+    """
+
+    motion: JawMotion
+    samples: NDArray[np.intp]
+    phase: int
+    size: float
+    theta_d: float
+    final: tuple[float, float]
+
+    def motion_frames(self, label: str) -> list[FrameSpec]:
+        """The shown samples of this phase's stretch of the motion, named ``label``."""
+        m = self.motion
+        lo, hi = m.spans[self.phase]
+        return [
+            FrameSpec(m.thetas[q], m.x_left[q], m.x_right[q], label, True)
+            for q in self.samples
+            if lo <= q < hi
+        ]
+
+
+class SimView(Protocol):
+    """What a phase sees of a running simulation (:mod:`jawopt.simulate` provides it).
+
+    Attributes: ``t`` (now, s), ``since`` (when this phase began, s), ``separation``
+    (x_R − x_L now), ``speed`` (the closing speed, instance units per s), ``size`` (the
+    part's size), ``theta_end`` (radians), ``final_separation`` (the design's x_R − x_L in
+    the final grasp); ``separation_at(θ)`` is the design's separation at the motion frame
+    nearest θ (radians), ``first_frame()`` the jaws' design positions at θ = 0.
+    """
+
+    t: float
+    since: float
+    separation: float
+    speed: float
+    size: float
+    theta_end: float
+    final_separation: float
+
+    def separation_at(self, theta: float) -> float: ...
+
+    def first_frame(self) -> tuple[float, float]: ...
+
+
+# ---------- the phases ----------
+
+
+@dataclass(frozen=True)
+class SchedulePhase:
+    """One phase of a closing schedule.  Subclasses are frozen dataclasses whose fields are
+    the phase's parameters; the methods say what it does in each consumer (by default:
+    it turns the part through no angle, adds no frames and is over at once)."""
+
+    sim_stages: ClassVar[tuple[tuple[str, str | None], ...]] = ()
+    """The simulation's names for the phase and its stages, in order: (name, jaw) — the
+    first begins with the phase (its jaw None); each later one when ``jaw`` ("left" or
+    "right") first touches the part."""
+
+    def theta_interval(self, theta_end: float, theta_d: float) -> tuple[float, float] | None:
+        """The angles (lo, hi) the part turns through in this phase (radians), or None when
+        the phase happens at one angle.  A phase after another starts at lo, exclusive."""
+        return None
+
+    def track(self, view: TrackView) -> Track:
+        """The jaws' positions over the phase's samples (phases with a θ interval)."""
+        raise NotImplementedError(f"{type(self).__name__} turns the part through no angle")
+
+    def scene_frames(self, view: SceneView) -> list[FrameSpec]:
+        """The animation's frames of this phase, in order."""
+        return []
+
+    def control(self, view: SimView) -> Closing | None:
+        """Each jaw's closing speed now, or None when the phase is over (the jaws then stand
+        still for that step and the next phase begins)."""
+        return None
+
+    def sim_start(self, view: SimView) -> tuple[float, float]:
+        """Where the jaws start the simulation (x_L, x_R) when the schedule begins here."""
+        raise NotImplementedError(f"a schedule cannot begin with {type(self).__name__}")
+
+
+@dataclass(frozen=True)
+class Drive(SchedulePhase):
+    """The approach at θ = 0, the push and the driven toppling up to θ_end: both tips on
+    their edges (X_L(θ) = x_A′(θ), X_R(θ) = x_A(θ)).
+
+    Attributes
+    ----------
+    approach_distance : float, how far out (in part sizes) the animation's jaws start
+    approach_frames : int, the animation's frames of the approach
+    start_gaps : (left, right) float, where the simulation's jaws start: this far (in part
+        sizes) outside their positions at θ = 0 — the left one closer, so that its tip
+        touches first (the pushing phase)
+    """
+
+    approach_distance: float = 1.0
+    approach_frames: int = 12
+    start_gaps: tuple[float, float] = (0.1, 0.2)
+
+    sim_stages = (("approach", None), ("push", "left"), ("topple", "right"))
+
+    def theta_interval(self, theta_end: float, theta_d: float) -> tuple[float, float] | None:
+        return (0.0, theta_end)
+
+    def track(self, view: TrackView) -> Track:
+        x_right, _ = view.right_on_edge(view.thetas)
+        return Track(view.left, x_right, np.zeros(len(view.thetas)))
+
+    def scene_frames(self, view: SceneView) -> list[FrameSpec]:
+        m = view.motion
+        reach = self.approach_distance * view.size
+        out = [
+            FrameSpec(0.0, m.x_left[0] - a * reach, m.x_right[0] + a * reach, "approach")
+            for a in np.linspace(1.0, 0.0, self.approach_frames)
+        ]
+        return out + view.motion_frames("topple")
+
+    def control(self, view: SimView) -> Closing | None:
+        # close until the separation is the design's where the toppling tip lets go
+        if view.separation > view.separation_at(view.theta_end):
+            return (view.speed, view.speed)
+        return None
+
+    def sim_start(self, view: SimView) -> tuple[float, float]:
+        x_left, x_right = view.first_frame()
+        gap_left, gap_right = self.start_gaps
+        return (x_left - gap_left * view.size, x_right + gap_right * view.size)
+
+
+@dataclass(frozen=True)
+class Fall(SchedulePhase):
+    """The fall from θ_end to θ_d with the jaws at rest: L stays on A′ while P slides by
+    Δx_P(θ) = ∫ k_A′ dθ (K2), and R, at rest in the world, moves left in the pivot frame by
+    as much.
+
+    Attributes
+    ----------
+    dwell : float, seconds the simulation's jaws rest
+    """
+
+    dwell: float = 1.5
+
+    sim_stages = (("dwell", None),)
+
+    def theta_interval(self, theta_end: float, theta_d: float) -> tuple[float, float] | None:
+        return (theta_end, theta_d) if theta_d > theta_end + 1e-12 else None
+
+    def track(self, view: TrackView) -> Track:
+        start = view.start
+        if start is None:
+            raise ValueError("the fall follows a phase that turned the part")
+        k = np.concatenate([[start.k_left], view.k_left])
+        steps = np.diff(np.concatenate([[start.theta], view.thetas]))
+        slid = np.cumsum(0.5 * (k[1:] + k[:-1]) * steps)  # trapezoids of k_A′ dθ
+        return Track(view.left, start.x_right - slid, start.slide + slid)
+
+    def scene_frames(self, view: SceneView) -> list[FrameSpec]:
+        return view.motion_frames("fall")
+
+    def control(self, view: SimView) -> Closing | None:
+        return (0.0, 0.0) if view.t < view.since + self.dwell else None
+
+
+@dataclass(frozen=True)
+class Close(SchedulePhase):
+    """The final closing at θ_d: R closes from where the motion left it onto its flush
+    position (L is there already).
+
+    Attributes
+    ----------
+    frames : int, the animation's steps of the closing (its first is the motion's last)
+    squeeze : float, how far past the design's separation the simulation closes, as a
+        fraction of the part's size (the jaws must press to hold)
+    """
+
+    frames: int = 12
+    squeeze: float = 0.002
+
+    sim_stages = (("close", None),)
+
+    def scene_frames(self, view: SceneView) -> list[FrameSpec]:
+        x_l, x_r = view.final
+        x_from = view.motion.x_right[-1]
+        return [
+            FrameSpec(view.theta_d, x_l, (1 - a) * x_from + a * x_r, "close")
+            for a in np.linspace(0.0, 1.0, self.frames)[1:]
+        ]
+
+    def control(self, view: SimView) -> Closing | None:
+        if view.separation > view.final_separation - self.squeeze * view.size:
+            return (view.speed, view.speed)
+        return None
+
+
+@dataclass(frozen=True)
+class Hold(SchedulePhase):
+    """The jaws hold still before the simulation judges the grasp.
+
+    Attributes
+    ----------
+    seconds : float
+    """
+
+    seconds: float = 1.0
+
+    sim_stages = (("hold", None),)
+
+    def control(self, view: SimView) -> Closing | None:
+        return (0.0, 0.0) if view.t < view.since + self.seconds else None
+
+
+# ---------- the schedule ----------
+
+
+@dataclass(frozen=True)
+class ClosingSchedule:
+    """How the gripper closes on a design: its phases in order and the shared parameters.
+
+    Attributes
+    ----------
+    phases : tuple of SchedulePhase, in order (the first says where the simulation starts)
+    speed : float, each jaw's closing speed in the simulation, part sizes per second
+    motion_frames : int, about how many samples of the jaw motion the animation shows
+    """
+
+    phases: tuple[SchedulePhase, ...] = (Drive(), Fall(), Close(), Hold())
+    speed: float = 0.02
+    motion_frames: int = 240
+
+    def __post_init__(self) -> None:
+        if not self.phases or not all(isinstance(p, SchedulePhase) for p in self.phases):
+            raise InvalidArgumentError(
+                f"phases: expected SchedulePhase values, got {self.phases!r}", field="phases"
+            )
+        if not (math.isfinite(self.speed) and self.speed > 0):
+            raise InvalidArgumentError(
+                f"speed: expected a speed > 0, got {self.speed!r}", field="speed"
+            )
+        if int(self.motion_frames) != self.motion_frames or self.motion_frames < 2:
+            raise InvalidArgumentError(
+                f"motion_frames: expected a whole number >= 2, got {self.motion_frames!r}",
+                field="motion_frames",
+            )
+
+    def override(self, **values: Any) -> ClosingSchedule:
+        """This schedule with parameters replaced by name — the schedule's own (``speed``,
+        ``motion_frames``) or those of every phase that has one (``dwell``, ``squeeze``,
+        ``seconds``, …); a name nothing has is an error."""
+        own = {f.name for f in dataclasses.fields(self)} - {"phases"}
+        phases = []
+        used = set(values) & own
+        for p in self.phases:
+            names = {f.name for f in dataclasses.fields(p)} & set(values)
+            used |= names
+            phases.append(dataclasses.replace(p, **{n: values[n] for n in names}))
+        unknown = sorted(set(values) - used)
+        if unknown:
+            raise InvalidArgumentError(
+                f"override: no parameter {unknown} in the schedule; expected one of "
+                f"{sorted(own | {f.name for p in self.phases for f in dataclasses.fields(p)})}",
+                field=unknown[0],
+            )
+        return dataclasses.replace(
+            self, phases=tuple(phases), **{n: values[n] for n in set(values) & own}
+        )
+
+
+DEFAULT_SCHEDULE = ClosingSchedule()
+"""Close to θ_end, dwell while the part falls, close onto the final grasp, hold."""
