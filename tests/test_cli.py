@@ -114,6 +114,7 @@ def test_console_script_as_subprocess(tmp_path):
     assert "Traceback" not in fail.stdout + fail.stderr
 
 
+@pytest.mark.slow
 def test_closure_compare_prints_agreement_and_latency(capsys):
     assert main(["closure-compare", "--n", "10", "--m", "6", "--degenerate", "--seed", "2"]) == 0
     out = capsys.readouterr().out

@@ -35,6 +35,7 @@ def test_the_map_flags_its_circle_and_rejects_bad_grids():
         existence_map(3, friction_deg=95)
 
 
+@pytest.mark.slow
 def test_dask_cluster_gives_the_same_map_as_the_local_run():
     distributed = pytest.importorskip("distributed")
     local = existence_map(3, z_max=0.6, fractions=(0.5,), workers=1)

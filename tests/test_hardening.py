@@ -60,6 +60,7 @@ def _check_load(text):
         assert str(exc).strip()  # a message, never empty
 
 
+@pytest.mark.slow
 @fuzz_settings(300)
 @given(json_values)
 def test_random_json_documents_are_rejected_cleanly(value):
@@ -129,6 +130,7 @@ def test_random_command_lines_never_show_a_traceback(capsys, monkeypatch, tmp_pa
     assert "Traceback" not in out.err + out.out
 
 
+@pytest.mark.slow
 def test_solve_json_is_byte_identical_across_processes():
     path = str(ROOT / "instances" / "pentagon-regular.json")
     outs = [
@@ -255,6 +257,7 @@ def test_random_outlines_build_a_part_or_are_rejected_cleanly(vertices, com):
     assert part.n >= 3 and np.isfinite(part.vertices).all()
 
 
+@pytest.mark.slow
 @fuzz_settings(300)
 @given(
     st.integers(0, 12).flatmap(

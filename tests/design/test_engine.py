@@ -142,6 +142,7 @@ def test_json_is_deterministic_and_versioned():
     assert data["status"] == "designs" and data["designs"][0]["rank"] == 1
 
 
+@pytest.mark.slow
 def test_solve_reads_stdin_and_writes_json():
     text = (ROOT / "instances" / "pentagon-regular.json").read_text()
     out = subprocess.run(

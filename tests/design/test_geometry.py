@@ -147,6 +147,7 @@ def _random_motion(n: int, seed: int):
     return part, theta_d, motion
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", range(6))
 def test_pruned_refinement_equals_refining_everywhere(seed):
     """The bounds that skip refined angles and edges are sound, and all faces of a jaw at

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 
+import pytest
 from fastapi.testclient import TestClient
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -46,6 +47,7 @@ def test_a_repeated_design_is_answered_from_memory_with_the_same_bytes():
     assert stats["hits"] == 1 and stats["entries"] == 2 and 0 < stats["bytes"] <= stats["max_bytes"]
 
 
+@pytest.mark.slow
 def test_export_of_a_designed_instance_only_makes_the_file_and_matches_a_fresh_solve():
     app = create_app(ServerConfig(workers=1))
     calls = _counting(app)

@@ -10,6 +10,7 @@ import socket
 import threading
 import time
 
+import pytest
 from fastapi.testclient import TestClient
 
 from jawopt.web import ServerConfig, create_app
@@ -98,6 +99,7 @@ def _pid_of_next_solve(solver, client, body):
     return r, set(seen)
 
 
+@pytest.mark.slow
 def test_solver_processes_are_kept_recycled_and_replaced():
     """A solve runs in a kept process (no start per request); after ``recycle`` solves
     the process is replaced; a process that times out is killed and the next request

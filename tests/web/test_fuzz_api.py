@@ -21,6 +21,8 @@ from ..test_hardening import FIELDS, json_values
 APP = create_app(ServerConfig(workers=0, solve_timeout=2.0))
 schema = schemathesis.openapi.from_asgi("/openapi.json", APP)
 
+pytestmark = pytest.mark.slow
+
 
 @schema.parametrize()
 @fuzz_settings(60, suppress_health_check=list(hypothesis.HealthCheck))

@@ -24,6 +24,8 @@ import urllib.error
 import urllib.request
 from pathlib import Path
 
+import pytest
+
 from ..conftest import ROOT
 
 HOOK = """
@@ -69,6 +71,7 @@ def _request(url: str, path: str, body=None) -> int:
         return e.code
 
 
+@pytest.mark.slow
 def test_no_request_writes_to_disk(tmp_path):
     site, home, tmp, cwd = (tmp_path / d for d in ("site", "home", "tmp", "cwd"))
     for d in (site, home, tmp, cwd):

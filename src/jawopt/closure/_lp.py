@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import functools
 import threading
+from typing import Any
 
 import clarabel
 import numpy as np
@@ -60,7 +61,14 @@ def _unit(t: NDArray[np.float64], w: NDArray[np.float64]) -> NDArray[np.float64]
     return t if np.min(t @ w) >= np.min(-t @ w) else -t
 
 
-def _verdict(s_star: float, method: str, w, tol: Tolerances, k=None, t=None) -> ClosureResult:
+def _verdict(
+    s_star: float,
+    method: str,
+    w: NDArray[np.float64],
+    tol: Tolerances,
+    k: NDArray[np.float64] | None = None,
+    t: NDArray[np.float64] | None = None,
+) -> ClosureResult:
     if s_star > tol.closure_lp:
         return ClosureResult(
             ClosureStatus.CLOSED,
@@ -162,7 +170,7 @@ def closure_clarabel(w: NDArray[np.float64], tol: Tolerances) -> ClosureResult:
 
 
 @functools.lru_cache(maxsize=64)
-def _cvxpy_problem(m: int):
+def _cvxpy_problem(m: int) -> tuple[Any, Any, Any, Any]:  # cvxpy is untyped
     import cvxpy as cp  # imported lazily: cvxpy takes ~1 s to import
 
     w = cp.Parameter((3, m), name="W")

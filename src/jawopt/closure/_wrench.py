@@ -1,4 +1,4 @@
-"""Contact wrenches of frictionless point contacts (MODEL.md §6)."""
+"""Contact wrenches of frictionless point contacts (docs/model.md §6)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Module selection: k-best jaw profiles over the candidate segment graph (MODEL.md §7).
+"""Module selection: k-best jaw profiles over the candidate segment graph (docs/model.md §7).
 
 Nodes are one jaw's candidate segments; an arc u -> v joins two segments that can stand
 one above the other (v starts at least ``min_gap`` above u's top).  A jaw profile is a path
@@ -15,25 +15,31 @@ from __future__ import annotations
 import heapq
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from jawopt.design.segments import CandidateSegment
+from jawopt.design.segments import CandidateSegment, Module
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = ["Profile", "best_profiles", "segment_graph"]
 
 
 @dataclass(frozen=True)
 class Profile:
-    """A jaw profile: its segments bottom to top and their total contact length."""
+    """A jaw profile: its modules bottom to top — flush candidate segments and, on the
+    right jaw, maybe a dedicated :class:`~jawopt.design.segments.TipModule` — and their
+    total contact length."""
 
-    segments: tuple[CandidateSegment, ...]
+    segments: tuple[Module, ...]
     length: float
 
 
-def _conflict(a: CandidateSegment, b: CandidateSegment, gap: float) -> bool:
+def _conflict(a: Module, b: Module, gap: float) -> bool:
     return not (a.z_hi + gap <= b.z_lo or b.z_hi + gap <= a.z_lo)
 
 
-def segment_graph(segments: Sequence[CandidateSegment], min_gap: float = 0.0):
+def segment_graph(segments: Sequence[Module], min_gap: float = 0.0) -> nx.DiGraph:
     """The DAG of one jaw's segments (a networkx DiGraph): an arc u -> v when v can stand
     above u."""
     import networkx as nx  # lazy: 0.15 s of import time for every CLI start
@@ -51,7 +57,7 @@ def segment_graph(segments: Sequence[CandidateSegment], min_gap: float = 0.0):
 def best_profiles(
     segments: Sequence[CandidateSegment],
     *,
-    required: Sequence[CandidateSegment] = (),
+    required: Sequence[Module] = (),
     min_gap: float = 0.0,
     max_modules: int | None = None,
     k: int = 10,
@@ -61,12 +67,13 @@ def best_profiles(
     Parameters
     ----------
     segments : one jaw's candidate segments
-    required : segments that must be on every profile (e.g. the pushing tip's module)
+    required : modules that must be on every profile (e.g. the pushing tip's module, or a
+        dedicated toppling-tip module)
     min_gap : least vertical gap between two modules on the jaw
     max_modules : the most modules a profile may have (None: no limit)
     k : how many profiles
     """
-    pool = [
+    pool: list[Module] = [
         s for s in segments if s in required or not any(_conflict(s, r, min_gap) for r in required)
     ]
     for r in required:
@@ -90,7 +97,7 @@ def best_profiles(
                 (length + w, (*path, v)) for length, path in best.get(u, []) if len(path) < limit
             ]
         # keep the k best for each module count, so the count limit cannot starve us
-        by_count: dict[int, list] = {}
+        by_count: dict[int, list[tuple[float, tuple[int, ...]]]] = {}
         for c in cands:
             by_count.setdefault(len(c[1]), []).append(c)
         best[v] = [c for lst in by_count.values() for c in heapq.nlargest(k, lst)]

@@ -176,53 +176,98 @@ class Candidate(NamedTuple):
     finish: Callable[[], tuple[float, tuple[float, float]]]
 
 
+class _Finisher:
+    """What the returned designs of one tip choice need to finish: the part's vertices at
+    the motion's samples (a small copy: the tip set-up is not kept alive for it), and the
+    dedicated tip's setback, computed once, on tracks computed again — not the call's
+    cached ones: a finisher that refers to the caches makes a cycle that outlives the
+    call (18 MiB more peak RSS over 60 10-gons, measured)."""
+
+    def __init__(self, st: TipSetup):
+        self.part, self.motion = st.report.part, st.motion
+        self.theta_d, self.x_final = st.report.theta_d, st.x_final
+        self.z_a, self.tip_z_lo, self.gap = st.z_a, st.tip_z_lo, st.plate_gap
+        self.dedicated = st.tip_kind == "dedicated"
+        self.vertices: NDArray[np.float64] | None = None
+        self._setback: float | None = None
+
+    def keep_vertices(self, st: TipSetup) -> None:
+        """Copy the vertices at the motion's samples (once, at the first design found)."""
+        if self.vertices is None:
+            self.vertices = st.vertices[::REFINE].copy()
+
+    def setback(self) -> float:
+        if self._setback is None:
+            self._setback = (
+                tip_setback(
+                    self.part, self.motion, self.x_final[1], self.theta_d, self.tip_z_lo, self.z_a
+                )
+                if self.dedicated
+                else 0.0
+            )
+        return self._setback
+
+    def __call__(self, lp: Profile, rp: Profile) -> tuple[float, tuple[float, float]]:
+        jaws = plates(
+            self.part,
+            self.motion,
+            self.x_final,
+            self.theta_d,
+            lp,
+            rp,
+            self.setback(),
+            self.gap,
+            vertices=self.vertices,
+        )
+        return self.setback(), jaws
+
+
+def _notes(st: TipSetup) -> tuple[str, ...]:
+    """Cautions about every design of a tip choice, in words."""
+    if st.sample.z_ap <= 1e-9 * st.report.part.scale:
+        return (
+            "the pushing tip sits on the pivot vertex (z_A′ = 0, allowed by ε = 0): the "
+            "rigid-body simulation finds such vertex-on-vertex pushes fragile; a clearance "
+            "ε > 0 keeps the tip on the edge",
+        )
+    return ()
+
+
+def _design(
+    st: TipSetup, lp: Profile, rp: Profile, closure: ClosureResult, grasps: GraspCache
+) -> Design:
+    """The design of a tip choice with a pair of profiles in form closure (its tip
+    setback and plates left to its finisher)."""
+    from jawopt.design.engine import Design
+
+    report, sample = st.report, st.sample
+    return Design(
+        objective=lp.length + rp.length,
+        closure=closure,
+        pair=(report.label(st.pair.i), report.label(st.pair.j)),
+        z_ap=sample.z_ap,
+        z_a=st.z_a,
+        z_a_tolerance=st.span,
+        left=tuple(_labelled(report.label, s) for s in lp.segments),
+        right=tuple(_labelled(report.label, s) for s in rp.segments),
+        tip_module=st.tip_kind,
+        x_final=st.x_final,
+        theta_end=sample.theta_end,
+        theta_f=sample.theta_f,
+        tip_setback=math.nan,
+        contacts=grasps.contacts(lp, rp),
+        plates=(math.nan, math.nan),
+        motion=st.motion,
+        notes=_notes(st),
+    )
+
+
 def pair_profiles(
     st: TipSetup, top: int, grasps: GraspCache
 ) -> tuple[list[Candidate], Reason | None]:
     """Pair one tip choice's profiles best-first by total contact length; keep the pairs in
     form closure (at most ``top``, of at most 400 pairs tried), or say why there are none."""
-    from jawopt.design.engine import Design
-
-    report, pair, sample, z_a, motion = st.report, st.pair, st.sample, st.z_a, st.motion
-    part, theta_d = report.part, report.theta_d
-    z_ap, (x_left, x_right) = sample.z_ap, st.x_final
-    notes: tuple[str, ...] = ()
-    if z_ap <= 1e-9 * part.scale:
-        notes = (
-            "the pushing tip sits on the pivot vertex (z_A′ = 0, allowed by ε = 0): the "
-            "rigid-body simulation finds such vertex-on-vertex pushes fragile; a clearance "
-            "ε > 0 keeps the tip on the edge",
-        )
-    # What the returned designs need to finish: the part's vertices at the motion's
-    # samples (a small copy: the tip set-up is not kept alive for it), and the dedicated
-    # tip's setback, computed once, on tracks computed again — not the call's cached
-    # ones: a closure that refers to the caches makes a cycle that outlives the call (18
-    # MiB more peak RSS over 60 10-gons, measured).
-    plate_vertices: list[NDArray[np.float64]] = []
-    setback: list[float] = []
-    dedicated = st.tip_kind == "dedicated"
-
-    def the_setback() -> float:
-        if not setback:
-            setback.append(
-                tip_setback(part, motion, x_right, theta_d, st.tip_z_lo, z_a) if dedicated else 0.0
-            )
-        return setback[0]
-
-    def finish(lp: Profile, rp: Profile) -> tuple[float, tuple[float, float]]:
-        jaws = plates(
-            part,
-            motion,
-            (x_left, x_right),
-            theta_d,
-            lp,
-            rp,
-            the_setback(),
-            st.plate_gap,
-            vertices=plate_vertices[0],
-        )
-        return the_setback(), jaws
-
+    finish = _Finisher(st)
     lefts, rights = st.left_profiles, st.right_profiles
     out: list[Candidate] = []
     tried = 0
@@ -235,27 +280,8 @@ def pair_profiles(
         lp, rp = lefts[a], rights[b]
         closure = last = grasps.closure(lp, rp)
         if closure.is_closed:
-            if not plate_vertices:
-                plate_vertices.append(st.vertices[::REFINE].copy())
-            design = Design(
-                objective=lp.length + rp.length,
-                closure=closure,
-                pair=(report.label(pair.i), report.label(pair.j)),
-                z_ap=z_ap,
-                z_a=z_a,
-                z_a_tolerance=st.span,
-                left=tuple(_labelled(report.label, s) for s in lp.segments),
-                right=tuple(_labelled(report.label, s) for s in rp.segments),
-                tip_module=st.tip_kind,
-                x_final=(x_left, x_right),
-                theta_end=sample.theta_end,
-                theta_f=sample.theta_f,
-                tip_setback=math.nan,  # both filled in by the candidate's finish
-                contacts=grasps.contacts(lp, rp),
-                plates=(math.nan, math.nan),
-                motion=motion,
-                notes=notes,
-            )
+            finish.keep_vertices(st)
+            design = _design(st, lp, rp, closure, grasps)
             out.append(Candidate(design, functools.partial(finish, lp, rp)))
         for na, nb in ((a + 1, b), (a, b + 1)):
             if lefts.has(na) and nb < len(rights) and (na, nb) not in seen:
@@ -267,8 +293,8 @@ def pair_profiles(
             Phase.GRASP,
             "not-closed",
             f"no module arrangement is in form closure ({why})",
-            edges=(pair.i, pair.j),
-            theta=theta_d,
+            edges=(st.pair.i, st.pair.j),
+            theta=st.report.theta_d,
         )
     return out, None
 

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import heapq
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -84,7 +85,7 @@ def tip_choices(pair: PairFeasibility, margin: float, grid: int = 8) -> list[Tip
 class JawCache:
     """The jaws' motions and the part's vertex tracks, kept for one design_jaws call."""
 
-    def __init__(self, part: Part, theta_d: float):
+    def __init__(self, part: Part, theta_d: float) -> None:
         self.part, self.theta_d = part, theta_d
         self._motions: dict[tuple[Any, ...], JawMotion] = {}
         self._vertices: dict[bytes, NDArray[np.float64]] = {}
@@ -165,9 +166,11 @@ class PassingProfiles:
     profiles were paired; deciding every push took 514 pushes, this 296).  Indexing is
     that of the filtered list, so the pairing explores the same pairs in the same order."""
 
-    def __init__(self, profiles: list[Any], final_push: Any):
+    def __init__(
+        self, profiles: Sequence[Profile], final_push: Callable[[Profile], Reason | None]
+    ) -> None:
         self._profiles, self._final_push = profiles, final_push
-        self._passing: list[Any] = []
+        self._passing: list[Profile] = []
         self._next = 0
 
     def has(self, k: int) -> bool:
@@ -179,7 +182,7 @@ class PassingProfiles:
                 self._passing.append(lp)
         return len(self._passing) > k
 
-    def __getitem__(self, k: int) -> Any:
+    def __getitem__(self, k: int) -> Profile:
         if not self.has(k):
             raise IndexError(f"no passing profile {k}")
         return self._passing[k]
@@ -293,6 +296,9 @@ class PairSearch:
             if st is None:
                 setup, reason = self.tip_setup(*todo[n], prepared.pop(n))
                 if setup is None:
+                    # tip_setup says why exactly when it sets nothing up (a left jaw
+                    # without profiles says why: see left_setup)
+                    assert reason is not None
                     failed[n] = reason
                 else:
                     heapq.heappush(heap, (-setup.bound, n, setup))
@@ -462,16 +468,7 @@ class PairSearch:
         if left is None or left.profiles is None or isinstance(frame, Reason):
             return math.inf, None
         motion, _, x_right, _ = frame
-        right_jaw = JawCandidates(
-            ctx.part,
-            motion,
-            ctx.theta_d,
-            ctx.instance.epsilon,
-            +1,
-            x_right,
-            ctx.options.min_module_height,
-            left.vertices,
-        )
+        right_jaw = self._right_jaw(motion, x_right, left.vertices)
         right = _segments_bound(right_jaw, ctx.part, self.pair.j, ctx.theta_d)
         return left.best_length + right, (frame, right_jaw)
 
@@ -490,7 +487,6 @@ class PairSearch:
         :meth:`tip_bound` computed for this choice (its frame and right jaw), when it did.
         """
         ctx, pair, opts = self.ctx, self.pair, self.ctx.options
-        part, theta_d, scale = ctx.part, ctx.theta_d, ctx.part.scale
         frame, right_jaw = prepared or (self.tip_frame(sample, z_a), None)
         if isinstance(frame, Reason):
             return None, frame
@@ -501,30 +497,9 @@ class PairSearch:
         if left.profiles is None:
             return None, left.why
         if right_jaw is None:
-            right_jaw = JawCandidates(
-                part,
-                motion,
-                theta_d,
-                ctx.instance.epsilon,
-                +1,
-                x_right,
-                opts.min_module_height,
-                left.vertices,
-            )
+            right_jaw = self._right_jaw(motion, x_right, left.vertices)
         rights = right_jaw.refined()
-        t_mod: Module | None = None
-        if flush_tip:
-            t_seg = next(
-                (s for s in rights if s.edge == pair.j and s.z_lo <= z_a <= s.z_hi + 1e-9 * scale),
-                None,
-            )
-            if t_seg is not None:
-                sin_j = abs(edge_at(part, pair.j, theta_d).direction[1])
-                t_mod = CandidateSegment("R", pair.j, t_seg.z_lo, z_a, (z_a - t_seg.z_lo) / sin_j)
-        tip_kind = "flush on e_j"
-        if t_mod is None:
-            tip_kind = "dedicated"
-            t_mod = TipModule("R", max(z_a - opts.tip_module_height, 0.0), z_a)
+        t_mod, tip_kind = self._toppling_module(rights, flush_tip, z_a)
         right_profiles = best_profiles(
             rights,
             required=[t_mod],
@@ -550,6 +525,42 @@ class PairSearch:
             left.vertices,
         )
         return setup, None
+
+    def _right_jaw(
+        self, motion: JawMotion, x_right: float, vertices: NDArray[np.float64]
+    ) -> JawCandidates:
+        """The right :class:`JawCandidates` of a tip choice's motion, its final position
+        ``x_right``, on the part's vertices over the motion's refined angles."""
+        ctx = self.ctx
+        return JawCandidates(
+            ctx.part,
+            motion,
+            ctx.theta_d,
+            ctx.instance.epsilon,
+            +1,
+            x_right,
+            ctx.options.min_module_height,
+            vertices,
+        )
+
+    def _toppling_module(
+        self, rights: list[CandidateSegment], flush_tip: bool, z_a: float
+    ) -> tuple[Module, str]:
+        """The right jaw's required module and its kind: flush on e_j with the toppling tip
+        as its top corner when the tip ends on e_j (``flush_tip``) inside one of the right
+        candidate segments ``rights``, otherwise a dedicated tip module."""
+        ctx, pair = self.ctx, self.pair
+        part, theta_d, scale = ctx.part, ctx.theta_d, ctx.part.scale
+        if flush_tip:
+            t_seg = next(
+                (s for s in rights if s.edge == pair.j and s.z_lo <= z_a <= s.z_hi + 1e-9 * scale),
+                None,
+            )
+            if t_seg is not None:
+                sin_j = abs(edge_at(part, pair.j, theta_d).direction[1])
+                t_mod = CandidateSegment("R", pair.j, t_seg.z_lo, z_a, (z_a - t_seg.z_lo) / sin_j)
+                return t_mod, "flush on e_j"
+        return TipModule("R", max(z_a - ctx.options.tip_module_height, 0.0), z_a), "dedicated"
 
 
 def _segments_bound(jaw: JawCandidates, part: Part, edge: int, theta_d: float) -> float:

@@ -1,4 +1,4 @@
-"""Candidate segments: the heights at which a flush module is usable (MODEL.md §5).
+"""Candidate segments: the heights at which a flush module is usable (docs/model.md §5).
 
 A module's contact face lies on a part edge at the final pose θ_d.  The left jaw's face on
 a left-facing edge e at height z sits, in the jaw's own frame, at
@@ -12,7 +12,9 @@ boundary.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import ClassVar, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -40,6 +42,13 @@ __all__ = [
 REFINE = 16  # vertex tracks' angles per motion step: the motion's angles are every REFINE-th
 _FACE_TOL = 1e-9  # relative to the part's scale: the face may touch the part (flush)
 
+Tracks = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
+"""(angles (P,), jaw positions (P,), the part's vertices (P, n, 2)): see vertex_tracks."""
+# the spans' faces, lowest and highest heights (see _edge_spans)
+_Spans = tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.float64]]
+# disjoint runs of heights: their starts and ends, ascending (see _runs)
+_Runs = tuple[NDArray[np.float64], NDArray[np.float64]]
+
 
 @dataclass(frozen=True)
 class CandidateSegment:
@@ -59,7 +68,7 @@ class CandidateSegment:
     z_hi: float
     length: float
 
-    is_tip = False  # a flush module (see TipModule)
+    is_tip: ClassVar[Literal[False]] = False  # a flush module (see TipModule)
 
     def endpoints(self, part: Part, theta_d: float) -> NDArray[np.float64]:
         """The segment's two end points on the edge at θ_d, (2, 2)."""
@@ -83,9 +92,9 @@ class TipModule:
     z_lo: float
     z_hi: float
 
-    is_tip = True
-    length = 0.0  # it offers no contact length
-    edge = None  # it lies on no edge of the part
+    is_tip: ClassVar[Literal[True]] = True
+    length: ClassVar[float] = 0.0  # it offers no contact length
+    edge: ClassVar[None] = None  # it lies on no edge of the part
 
 
 Module = CandidateSegment | TipModule
@@ -111,7 +120,7 @@ def usable_heights(
     theta_d: float,
     epsilon: float,
     refine: int = REFINE,
-    tracks=None,
+    tracks: Tracks | None = None,
 ) -> Intervals:
     """Heights of ``edge`` (at θ_d) where a flush module on the ``side`` jaw never penetrates.
 
@@ -134,14 +143,14 @@ def usable_heights(
 
 def usable_heights_many(
     part: Part,
-    edges,
+    edges: Sequence[int],
     side: int,
     motion: JawMotion,
     x_final: float,
     theta_d: float,
     epsilon: float,
     refine: int = REFINE,
-    tracks=None,
+    tracks: Tracks | None = None,
 ) -> list[Intervals]:
     """:func:`usable_heights` of several edges for one jaw, all faces in one array pass
     over the shared vertex tracks (see :class:`UsableHeights`)."""
@@ -159,23 +168,24 @@ class UsableHeights:
     A part edge's gap to a face is linear along it, so only the edges with a negative gap
     at an end can cross the face; at the motion's samples the edges' end gaps are the
     vertices' gaps (computed once per face), and only the refined angles and edges that
-    can add a crossing are evaluated (see the bounds in :meth:`_refined`): those that come
-    near the face, reach its heights and reach what the samples left clear of them (a
-    refined span inside the samples' removed heights removes nothing more).
+    can add a crossing are evaluated (see the bounds in :meth:`_refine_candidates`):
+    those that come near the face, reach its heights and reach what the samples left
+    clear of them (a refined span inside the samples' removed heights removes nothing
+    more).
     """
 
     def __init__(
         self,
         part: Part,
-        edges,
+        edges: Sequence[int],
         side: int,
         motion: JawMotion,
         x_final: float,
         theta_d: float,
         epsilon: float,
         refine: int = REFINE,
-        tracks=None,
-    ):
+        tracks: Tracks | None = None,
+    ) -> None:
         if tracks is None:
             tracks = vertex_tracks(part, motion, side, refine)
         self._part, self._side, self._motion, self._refine = part, side, motion, refine
@@ -183,19 +193,8 @@ class UsableHeights:
         self._answer: list[Intervals] | None = None
         _, jaw, verts = tracks  # (P,), (P, n, 2)
         self._tol = tol = _FACE_TOL * part.scale
-        faces = []  # (index in the answer, lo, hi, c0, c1)
         self._out = out = [Intervals() for _ in edges]
-        table = edges_at(part, theta_d)
-        for q, edge in enumerate(edges):
-            e = table[edge % part.n]
-            lo, hi = e.heights(epsilon)
-            lo = max(lo, 0.0)
-            if hi <= lo:
-                continue
-            d = e.direction
-            c1 = d[0] / d[1]
-            faces.append((q, lo, hi, e.a[0] - e.a[1] * c1 - x_final, c1))  # x = c0 + c1 z
-        self._faces = faces
+        self._faces = faces = _module_faces(part, edges, theta_d, epsilon, x_final)
         self._samples = list(out)
         if not faces:
             self._answer = list(out)
@@ -238,55 +237,16 @@ class UsableHeights:
         return list(self._answer)
 
     def _refined(self) -> list[Intervals]:
-        part, side, refine, motion = self._part, self._side, self._refine, self._motion
+        """The usable heights: the spans the refined angles add (of the candidates
+        :meth:`_refine_candidates` keeps) joined to the samples' runs."""
+        part, side, refine = self._part, self._side, self._refine
         _, jaw, verts = self._tracks
         faces, out, qs = self._faces, list(self._out), self._qs
-        n, nxt, slack, tol = part.n, self._nxt, self._slack, self._tol
+        n, nxt, tol = part.n, self._nxt, self._tol
         lo_f, hi_f, c0, c1 = self._lo_f, self._hi_f, self._c0, self._c1
-        gap, (ez_lo, ez_hi) = self._gap, self._ez
         runs0, clear0 = self._runs0, self._clear0
-        # Between two motion samples a vertex (at distance r from P) moves along an arc of
-        # angle Δθ and the jaw linearly, and the gap side·(c0 + c1 z + X − x) is linear in
-        # the vertex's position (gradient norm √(1 + c1²)) and in the jaw's: at a fraction
-        # s of the interval it differs from (1 − s) g0 + s g1 only by the arc's departure
-        # from its chord, at most the sagitta r (1 − cos(Δθ/2)) = 2 r sin²(Δθ/4).  So the
-        # gap stays >= min(g0, g1) − √(1 + c1²) · sagitta at every refined angle, and only
-        # the intervals where that can be negative are refined (the result is that of
-        # refining everywhere; twice the bound and 1e-12 of the part's scale cover
-        # rounding).  A part edge can only cut a face's heights [lo, hi] where its own
-        # heights reach them, and a vertex's height moves by at most r Δθ over an
-        # interval: edges out of reach of the face's heights are dropped too.
-        r = np.hypot(part.vertices[:, 0], part.vertices[:, 1])
-        dth = np.diff(motion.thetas)
-        sag = 2.0 * r[None, :] * np.sin(0.25 * dth)[:, None] ** 2  # (T − 1, n)
-        reach = (r.max() * dth)[:, None] + slack  # (T − 1, 1)
-        iz_lo = np.minimum(ez_lo[:-1], ez_lo[1:]) - reach  # (T − 1, n): interval, edge
-        iz_hi = np.maximum(ez_hi[:-1], ez_hi[1:]) + reach
+        fi, iq, k = self._refine_candidates()
         vx, vz = verts[..., 0].ravel(), verts[..., 1].ravel()  # (P n,): flat gathers
-        near = (
-            np.minimum(gap[:, :-1], gap[:, 1:])
-            < 2.0 * np.hypot(1.0, c1)[:, None, None] * sag + slack
-        )
-        # inside an interval only the edges with a near end that reach the face's heights
-        near_edge = (
-            (near | near[:, :, nxt])
-            & (iz_hi[None] >= lo_f[:, None, None])
-            & (iz_lo[None] <= hi_f[:, None, None])
-        )
-        # a refined angle can only remove heights of U0 that its edge's heights reach; an
-        # interval and edge whose reach misses U0 adds nothing (U0 less its spans is U0)
-        fi, iq, k = np.nonzero(near_edge)
-        hit = np.zeros(fi.size, dtype=bool)
-        for f, u0 in enumerate(clear0):
-            if u0.empty:
-                continue
-            mine = np.flatnonzero(fi == f)
-            u_lo = np.array([a for a, _ in u0.spans])
-            u_hi = np.array([b for _, b in u0.spans])
-            lo_e, hi_e = iz_lo[iq[mine], k[mine]], iz_hi[iq[mine], k[mine]]
-            first = np.searchsorted(u_hi, lo_e)  # the first of U0's spans ending at or above
-            hit[mine] = (first < u_lo.size) & (u_lo[np.minimum(first, u_lo.size - 1)] <= hi_e)
-        fi, iq, k = fi[hit], iq[hit], k[hit]
         rows = (iq[:, None] * refine + np.arange(1, refine)[None, :]).ravel()
         redges, rface = np.repeat(k, refine - 1), np.repeat(fi, refine - 1)
         ia, ib, jw = rows * n + redges, rows * n + nxt[redges], jaw[rows]
@@ -310,8 +270,90 @@ class UsableHeights:
             out[q] = _clear(float(lo_f[f]), float(hi_f[f]), runs[f]) if refined else clear0[f]
         return out
 
+    def _refine_candidates(self) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]]:
+        """(face, motion interval, part edge) of every refined angle's edge that can add a
+        crossing to a face's heights, by the bounds below."""
+        part, motion = self._part, self._motion
+        nxt, slack, c1 = self._nxt, self._slack, self._c1
+        lo_f, hi_f = self._lo_f, self._hi_f
+        gap, (ez_lo, ez_hi) = self._gap, self._ez
+        clear0 = self._clear0
+        # Between two motion samples a vertex (at distance r from P) moves along an arc of
+        # angle Δθ and the jaw linearly, and the gap side·(c0 + c1 z + X − x) is linear in
+        # the vertex's position (gradient norm √(1 + c1²)) and in the jaw's: at a fraction
+        # s of the interval it differs from (1 − s) g0 + s g1 only by the arc's departure
+        # from its chord, at most the sagitta r (1 − cos(Δθ/2)) = 2 r sin²(Δθ/4).  So the
+        # gap stays >= min(g0, g1) − √(1 + c1²) · sagitta at every refined angle, and only
+        # the intervals where that can be negative are refined (the result is that of
+        # refining everywhere; twice the bound and 1e-12 of the part's scale cover
+        # rounding).  A part edge can only cut a face's heights [lo, hi] where its own
+        # heights reach them, and a vertex's height moves by at most r Δθ over an
+        # interval: edges out of reach of the face's heights are dropped too.
+        r = np.hypot(part.vertices[:, 0], part.vertices[:, 1])
+        dth = np.diff(motion.thetas)
+        sag = 2.0 * r[None, :] * np.sin(0.25 * dth)[:, None] ** 2  # (T − 1, n)
+        reach = (r.max() * dth)[:, None] + slack  # (T − 1, 1)
+        iz_lo = np.minimum(ez_lo[:-1], ez_lo[1:]) - reach  # (T − 1, n): interval, edge
+        iz_hi = np.maximum(ez_hi[:-1], ez_hi[1:]) + reach
+        near = (
+            np.minimum(gap[:, :-1], gap[:, 1:])
+            < 2.0 * np.hypot(1.0, c1)[:, None, None] * sag + slack
+        )
+        # inside an interval only the edges with a near end that reach the face's heights
+        near_edge = (
+            (near | near[:, :, nxt])
+            & (iz_hi[None] >= lo_f[:, None, None])
+            & (iz_lo[None] <= hi_f[:, None, None])
+        )
+        # a refined angle can only remove heights of U0 that its edge's heights reach; an
+        # interval and edge whose reach misses U0 adds nothing (U0 less its spans is U0)
+        fi, iq, k = np.nonzero(near_edge)
+        hit = np.zeros(fi.size, dtype=bool)
+        for f, u0 in enumerate(clear0):
+            if u0.empty:
+                continue
+            mine = np.flatnonzero(fi == f)
+            u_lo = np.array([a for a, _ in u0.spans])
+            u_hi = np.array([b for _, b in u0.spans])
+            lo_e, hi_e = iz_lo[iq[mine], k[mine]], iz_hi[iq[mine], k[mine]]
+            first = np.searchsorted(u_hi, lo_e)  # the first of U0's spans ending at or above
+            hit[mine] = (first < u_lo.size) & (u_lo[np.minimum(first, u_lo.size - 1)] <= hi_e)
+        return fi[hit], iq[hit], k[hit]
 
-def _edge_spans(face, za, zb, g0, g1, lo_f, hi_f):
+
+# a face: (index in the answer, lowest height, highest, c0, c1), its x = c0 + c1 z
+_Face = tuple[int, float, float, float, float]
+
+
+def _module_faces(
+    part: Part, edges: Sequence[int], theta_d: float, epsilon: float, x_final: float
+) -> list[_Face]:
+    """The faces of flush modules on ``edges`` at θ_d (ε from their vertices, above the
+    table) in the frame of the jaw whose final position is ``x_final``; an edge without
+    such heights has none."""
+    faces = []
+    table = edges_at(part, theta_d)
+    for q, edge in enumerate(edges):
+        e = table[edge % part.n]
+        lo, hi = e.heights(epsilon)
+        lo = max(lo, 0.0)
+        if hi <= lo:
+            continue
+        d = e.direction
+        c1 = d[0] / d[1]
+        faces.append((q, lo, hi, e.a[0] - e.a[1] * c1 - x_final, c1))  # x = c0 + c1 z
+    return faces
+
+
+def _edge_spans(
+    face: NDArray[np.intp],
+    za: NDArray[np.float64],
+    zb: NDArray[np.float64],
+    g0: NDArray[np.float64],
+    g1: NDArray[np.float64],
+    lo_f: NDArray[np.float64],
+    hi_f: NDArray[np.float64],
+) -> _Spans:
     """The heights along part edges (from height za to zb) where the gap, linear from g0
     to g1, is negative; only the spans that meet their face's heights (lo_f, hi_f)."""
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -323,7 +365,9 @@ def _edge_spans(face, za, zb, g0, g1, lo_f, hi_f):
     return face[keep], starts[keep], ends[keep]
 
 
-def _runs_all(count: int, face, starts, ends) -> list[tuple[np.ndarray, np.ndarray]]:
+def _runs_all(
+    count: int, face: NDArray[np.intp], starts: NDArray[np.float64], ends: NDArray[np.float64]
+) -> list[_Runs]:
     """:func:`_runs` of each face f in range(count), of the spans with ``face == f``."""
     order = np.lexsort((starts, face))  # by face, then by start
     face, starts, ends = face[order], starts[order], ends[order]
@@ -334,7 +378,7 @@ def _runs_all(count: int, face, starts, ends) -> list[tuple[np.ndarray, np.ndarr
     ]
 
 
-def _runs(starts, ends) -> tuple[np.ndarray, np.ndarray]:
+def _runs(starts: NDArray[np.float64], ends: NDArray[np.float64]) -> _Runs:
     """The union of the spans [starts, ends] (starts ascending) as disjoint runs, in order
     (spans that touch are one run); the runs' ends are the spans' own values."""
     if starts.size == 0:
@@ -346,12 +390,18 @@ def _runs(starts, ends) -> tuple[np.ndarray, np.ndarray]:
     return starts[new_run], ends[last]
 
 
-def _clear(lo: float, hi: float, runs: tuple[np.ndarray, np.ndarray]) -> Intervals:
+def _clear(lo: float, hi: float, runs: _Runs) -> Intervals:
     """[lo, hi] less the union of the ``runs`` (see :func:`_runs`)."""
     return Intervals.of((lo, hi)).subtract(Intervals.from_spans(zip(*runs, strict=True)))
 
 
-def vertex_tracks(part: Part, motion: JawMotion, side: int, refine: int = REFINE, vertices=None):
+def vertex_tracks(
+    part: Part,
+    motion: JawMotion,
+    side: int,
+    refine: int = REFINE,
+    vertices: NDArray[np.float64] | None = None,
+) -> Tracks:
     """The part's vertices and the jaw's position on a grid ``refine`` times finer than the
     motion's samples (the jaw interpolated linearly between samples).
 
@@ -381,7 +431,7 @@ def candidate_segments(
     x_final_left: float | None,
     x_final_right: float | None,
     min_height: float = 0.0,
-    vertices=None,
+    vertices: NDArray[np.float64] | None = None,
 ) -> list[CandidateSegment]:
     """Every candidate segment of both jaws (of one, when the other's final position is
     None), ordered by jaw and height.  ``vertices``: see :func:`vertex_tracks`."""
@@ -409,8 +459,8 @@ class JawCandidates:
         side: int,
         x_final: float,
         min_height: float = 0.0,
-        vertices=None,
-    ):
+        vertices: NDArray[np.float64] | None = None,
+    ) -> None:
         self._part, self._theta_d, self._side = part, theta_d, side
         self._min_height = min_height
         tracks = vertex_tracks(part, motion, side, vertices=vertices)

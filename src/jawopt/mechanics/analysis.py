@@ -1,4 +1,4 @@
-"""Toppling analysis of an instance: every tip-edge pair, with reasons (MODEL.md §4)."""
+"""Toppling analysis of an instance: every tip-edge pair, with reasons (docs/model.md §4)."""
 
 from __future__ import annotations
 
@@ -65,7 +65,7 @@ class ToppleReport:
                     "the apex lies inside the Thales circle over the support edge "
                     f"((x−½)² + z² − ¼ = {thales:.4g} < 0 in units of the edge): the apex angle "
                     "exceeds 90°, so the toppling moment cannot be produced at θ = 0 for any "
-                    "friction or ε (MODEL.md §8)"
+                    "friction or ε (docs/model.md §8)"
                 )
         if self.theta_d > self.theta_t and self.theta_t >= self.theta_max:
             return (
@@ -89,7 +89,7 @@ class ToppleReport:
 
 def thales_value(part: Part) -> float:
     """(x₃ − ½)² + z₃² − ¼ for the apex of a placed triangle, support edge scaled to unit:
-    negative when the apex is inside the Thales circle over the support edge (MODEL §8)."""
+    negative when the apex is inside the Thales circle over the support edge (docs/model.md §8)."""
     length = float(part.vertices[1][0])
     x3, z3 = part.vertices[2] / length
     return float((x3 - 0.5) ** 2 + z3**2 - 0.25)

@@ -12,7 +12,7 @@ form by Carathéodory: b is in the cone of the columns iff it is in the cone of 
 linearly independent ones (d = 3 here, or 4 for normalised wedge problems), found by
 Cramer's rule over every d-subset.  The determinants of those subsets, as functions of
 a tip's height, are what :func:`subset_critical_values` turns into the exact breakpoints
-of the geometric functions (MODEL.md §4.2: Mason's critical-polygon construction in
+of the geometric functions (docs/model.md §4.2: Mason's critical-polygon construction in
 algebraic form — the projection of a critical-polygon vertex along the toppling cone
 edge onto e_j is a root of one of these determinants).
 """
@@ -22,6 +22,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
+from typing import TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -45,6 +46,8 @@ _DET_TOL = 1e-12
 # how far outside the normalised cone a separating direction must put b before a test
 # that uses one (see force_margin) decides without in_cone, whose tolerance band is ~1e-9
 SEPARATION_ROOM = 1e-3
+
+_R = TypeVar("_R")
 
 
 def tangent(n: ArrayLike) -> NDArray[np.float64]:
@@ -110,20 +113,25 @@ def det(m: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.linalg.det(m)
 
 
-def _cached_up_to(limit: int):
+def _cached_up_to(
+    limit: int,
+) -> Callable[[Callable[[int, int], _R]], Callable[[int, int], _R]]:
     """Memoise a plan builder f(k, d) for k <= ``limit`` only: the plans of the default
     design options (at most 27 columns) are kept for the process's life (a kept solver
     process serves many requests), larger ones — options asking for many modules give
     C(k, 4) growing as k⁴ — are built for the call and freed with it."""
 
-    def wrap(build):
+    def wrap(build: Callable[[int, int], _R]) -> Callable[[int, int], _R]:
         cached = functools.cache(build)
 
         @functools.wraps(build)
-        def plan(k: int, d: int):
+        def plan(k: int, d: int) -> _R:
             return cached(k, d) if k <= limit else build(k, d)
 
-        plan.cache_info, plan.cache_clear = cached.cache_info, cached.cache_clear
+        plan.cache_info, plan.cache_clear = (  # type: ignore[attr-defined]
+            cached.cache_info,
+            cached.cache_clear,
+        )
         return plan
 
     return wrap
@@ -332,7 +340,9 @@ def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDAr
     return ok
 
 
-def _in_face_cone(g, b, size: int, tol: float) -> NDArray[np.bool_]:
+def _in_face_cone(
+    g: NDArray[np.float64], b: NDArray[np.float64], size: int, tol: float
+) -> NDArray[np.bool_]:
     """Whether b is a non-negative combination of some ``size`` linearly independent
     columns (least squares on every face at once, normal equations by Cramer's rule)."""
     idx = _subsets(g.shape[2], size)

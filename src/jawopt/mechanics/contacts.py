@@ -1,4 +1,4 @@
-"""Where the tips touch the rotated part, and how the part moves (MODEL.md §2–3, K1, K2).
+"""Where the tips touch the rotated part, and how the part moves (docs/model.md §2–3, K1, K2).
 
 All functions take the part *placed* in the world frame at θ = 0 (pivot P = vertex 0 at
 the origin, support edge = edge 0 along +x; see :meth:`jawopt.Instance.canonical`) and
@@ -143,7 +143,9 @@ def twist_two_tips(k_a: float, k_ap: float, v_l: float = 1.0, v_r: float = 1.0) 
     return Twist((v_l * k_a + v_r * k_ap) / den, (v_l + v_r) / den)
 
 
-def tip_slip(x_tip: float | NDArray[np.float64], t_z: float, omega: float = 1.0):
+def tip_slip(
+    x_tip: float | NDArray[np.float64], t_z: float, omega: float = 1.0
+) -> np.float64 | NDArray[np.float64]:
     """Sign of the part's velocity relative to a tip's jaw along the contact tangent t.
 
     With the contact maintained, the relative velocity lies along t and its vertical

@@ -1,4 +1,4 @@
-"""Feasible tip heights of a tip-edge pair over the whole motion (MODEL.md §4.2–4.4).
+"""Feasible tip heights of a tip-edge pair over the whole motion (docs/model.md §4.2–4.4).
 
 For the pushing tip A′ on left edge e_i and the toppling tip A on right edge e_j, and a
 desired rotation θ_d, find the heights (z_A′, z_A) at which closing the gripper pushes the
@@ -20,14 +20,14 @@ The conditions, in order (the first that fails is the diagnosis; each is a phase
    for every sampled μ_t (at μ_s,max), outside the wedge set and outside the pinch set (at
    μ_s,max, μ_t,max).
 
-Friction (MODEL.md §4.3): H is non-decreasing in μ_s (so μ_s,max), but not monotone in
+Friction (docs/model.md §4.3): H is non-decreasing in μ_s (so μ_s,max), but not monotone in
 μ_t, so the rolling set is intersected over ``mu_t_samples`` values spread over
 [μ_t,min, μ_t,max]; the wedge and pinch sets only grow with the cones, so their worst case
 is (μ_s,max, μ_t,max); premature rolling is worst at μ_t,min and jamming at μ_t,max, both
 covered by the samples; θ_f is taken at the friction corner that maximises it and the next
 rest window at the corner that minimises it.
 
-Sampling (MODEL.md §4.4): θ on a grid of ``theta_step`` plus 0, θ_t and θ_end, with a
+Sampling (docs/model.md §4.4): θ on a grid of ``theta_step`` plus 0, θ_t and θ_end, with a
 batched zoom (two rounds of 12 angles) around the angle that binds each end of the
 feasible set; z_A′ on ``z_ap_samples`` heights spread over its candidate range.
 """
@@ -35,8 +35,10 @@ feasible set; z_A′ on ``z_ap_samples`` heights spread over its candidate range
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from jawopt.errors import InvalidArgumentError
 from jawopt.mechanics._checks import edge_index, finite, friction, height, non_negative
@@ -68,7 +70,16 @@ __all__ = [
 ]
 
 
-def check_problem(part, i, j, theta_d, epsilon, mu_s_max, mu_t_min, mu_t_max) -> None:
+def check_problem(
+    part: object,
+    i: object,
+    j: object,
+    theta_d: object,
+    epsilon: object,
+    mu_s_max: object,
+    mu_t_min: object,
+    mu_t_max: object,
+) -> None:
     """Raise :class:`~jawopt.errors.InvalidArgumentError` unless the arguments describe a
     toppling problem: :func:`check_tips` and a finite 0 < θ_d < π."""
     check_tips(part, i, j, epsilon, mu_s_max, mu_t_min, mu_t_max)
@@ -81,7 +92,15 @@ def check_problem(part, i, j, theta_d, epsilon, mu_s_max, mu_t_min, mu_t_max) ->
         )
 
 
-def check_tips(part, i, j, epsilon, mu_s_max, mu_t_min, mu_t_max) -> None:
+def check_tips(
+    part: object,
+    i: object,
+    j: object,
+    epsilon: object,
+    mu_s_max: object,
+    mu_t_min: object,
+    mu_t_max: object,
+) -> None:
     """Raise :class:`~jawopt.errors.InvalidArgumentError` unless the arguments describe a
     tip pair: a placed Part, two different edge indices, non-negative finite ε and
     friction with μ_t,min <= μ_t,max (for the callers without a rotation)."""
@@ -145,7 +164,7 @@ def feasible_tip_heights(
 
 def feasible_tip_heights_many(
     part: Part,
-    tips,
+    tips: Iterable[tuple[int, int]],
     theta_d: float,
     *,
     epsilon: float = 0.0,
@@ -213,7 +232,7 @@ def feasible_sets_at(
     part: Part,
     i: int,
     j: int,
-    thetas,
+    thetas: ArrayLike,
     z_ap: float,
     *,
     epsilon: float = 0.0,

@@ -1,4 +1,4 @@
-"""The geometric functions of toppling, in closed form (MODEL.md §4.2, fast path).
+"""The geometric functions of toppling, in closed form (docs/model.md §4.2, fast path).
 
 For a tip pair (A′ on left edge e_i at height z_A′, A on right edge e_j) at rotation θ:
 
@@ -22,10 +22,11 @@ The LP reference in :mod:`jawopt.mechanics.modes` must agree (tested on random p
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from jawopt.errors import InvalidArgumentError
 from jawopt.mechanics._checks import angle, edge_index, finite_array, friction, height, non_negative
@@ -81,7 +82,7 @@ class TipPair:
     v_l: float = 1.0
     v_r: float = 1.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not isinstance(self.part, Part):
             raise InvalidArgumentError(
                 f"TipPair.part: expected a jawopt Part (placed), got {type(self.part).__name__}; "
@@ -136,7 +137,9 @@ class _Frames:
     mu_t: NDArray[np.float64]
 
 
-def _rotate(p: NDArray[np.float64], c: NDArray[np.float64], s: NDArray[np.float64]):
+def _rotate(
+    p: NDArray[np.float64], c: NDArray[np.float64], s: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """Rows of points (N, 2), each rotated by its own angle (cosines c, sines s)."""
     return np.column_stack([c * p[:, 0] - s * p[:, 1], s * p[:, 0] + c * p[:, 1]])
 
@@ -153,7 +156,7 @@ class _Setups:
     mu_t: NDArray[np.float64]
 
 
-def _setups(pairs, count: int) -> _Setups | None:
+def _setups(pairs: object, count: int) -> _Setups | None:
     """The per-row set-ups, checked: one TipPair per row, all on the same part with the
     same jaw speeds (None when there are no rows)."""
     pairs = list(pairs) if isinstance(pairs, list | tuple) else pairs
@@ -165,7 +168,7 @@ def _setups(pairs, count: int) -> _Setups | None:
     if count == 0:
         return None
     proto = pairs[0]
-    seen = {}
+    seen: dict[int, TipPair] = {}
     for p in pairs:
         if id(p) in seen:
             continue
@@ -194,7 +197,7 @@ def _setups(pairs, count: int) -> _Setups | None:
     )
 
 
-def _frames(st: _Setups, thetas: NDArray[np.float64], z_ap) -> _Frames:
+def _frames(st: _Setups, thetas: NDArray[np.float64], z_ap: ArrayLike) -> _Frames:
     """The tip frames at each row's angle (vectorised); ``z_ap`` is one height or one per
     angle."""
     part = st.proto.part
@@ -254,7 +257,9 @@ def _frames(st: _Setups, thetas: NDArray[np.float64], z_ap) -> _Frames:
     )
 
 
-def _row_frames(pairs, thetas, z_ap):
+def _row_frames(
+    pairs: object, thetas: ArrayLike, z_ap: ArrayLike
+) -> tuple[NDArray[np.float64], TipPair | None, _Frames | None]:
     """(angles, the first set-up, frames) of a call with a set-up per row, checked; the
     set-up and frames are None when there are no rows."""
     thetas = np.atleast_1d(finite_array(thetas, "theta"))
@@ -268,7 +273,9 @@ def _row_frames(pairs, thetas, z_ap):
 _KEPT = ("where", "p_ap", "n_i", "n_j", "sigma_ap", "k_ap", "com_x", "u", "p0")
 
 
-def _gens(n: NDArray[np.float64], mu: NDArray[np.float64], sigma: NDArray[np.float64]):
+def _gens(
+    n: NDArray[np.float64], mu: NDArray[np.float64], sigma: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Two cone generators per row (friction ``mu`` per row): both the sliding edge
     n − σμt when σ = ±1, the two cone edges n ∓ μt when sticking (σ = 0).  (N, 2) each."""
     t = tangent(n)
@@ -277,7 +284,17 @@ def _gens(n: NDArray[np.float64], mu: NDArray[np.float64], sigma: NDArray[np.flo
     return n - mu[:, None] * s1 * t, n - mu[:, None] * s2 * t
 
 
-def _columns(pair: TipPair, f: _Frames, v, z, sig_p, sig_a, sig_ap, *, table: bool = True):
+def _columns(
+    pair: TipPair,
+    f: _Frames,
+    v: NDArray[np.intp],
+    z: NDArray[np.float64],
+    sig_p: NDArray[np.float64],
+    sig_a: NDArray[np.float64],
+    sig_ap: NDArray[np.float64],
+    *,
+    table: bool = True,
+) -> NDArray[np.float64]:
     """(N, 3, 6) wrench columns (P, A′, A, two each) at frames v and heights z; without the
     table, (N, 3, 4)."""
     sc = pair.scale
@@ -291,7 +308,9 @@ def _columns(pair: TipPair, f: _Frames, v, z, sig_p, sig_a, sig_ap, *, table: bo
     return np.stack(blocks, axis=-1)
 
 
-def _rolling_signs(pair: TipPair, f: _Frames, v, z):
+def _rolling_signs(
+    pair: TipPair, f: _Frames, v: NDArray[np.intp], z: NDArray[np.float64]
+) -> tuple[NDArray[np.bool_], NDArray[np.float64], NDArray[np.float64]]:
     """(ω > 0, σ_P, σ_A) at frames v and heights z (K1, K2)."""
     p = f.p0[v] + z[:, None] * f.u[v]
     n = f.n_j[v]
@@ -304,7 +323,7 @@ def _rolling_signs(pair: TipPair, f: _Frames, v, z):
     return omega_pos, sig_p, sig_a
 
 
-def _gravity_b(pair: TipPair, f: _Frames, v) -> NDArray[np.float64]:
+def _gravity_b(pair: TipPair, f: _Frames, v: NDArray[np.intp]) -> NDArray[np.float64]:
     # minus the gravity wrench: gravity (0, -1) at the COM has wrench (0, -1, -c_x / L)
     b = np.zeros((len(v), 3))
     b[:, 1] = 1.0
@@ -333,14 +352,21 @@ def _sample_heights(f: _Frames, degree: int) -> tuple[NDArray[np.intp], NDArray[
     return v, z
 
 
-def _sample_columns(f: _Frames, degree: int, build) -> tuple[NDArray[np.float64], NDArray]:
+def _sample_columns(
+    f: _Frames,
+    degree: int,
+    build: Callable[[NDArray[np.intp], NDArray[np.float64]], NDArray[np.float64]],
+) -> NDArray[np.float64]:
     """Columns of every frame at degree + 1 heights from lo to hi: (V, P, d, k)."""
     cols = build(*_sample_heights(f, degree))
     return cols.reshape(f.count, degree + 1, *cols.shape[1:])
 
 
 def _assemble(
-    count_total: int, f: _Frames, cuts: NDArray[np.float64], predicate
+    count_total: int,
+    f: _Frames,
+    cuts: NDArray[np.float64],
+    predicate: Callable[[NDArray[np.intp], NDArray[np.float64]], ArrayLike],
 ) -> list[Intervals]:
     """Per angle, the set {z in [lo, hi] : predicate}, testing each cell between cuts once
     (and each distinct cut itself); all angles' cells in one call of the predicate."""
@@ -385,13 +411,15 @@ def _assemble(
 _SLIDING = [0, 2, 3, 4]  # one column for P, both for A′ (it may stick), one for A
 
 
-def rolling_sets(pair: TipPair, thetas, z_ap: float) -> list[Intervals]:
+def rolling_sets(pair: TipPair, thetas: ArrayLike, z_ap: float) -> list[Intervals]:
     """:func:`rolling_set` at many angles at once (one batched evaluation)."""
     thetas = np.atleast_1d(finite_array(thetas, "theta"))
     return rolling_sets_rows([pair] * len(thetas), thetas, z_ap)
 
 
-def rolling_sets_rows(pairs, thetas, z_ap) -> list[Intervals]:
+def rolling_sets_rows(
+    pairs: Sequence[TipPair], thetas: ArrayLike, z_ap: ArrayLike
+) -> list[Intervals]:
     """Row k: :func:`rolling_set` of ``pairs[k]`` at ``thetas[k]`` and ``z_ap`` (one height,
     or one per row), all rows in one batched evaluation.
 
@@ -400,7 +428,7 @@ def rolling_sets_rows(pairs, thetas, z_ap) -> list[Intervals]:
     friction of a stage at once.  Each row's answer is the one a call for it alone gives.
     """
     thetas, pair, f = _row_frames(pairs, thetas, z_ap)
-    if f is None:
+    if pair is None or f is None:  # no rows (both None together)
         return []
     if f.count == 0:
         return [Intervals() for _ in thetas]
@@ -408,7 +436,8 @@ def rolling_sets_rows(pairs, thetas, z_ap) -> list[Intervals]:
     # block m of the rows is sign pair m for every frame
     count = f.count
     signs = np.array([(sp, sa) for sp in (-1.0, 1.0) for sa in (-1.0, 1.0)])
-    v, z = (np.tile(a, len(signs)) for a in _sample_heights(f, 1))  # two heights a frame
+    v1, z1 = _sample_heights(f, 1)  # two heights a frame
+    v, z = np.tile(v1, len(signs)), np.tile(z1, len(signs))
     sp, sa = (np.repeat(signs[:, m], 2 * count) for m in (0, 1))
     cols = _columns(pair, f, v, z, sp, sa, f.sigma_ap[v])[:, :, _SLIDING]
     roots = critical_values(
@@ -419,7 +448,7 @@ def rolling_sets_rows(pairs, thetas, z_ap) -> list[Intervals]:
     ).reshape(len(signs), count, -1)
     cuts = [_breakpoints(pair, f), *roots]
 
-    def predicate(v, z):
+    def predicate(v: NDArray[np.intp], z: NDArray[np.float64]) -> NDArray[np.bool_]:
         omega_pos, sig_p, sig_a = _rolling_signs(pair, f, v, z)
         cols = _columns(pair, f, v, z, sig_p, sig_a, f.sigma_ap[v])
         b = _gravity_b(pair, f, v)
@@ -434,7 +463,7 @@ def rolling_sets_rows(pairs, thetas, z_ap) -> list[Intervals]:
     return _assemble(len(thetas), f, np.concatenate(cuts, axis=1), predicate)
 
 
-def _within(f: _Frames, within) -> _Frames:
+def _within(f: _Frames, within: tuple[ArrayLike, ArrayLike]) -> _Frames:
     """The frames with each one's height range [lo, hi] clipped to within[0][k], within[1][k]
     (per angle, for all angles given); frames left empty are dropped."""
     lo = np.maximum(f.lo, np.asarray(within[0], dtype=float)[f.where])
@@ -442,7 +471,12 @@ def _within(f: _Frames, within) -> _Frames:
     return _take(f, lo <= hi, lo, hi)
 
 
-def _take(f: _Frames, keep: NDArray[np.bool_], lo=None, hi=None) -> _Frames:
+def _take(
+    f: _Frames,
+    keep: NDArray[np.bool_],
+    lo: NDArray[np.float64] | None = None,
+    hi: NDArray[np.float64] | None = None,
+) -> _Frames:
     """The frames where ``keep`` holds, with height ranges ``lo``, ``hi`` (default: their
     own)."""
     keep = np.flatnonzero(keep)
@@ -453,7 +487,7 @@ def _take(f: _Frames, keep: NDArray[np.bool_], lo=None, hi=None) -> _Frames:
     )
 
 
-def _cone_edges(n, mu) -> NDArray[np.float64]:
+def _cone_edges(n: NDArray[np.float64], mu: NDArray[np.float64]) -> NDArray[np.float64]:
     """(V, 2, 2): the two edges of each frame's friction cone (normal n, friction mu)."""
     return np.stack(_gens(n, mu, np.zeros(len(n))), axis=1)
 
@@ -488,9 +522,16 @@ def _forces_cannot_pinch(pair: TipPair, f: _Frames) -> NDArray[np.bool_]:
     return c > SEPARATION_ROOM * np.hypot(1.0, f.com_x / pair.scale)
 
 
-def _full_cone_sets(pairs, thetas, z_ap, *, wedge: bool, within=None) -> list[Intervals]:
+def _full_cone_sets(
+    pairs: Sequence[TipPair],
+    thetas: ArrayLike,
+    z_ap: ArrayLike,
+    *,
+    wedge: bool,
+    within: tuple[ArrayLike, ArrayLike] | None = None,
+) -> list[Intervals]:
     thetas, pair, f = _row_frames(pairs, thetas, z_ap)
-    if f is None:
+    if pair is None or f is None:  # no rows (both None together)
         return []
     if within is not None:
         f = _within(f, within)
@@ -499,7 +540,7 @@ def _full_cone_sets(pairs, thetas, z_ap, *, wedge: bool, within=None) -> list[In
     if f.count == 0:
         return [Intervals() for _ in thetas]
 
-    def build(v, z):
+    def build(v: NDArray[np.intp], z: NDArray[np.float64]) -> NDArray[np.float64]:
         zero = np.zeros(len(v))
         cols = _columns(pair, f, v, z, zero, zero, zero, table=wedge)
         if not wedge:
@@ -510,7 +551,7 @@ def _full_cone_sets(pairs, thetas, z_ap, *, wedge: bool, within=None) -> list[In
 
     every = np.arange(f.count)
 
-    def rhs(v):
+    def rhs(v: NDArray[np.intp]) -> NDArray[np.float64]:
         if wedge:
             b4 = np.zeros((len(v), 4))
             b4[:, 3] = 1.0
@@ -521,7 +562,12 @@ def _full_cone_sets(pairs, thetas, z_ap, *, wedge: bool, within=None) -> list[In
     return _assemble(len(thetas), f, cuts, lambda v, z: in_cone(rhs(v), build(v, z)))
 
 
-def wedge_sets(pair: TipPair, thetas, z_ap, within=None) -> list[Intervals]:
+def wedge_sets(
+    pair: TipPair,
+    thetas: ArrayLike,
+    z_ap: ArrayLike,
+    within: tuple[ArrayLike, ArrayLike] | None = None,
+) -> list[Intervals]:
     """:func:`wedge_set` at many angles at once; with ``within`` = (lo, hi), one bound
     each per angle, only the heights between them are decided (the rest count as no
     wedge) — the caller needs the set only where rolling is possible."""
@@ -529,24 +575,39 @@ def wedge_sets(pair: TipPair, thetas, z_ap, within=None) -> list[Intervals]:
     return wedge_sets_rows([pair] * len(thetas), thetas, z_ap, within)
 
 
-def wedge_sets_rows(pairs, thetas, z_ap, within=None) -> list[Intervals]:
+def wedge_sets_rows(
+    pairs: Sequence[TipPair],
+    thetas: ArrayLike,
+    z_ap: ArrayLike,
+    within: tuple[ArrayLike, ArrayLike] | None = None,
+) -> list[Intervals]:
     """:func:`wedge_sets` with a set-up per row (as :func:`rolling_sets_rows`)."""
     return _full_cone_sets(pairs, thetas, z_ap, wedge=True, within=within)
 
 
-def pinch_sets(pair: TipPair, thetas, z_ap, within=None) -> list[Intervals]:
+def pinch_sets(
+    pair: TipPair,
+    thetas: ArrayLike,
+    z_ap: ArrayLike,
+    within: tuple[ArrayLike, ArrayLike] | None = None,
+) -> list[Intervals]:
     """:func:`pinch_set` at many angles at once (``within`` as for :func:`wedge_sets`)."""
     thetas = np.atleast_1d(finite_array(thetas, "theta"))
     return pinch_sets_rows([pair] * len(thetas), thetas, z_ap, within)
 
 
-def pinch_sets_rows(pairs, thetas, z_ap, within=None) -> list[Intervals]:
+def pinch_sets_rows(
+    pairs: Sequence[TipPair],
+    thetas: ArrayLike,
+    z_ap: ArrayLike,
+    within: tuple[ArrayLike, ArrayLike] | None = None,
+) -> list[Intervals]:
     """:func:`pinch_sets` with a set-up per row (as :func:`rolling_sets_rows`)."""
     return _full_cone_sets(pairs, thetas, z_ap, wedge=False, within=within)
 
 
 def rolling_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
-    """Heights z_A on e_j at which the rolling mode is possible (MODEL.md §4.1).
+    """Heights z_A on e_j at which the rolling mode is possible (docs/model.md §4.1).
 
     The whole edge is considered (no ε clearance); empty when A′ is not on e_i at z_A′.
     """
@@ -555,7 +616,7 @@ def rolling_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
 
 
 def wedge_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
-    """Heights z_A on e_j at which a wedge (stall) exists (MODEL.md §4.1).
+    """Heights z_A on e_j at which a wedge (stall) exists (docs/model.md §4.1).
 
     Full cones at P, A′ and A, no gravity, N_A >= 1: a non-negative combination of the
     contact wrenches vanishes with A's normal weight 1, i.e. (0, 0, 0, 1) is in the cone
@@ -569,7 +630,7 @@ def wedge_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
 def pinch_set(pair: TipPair, theta: float, z_ap: float) -> Intervals:
     """Heights z_A at which the two tips alone (full cones) can hold the part up.
 
-    The conservative liftoff screen of MODEL.md §4.1: where it is empty, P cannot leave
+    The conservative liftoff screen of docs/model.md §4.1: where it is empty, P cannot leave
     the table in any tip slip state.
     """
     theta, z_ap = angle(theta, "theta"), height(z_ap, pair.scale, "z_ap")

@@ -9,11 +9,14 @@ driven-phase intersection and zoom (:func:`refine`) are built on these.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
-from jawopt.mechanics.backends import BACKENDS
+from jawopt.mechanics.backends import BACKENDS, MechanicsBackend
 from jawopt.mechanics.functions import TipPair
+from jawopt.mechanics.heights import FeasibilityOptions
 from jawopt.mechanics.intervals import Intervals
 from jawopt.mechanics.reasons import Edge, Phase, Reason
 from jawopt.part import Part
@@ -21,7 +24,9 @@ from jawopt.part import Part
 __all__ = ["edge_states", "feasible_sets", "refine", "tip_setups"]
 
 
-def edge_states(part: Part, k: int, thetas, epsilon: float):
+def edge_states(
+    part: Part, k: int, thetas: ArrayLike, epsilon: float
+) -> tuple[NDArray[np.bool_], NDArray[np.float64], NDArray[np.float64]]:
     """Per angle: whether edge k faces the right jaw (n_x < 0 outward), and the lowest
     and highest heights of its part ε from its vertices (lo > hi when the edge is
     shorter than 2ε)."""
@@ -39,7 +44,15 @@ def edge_states(part: Part, k: int, thetas, epsilon: float):
     return facing, np.minimum(z0, z1), np.maximum(z0, z1)
 
 
-def tip_setups(part, tips, mu_s_max, mus):
+# (per tip pair: the worst case; per sampled jaw friction, per tip pair: one for rolling)
+TipSetups = tuple[list[TipPair], list[list[TipPair]]]
+# one entry's feasible z_A set and, when it is empty, why
+SetAndReason = tuple[Intervals, Reason | None]
+
+
+def tip_setups(
+    part: Part, tips: Sequence[tuple[int, int]], mu_s_max: float, mus: Sequence[float]
+) -> TipSetups:
     """The tip set-ups the height sets use: per tip pair the worst case (largest jaw
     friction) for the wedge and pinch sets, and per sampled jaw friction and tip pair one
     for rolling."""
@@ -50,8 +63,18 @@ def tip_setups(part, tips, mu_s_max, mus):
 
 
 def feasible_sets(
-    part, tips, epsilon, mu_s_max, mus, options, thetas, zs, which, groups=None, setups=None
-) -> list[tuple[Intervals, Reason | None]]:
+    part: Part,
+    tips: Sequence[tuple[int, int]],
+    epsilon: float,
+    mu_s_max: float,
+    mus: Sequence[float],
+    options: FeasibilityOptions,
+    thetas: ArrayLike,
+    zs: ArrayLike,
+    which: ArrayLike,
+    groups: Sequence[int] | NDArray[np.intp] | None = None,
+    setups: TipSetups | None = None,
+) -> list[SetAndReason]:
     """The feasible z_A set at each (θ, z_A′) of tip pair ``tips[which[k]]``, and the
     reason when it is empty.
 
@@ -60,21 +83,43 @@ def feasible_sets(
     the wedge and pinch sets, the costly part (their result is that of the edge and
     rolling checks alone, which the caller never reads past the empty one).  ``setups``
     passes :func:`tip_setups`, built once by the caller.
+
+    Two stages: the edge and rolling checks of every entry (:func:`_edge_and_rolling`),
+    then the wedge and pinch sets of those still alive (:func:`_wedge_and_pinch`).
     """
     backend = BACKENDS[options.backend]
-    roll_fn, wedge_fn, pinch_fn = backend.rolling_rows, backend.wedge_rows, backend.pinch_rows
     thetas = np.asarray(thetas, dtype=float)
     zs = np.asarray(zs, dtype=float)
     which = np.asarray(which, dtype=np.intp)
-    count = len(thetas)
     worst, rolls = tip_setups(part, tips, mu_s_max, mus) if setups is None else setups
-    # every sampled jaw friction in one evaluation: the rows once per value
-    flat = roll_fn(
-        [row[q] for row in rolls for q in which], np.tile(thetas, len(mus)), np.tile(zs, len(mus))
-    )
-    rolling = [flat[m * count : (m + 1) * count] for m in range(len(mus))]
     j_of = np.asarray([j for _, j in tips], dtype=np.intp)[which]
-    stage = []  # (set after the edge and rolling checks, reason if empty)
+    stage, todo = _edge_and_rolling(part, epsilon, backend, rolls, thetas, zs, which, j_of, groups)
+    return _wedge_and_pinch(backend, worst, thetas, zs, which, j_of, stage, todo)
+
+
+def _edge_and_rolling(
+    part: Part,
+    epsilon: float,
+    backend: MechanicsBackend,
+    rolls: list[list[TipPair]],
+    thetas: NDArray[np.float64],
+    zs: NDArray[np.float64],
+    which: NDArray[np.intp],
+    j_of: NDArray[np.intp],
+    groups: Sequence[int] | NDArray[np.intp] | None,
+) -> tuple[list[SetAndReason], list[int]]:
+    """The first stage of :func:`feasible_sets`: each entry's set after the edge and
+    rolling checks (and the reason when it is empty), and the entries the wedge and pinch
+    sets are still needed for (non-empty, and not past the end of their group)."""
+    count = len(thetas)
+    # every sampled jaw friction in one evaluation: the rows once per value
+    flat = backend.rolling_rows(
+        [row[q] for row in rolls for q in which],
+        np.tile(thetas, len(rolls)),
+        np.tile(zs, len(rolls)),
+    )
+    rolling = [flat[m * count : (m + 1) * count] for m in range(len(rolls))]
+    stage: list[SetAndReason] = []
     running: dict[int, Intervals] = {}
     dead: set[int] = set()
     todo = []
@@ -83,46 +128,17 @@ def feasible_sets(
         rows = np.flatnonzero(j_of == j)
         facing[rows], e_lo[rows], e_hi[rows] = edge_states(part, int(j), thetas[rows], epsilon)
     for k, th in enumerate(thetas):
-        deg, j = math.degrees(float(th)), int(j_of[k])
-        if not facing[k]:
-            why = Reason.of(
-                Phase.TOPPLING,
-                "stops-facing",
-                Edge(j),
-                f" stops facing the right jaw at θ = {deg:.2f}°",
-                edges=(j,),
-                theta=float(th),
+        stage.append(
+            _edge_and_rolling_entry(
+                float(th),
+                int(j_of[k]),
+                bool(facing[k]),
+                e_lo[k],
+                e_hi[k],
+                [r[k] for r in rolling],
+                zs[k],
             )
-            stage.append((Intervals(), why))
-        elif not e_hi[k] >= max(e_lo[k], 0.0):
-            why = Reason.of(
-                Phase.TOPPLING,
-                "off-edge",
-                Edge(j),
-                f" has no height ε from its vertices at θ = {deg:.2f}°",
-                edges=(j,),
-                theta=float(th),
-            )
-            stage.append((Intervals(), why))
-        else:
-            f = Intervals.of((max(float(e_lo[k]), 0.0), float(e_hi[k])))
-            for sets in rolling:
-                f = f.intersect(sets[k])
-            why = (
-                None
-                if not f.empty
-                else Reason.of(
-                    Phase.TOPPLING,
-                    "no-rolling",
-                    "rolling is impossible on ",
-                    Edge(j),
-                    f" at θ = {deg:.2f}° (z_A′ = {zs[k]:.4g}): H is above the edge",
-                    edges=(j,),
-                    theta=float(th),
-                    heights=(float(zs[k]), float(zs[k])),
-                )
-            )
-            stage.append((f, why))
+        )
         g = -1 if groups is None else int(groups[k])
         if g in dead:
             continue
@@ -132,18 +148,89 @@ def feasible_sets(
             running[g] = running.get(g, Intervals.of((-math.inf, math.inf))).intersect(stage[-1][0])
             if running[g].empty:
                 dead.add(g)
-    wedges, pinches = {}, {}
+    return stage, todo
+
+
+def _edge_and_rolling_entry(
+    th: float,
+    j: int,
+    facing: bool,
+    e_lo: float,
+    e_hi: float,
+    rolling: list[Intervals],
+    z_ap: float,
+) -> SetAndReason:
+    """One entry of :func:`_edge_and_rolling`: the usable part of e_j (``facing`` the
+    right jaw, heights ``e_lo`` to ``e_hi``) in every rolling set, or why it is empty."""
+    deg = math.degrees(th)
+    if not facing:
+        why = Reason.of(
+            Phase.TOPPLING,
+            "stops-facing",
+            Edge(j),
+            f" stops facing the right jaw at θ = {deg:.2f}°",
+            edges=(j,),
+            theta=th,
+        )
+        return Intervals(), why
+    if not e_hi >= max(e_lo, 0.0):
+        why = Reason.of(
+            Phase.TOPPLING,
+            "off-edge",
+            Edge(j),
+            f" has no height ε from its vertices at θ = {deg:.2f}°",
+            edges=(j,),
+            theta=th,
+        )
+        return Intervals(), why
+    f = Intervals.of((max(float(e_lo), 0.0), float(e_hi)))
+    for sets in rolling:
+        f = f.intersect(sets)
+    if not f.empty:
+        return f, None
+    why = Reason.of(
+        Phase.TOPPLING,
+        "no-rolling",
+        "rolling is impossible on ",
+        Edge(j),
+        f" at θ = {deg:.2f}° (z_A′ = {z_ap:.4g}): H is above the edge",
+        edges=(j,),
+        theta=th,
+        heights=(float(z_ap), float(z_ap)),
+    )
+    return f, why
+
+
+def _wedge_and_pinch(
+    backend: MechanicsBackend,
+    worst: list[TipPair],
+    thetas: NDArray[np.float64],
+    zs: NDArray[np.float64],
+    which: NDArray[np.intp],
+    j_of: NDArray[np.intp],
+    stage: list[SetAndReason],
+    todo: list[int],
+) -> list[SetAndReason]:
+    """The second stage of :func:`feasible_sets`: the entries ``todo`` of the first
+    ``stage`` less their wedge sets, then less their pinch sets where something is left
+    (each decided only on the hull of what is left), with the reasons."""
+    wedges: dict[int, Intervals] = {}
+    pinches: dict[int, Intervals] = {}
     if todo:  # decided only where rolling is possible: the hull of each angle's set
         bounds = ([stage[k][0].lo for k in todo], [stage[k][0].hi for k in todo])
         tw = [worst[q] for q in which[todo]]
-        wedges = dict(zip(todo, wedge_fn(tw, thetas[todo], zs[todo], bounds), strict=True))
+        wedges = dict(
+            zip(todo, backend.wedge_rows(tw, thetas[todo], zs[todo], bounds), strict=True)
+        )
         rest = [k for k in todo if not stage[k][0].subtract(wedges[k]).empty]
         if rest:
             left = [stage[k][0].subtract(wedges[k]) for k in rest]
             bounds = ([f.lo for f in left], [f.hi for f in left])
             tp = [worst[q] for q in which[rest]]
-            pinches = dict(zip(rest, pinch_fn(tp, thetas[rest], zs[rest], bounds), strict=True))
-    out = []
+            pinches = dict(
+                zip(rest, backend.pinch_rows(tp, thetas[rest], zs[rest], bounds), strict=True)
+            )
+    out: list[SetAndReason] = []
     for k, (f, why) in enumerate(stage):
         if f.empty or k not in wedges:
             out.append((f, why))
@@ -173,7 +260,16 @@ def feasible_sets(
     return out
 
 
-def refine(zoom, z_aps, qs, feasible_many, points: int = 12, rounds: int = 2):
+def refine(
+    zoom: Mapping[int, tuple[NDArray[np.float64], Sequence[Intervals], Intervals]],
+    z_aps: Sequence[float],
+    qs: Sequence[int],
+    feasible_many: Callable[
+        [NDArray[np.float64], NDArray[np.float64], NDArray[np.intp]], list[SetAndReason]
+    ],
+    points: int = 12,
+    rounds: int = 2,
+) -> dict[int, Intervals]:
     """Zoom in on the angles that bind the ends of each height's running set.
 
     For each end, the sample where it binds (an interior maximum of the lower end, minimum

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["Intervals", "cells_where"]
 
@@ -47,7 +47,9 @@ class Intervals:
         return cls(tuple((a, b) for a, b in merged))
 
     @classmethod
-    def many_from_spans(cls, count: int, sets, lo, hi) -> list[Intervals]:
+    def many_from_spans(
+        cls, count: int, sets: ArrayLike, lo: ArrayLike, hi: ArrayLike
+    ) -> list[Intervals]:
         """``from_spans`` of ``count`` sets at once: span k, (lo[k], hi[k]), belongs to set
         ``sets[k]``.  The same sets as one ``from_spans`` call each with its spans in the
         given order, for many small sets at the cost of one sort.
@@ -63,7 +65,8 @@ class Intervals:
         out = [cls()] * count
         k, total = 0, len(rows)
         while k < total:
-            row, merged = rows[k], []
+            row = rows[k]
+            merged: list[list[float]] = []
             while k < total and rows[k] == row:
                 if merged and a[k] <= merged[-1][1]:
                     merged[-1][1] = max(merged[-1][1], b[k])
@@ -132,7 +135,7 @@ class Intervals:
         """The longest span, or None."""
         return max(self.spans, key=lambda s: s[1] - s[0]) if self.spans else None
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[tuple[float, float]]:
         return iter(self.spans)
 
     def __len__(self) -> int:

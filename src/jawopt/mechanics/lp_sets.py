@@ -11,8 +11,10 @@ measures.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import cast
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from jawopt.mechanics.contacts import edge_at
 from jawopt.mechanics.functions import TipPair
@@ -43,8 +45,8 @@ def _scan(
         return Intervals()
     zs = np.linspace(lo, hi, samples)
     ok = [test(float(z)) for z in zs]
-    ends = []
-    start = zs[0] if ok[0] else None
+    ends: list[tuple[float, float]] = []
+    start: float | None = zs[0] if ok[0] else None
     for k in range(1, samples):
         if ok[k] == ok[k - 1]:
             continue
@@ -60,14 +62,21 @@ def _scan(
         if ok[k]:
             start = edge
         else:
-            ends.append((start, edge))
+            ends.append((cast(float, start), edge))  # ok[k - 1]: a span is open
             start = None
     if start is not None:
         ends.append((start, float(zs[-1])))
     return Intervals.from_spans(ends)
 
 
-def _lp_set(pair: TipPair, theta: float, z_ap: float, test, samples: int, resolution: float):
+def _lp_set(
+    pair: TipPair,
+    theta: float,
+    z_ap: float,
+    test: Callable[[float], bool],
+    samples: int,
+    resolution: float,
+) -> Intervals:
     """The heights of e_j (at θ) where ``test(z)`` holds, by scanning and bisection."""
     if not _on_edge_i(pair, theta, z_ap):
         return Intervals()
@@ -134,7 +143,7 @@ def lp_pushing_safe_set(
     return s, {"unsafe": Intervals.of((lo, hi)).subtract(s)}
 
 
-def lp_rest_possible(pair: TipPair, thetas, z_ap: float) -> np.ndarray:
+def lp_rest_possible(pair: TipPair, thetas: ArrayLike, z_ap: float) -> NDArray[np.bool_]:
     """The rest LP at each θ (vectorised signature of rest_possible_fast)."""
     return np.array(
         [

@@ -1,4 +1,4 @@
-"""Contact modes as linear programs: the reference model (MODEL.md §4.1).
+"""Contact modes as linear programs: the reference model (docs/model.md §4.1).
 
 Every mode is checked twice, as in the model: a *kinematics* LP in the part twist
 ξ = (v_x, v_z, ω) (velocity of the point at the pivot P, and the angular velocity) with a
@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import clarabel
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
 
 from jawopt.errors import SolverError
@@ -89,7 +89,14 @@ class ModeResult:
     forces: dict[str, tuple[float, float]] | None = None
 
 
-def _solve(q, a_eq, b_eq, a_in, b_in, bounds_tau=None):
+def _solve(
+    q: Sequence[float] | NDArray[np.float64],
+    a_eq: ArrayLike,
+    b_eq: ArrayLike,
+    a_in: ArrayLike,
+    b_in: ArrayLike,
+    bounds_tau: object = None,  # unused
+) -> tuple[bool, NDArray[np.float64] | None]:
     """minimise qᵀx s.t. a_eq x = b_eq, a_in x >= b_in (Clarabel)."""
     a_eq = np.atleast_2d(np.asarray(a_eq, float)).reshape(-1, len(q))
     a_in = np.atleast_2d(np.asarray(a_in, float)).reshape(-1, len(q))
@@ -177,9 +184,13 @@ def kinematics_lp(
     a_in.append([0.0, 0.0, 0.0, -1.0])  # τ <= 1
     b_in.append(-1.0)
     ok, x = _solve([0.0, 0.0, 0.0, -1.0], a_eq, b_eq, a_in, b_in)
-    if not ok:
+    if not ok or x is None:  # x is None exactly when not ok
         return -np.inf, None
     return float(x[3]), x[:3]
+
+
+# a constraint row of the forces LP and its right-hand side
+_Row = tuple[NDArray[np.float64], float]
 
 
 def forces_lp(
@@ -198,11 +209,33 @@ def forces_lp(
     Balance: Σ f + (0, −weight) = 0 and Σ r × f + com × (0, −weight) = 0 (gravity only when
     ``com`` is given).  ``normal_at_least`` adds N_c >= value (the wedge's N_A >= 1).
     """
-    k = len(contacts)
-    nv = 2 * k
-    a_eq, b_eq, a_in, b_in = [], [], [], []
-    fx, fz, mz = np.zeros(nv), np.zeros(nv), np.zeros(nv)
+    nv = 2 * len(contacts)
+    eq: list[_Row] = []
+    ineq: list[_Row] = []
     for idx, (c, s) in enumerate(zip(contacts, states, strict=True)):
+        c_eq, c_in = _state_rows(c, s, 2 * idx, nv, normal_at_least)
+        eq += c_eq
+        ineq += c_in
+    fx, fz, mz = _balance_rows(contacts, nv, scale)
+    gx, gz, gm = 0.0, 0.0, 0.0
+    if com is not None:
+        gz = -weight
+        gm = (com[0] * (-weight)) / scale
+    a_eq = [r for r, _ in eq] + [fx, fz, mz]
+    b_eq = [v for _, v in eq] + [-gx, -gz, -gm]
+    ok, x = _solve(np.zeros(nv), a_eq, b_eq, [r for r, _ in ineq], [v for _, v in ineq])
+    if not ok or x is None:  # x is None exactly when not ok
+        return None
+    return {c.name: (float(x[2 * i]), float(x[2 * i + 1])) for i, c in enumerate(contacts)}
+
+
+def _balance_rows(
+    contacts: Sequence[Contact], nv: int, scale: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """The coefficients of the variables (N_c, T_c) in the total force's x and z and in
+    the total moment about P (over ``scale``)."""
+    fx, fz, mz = np.zeros(nv), np.zeros(nv), np.zeros(nv)
+    for idx, c in enumerate(contacts):
         n = np.asarray(c.n, float)
         t = tangent(n)
         rx, rz = c.r
@@ -211,46 +244,43 @@ def forces_lp(
         fx[col_t], fz[col_t] = t
         mz[col_n] = (rx * n[1] - rz * n[0]) / scale
         mz[col_t] = (rx * t[1] - rz * t[0]) / scale
-        row = np.zeros(nv)
-        if s == "separating":
-            for col in (col_n, col_t):
-                r = np.zeros(nv)
-                r[col] = 1.0
-                a_eq.append(r)
-                b_eq.append(0.0)
-            continue
-        row[col_n] = 1.0
-        a_in.append(row)
-        b_in.append(0.0)
-        if s in ("sticking", "full", "maintained"):
-            for sign in (1.0, -1.0):
-                r = np.zeros(nv)
-                r[col_n], r[col_t] = c.mu, -sign
-                a_in.append(r)
-                b_in.append(0.0)
-        elif s in ("sliding+", "sliding-"):
+    return fx, fz, mz
+
+
+def _state_rows(
+    c: Contact, s: str, col_n: int, nv: int, normal_at_least: dict[str, float] | None
+) -> tuple[list[_Row], list[_Row]]:
+    """The equality rows (= rhs) and inequality rows (>= rhs) of one contact's state, its
+    variables (N, T) in columns ``col_n`` and ``col_n + 1``."""
+    col_t = col_n + 1
+    eq: list[_Row] = []
+    ineq: list[_Row] = []
+    if s == "separating":
+        for col in (col_n, col_t):
             r = np.zeros(nv)
-            r[col_t] = 1.0
-            r[col_n] = c.mu if s == "sliding+" else -c.mu
-            a_eq.append(r)
-            b_eq.append(0.0)
-        else:
-            raise ValueError(f"state: expected one of {_STATES}, 'separating' or 'full', got {s!r}")
-        if normal_at_least and c.name in normal_at_least:
+            r[col] = 1.0
+            eq.append((r, 0.0))
+        return eq, ineq
+    row = np.zeros(nv)
+    row[col_n] = 1.0
+    ineq.append((row, 0.0))
+    if s in ("sticking", "full", "maintained"):
+        for sign in (1.0, -1.0):
             r = np.zeros(nv)
-            r[col_n] = 1.0
-            a_in.append(r)
-            b_in.append(normal_at_least[c.name])
-    gx, gz, gm = 0.0, 0.0, 0.0
-    if com is not None:
-        gz = -weight
-        gm = (com[0] * (-weight)) / scale
-    a_eq += [fx, fz, mz]
-    b_eq += [-gx, -gz, -gm]
-    ok, x = _solve(np.zeros(nv), a_eq, b_eq, a_in, b_in)
-    if not ok:
-        return None
-    return {c.name: (float(x[2 * i]), float(x[2 * i + 1])) for i, c in enumerate(contacts)}
+            r[col_n], r[col_t] = c.mu, -sign
+            ineq.append((r, 0.0))
+    elif s in ("sliding+", "sliding-"):
+        r = np.zeros(nv)
+        r[col_t] = 1.0
+        r[col_n] = c.mu if s == "sliding+" else -c.mu
+        eq.append((r, 0.0))
+    else:
+        raise ValueError(f"state: expected one of {_STATES}, 'separating' or 'full', got {s!r}")
+    if normal_at_least and c.name in normal_at_least:
+        r = np.zeros(nv)
+        r[col_n] = 1.0
+        ineq.append((r, normal_at_least[c.name]))
+    return eq, ineq
 
 
 def mode_possible(
@@ -337,7 +367,9 @@ def wedge_mode(contacts: Sequence[Contact], scale: float = 1.0) -> ModeResult:
     return ModeResult("wedge", forces is not None, ("full",) * 3, forces=forces)
 
 
-def pinch_mode(contacts: Sequence[Contact], com, scale: float = 1.0) -> ModeResult:
+def pinch_mode(
+    contacts: Sequence[Contact], com: tuple[float, float], scale: float = 1.0
+) -> ModeResult:
     """The pinch LP on (P, A′, A): P separating, full tip cones, gravity at ``com``."""
     states = ("separating", "full", "full")
     forces = forces_lp(contacts, list(states), com=com, scale=scale)

@@ -1,4 +1,4 @@
-"""Pushing (θ = 0), the end of the driven phase θ_f, and the fall (MODEL.md §3, §4.1).
+"""Pushing (θ = 0), the end of the driven phase θ_f, and the fall (docs/model.md §3, §4.1).
 
 Fast, closed-form counterparts of the LPs in :mod:`jawopt.mechanics.modes`:
 
@@ -12,11 +12,13 @@ Fast, closed-form counterparts of the LPs in :mod:`jawopt.mechanics.modes`:
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from jawopt.errors import InvalidArgumentError
 from jawopt.mechanics._checks import angle, finite, height
@@ -28,10 +30,11 @@ from jawopt.mechanics.cones import (
     tangent,
     wrench,
 )
-from jawopt.mechanics.contacts import edge_at, theta_t
+from jawopt.mechanics.contacts import EdgeAtAngle, edge_at, theta_t
 from jawopt.mechanics.functions import TipPair
 from jawopt.mechanics.intervals import Intervals, cells_where
 from jawopt.mechanics.reasons import Phase, Reason
+from jawopt.part import Part
 
 __all__ = [
     "RestWindows",
@@ -46,8 +49,16 @@ __all__ = [
 
 _UP = np.array([0.0, 1.0])
 
+# e_i at θ = 0 parametrised by height z (point p0 + z u), for pushing_safe_set:
+# (e_i, lowest height (>= 0), highest, u, p0, L = x of v_2, centre of mass)
+_PushFrame = tuple[
+    EdgeAtAngle, float, float, NDArray[np.float64], NDArray[np.float64], float, NDArray[np.float64]
+]
+# the fall's rest test: (pair, angles, z_A′) -> whether the part can rest at each angle
+RestPredicate = Callable[[TipPair, NDArray[np.float64], float], NDArray[np.bool_]]
 
-def _push_frame(pair: TipPair):
+
+def _push_frame(pair: TipPair) -> _PushFrame | None:
     part = pair.part
     ei = edge_at(part, pair.i, 0.0)
     if abs(ei.b[1] - ei.a[1]) <= 1e-12 * ei.length:
@@ -80,98 +91,135 @@ def pushing_safe_set(pair: TipPair) -> tuple[Intervals, dict[str, Intervals]]:
     fr = _push_frame(pair)
     if fr is None:
         return Intervals(), {}
-    ei, lo, hi, u, p0, length, com = fr
-    scale = pair.scale
-    b = np.array([0.0, 1.0, com[0] / scale])
-    v2 = np.array([length, 0.0])
-    slide_right = cone_generators(_UP, pair.mu_s, -1)[0]  # part moves along −t = +x
-    w_v1 = wrench(slide_right, (0.0, 0.0), scale)
-    w_v2 = wrench(slide_right, v2, scale)
-    full_v1 = [wrench(g, (0.0, 0.0), scale) for g in cone_generators(_UP, pair.mu_s, 0)]
-    full_v2 = [wrench(g, v2, scale) for g in cone_generators(_UP, pair.mu_s, 0)]
-    ap_full = cone_generators(ei.normal, pair.mu_t, 0)
-    t_i = tangent(ei.normal)
-
-    def pts(z):
-        return p0 + z[:, None] * u
-
-    def cols(fixed, moving, z):
-        p = pts(z)
-        out = np.empty((len(z), 3, len(fixed) + len(moving)))
-        for c, w in enumerate(fixed):
-            out[:, :, c] = w
-        for c, g in enumerate(moving):
-            out[:, :, len(fixed) + c] = wrench(np.broadcast_to(g, p.shape), p, scale)
-        return out
-
-    def k2(z):
-        p = pts(z)
-        return z + ei.normal[1] / ei.normal[0] * (length - p[:, 0])
-
-    def ap_slip(z):
-        return np.sign((length - pts(z)[:, 0]) / t_i[1])
-
-    sliding_cols = lambda z: cols([w_v1, w_v2], ap_full, z)  # noqa: E731
-    cuts = list(subset_critical_values(sliding_cols, b, lo, hi, 2 if pair.mu_t > 0 else 1))
-    sliding = cells_where(
-        lambda z: in_cone(np.broadcast_to(b, (len(z), 3)), sliding_cols(z)), lo, hi, cuts
-    )
-
-    # premature rolling: breakpoints where k2 = 0 or A′'s slip flips (x_A′ = L)
-    c_n = ei.normal[1] / ei.normal[0]
-    slope = 1 - c_n * u[0]
-    pcuts = []
-    if slope != 0:
-        pcuts.append(-(c_n * (length - p0[0])) / slope)
-    if u[0] != 0:
-        pcuts.append((length - p0[0]) / u[0])
-    for sig in (-1, 1):
-        d = cone_generators(ei.normal, pair.mu_t, sig)
-        for fixed in ([w_v2], full_v2):
-            pcuts += list(
-                subset_critical_values(lambda z, f=fixed, d=d: cols(f, d, z), b, lo, hi, 1)
-            )
-
-    def premature(z):
-        ok = np.zeros(len(z), dtype=bool)
-        kk = k2(z)
-        sg = ap_slip(z)
-        for sig in (-1.0, 0.0, 1.0):
-            for free in (False, True):
-                sel = (sg == sig) & ((kk > 0) == free)
-                if not sel.any():
-                    continue
-                d = cone_generators(ei.normal, pair.mu_t, int(sig))
-                fixed = full_v2 if free else [w_v2]
-                ok[sel] = in_cone(np.broadcast_to(b, (int(sel.sum()), 3)), cols(fixed, d, z[sel]))
-        return ok
-
-    rolling = cells_where(premature, lo, hi, pcuts)
-
-    b4 = np.array([0.0, 0.0, 0.0, 1.0])
-
-    def jam_cols(z):
-        c3 = cols(full_v1 + full_v2, ap_full, z)
-        marker = np.zeros((len(z), 1, c3.shape[2]))
-        marker[:, 0, -len(ap_full) :] = 1.0
-        return np.concatenate([c3, marker], axis=1)
-
-    jamming = Intervals()  # the forces alone mostly show that no height jams
-    table, tips = (np.array(g)[None] for g in (cone_generators(_UP, pair.mu_s, 0), ap_full))
-    if not jam_excluded(table, tips)[0]:
-        jcuts = subset_critical_values(jam_cols, b4, lo, hi, 2 if pair.mu_t > 0 else 1)
-        jamming = cells_where(
-            lambda z: in_cone(np.broadcast_to(b4, (len(z), 4)), jam_cols(z)), lo, hi, jcuts
-        )
+    push = _Push(pair, fr)
+    sliding, rolling, jamming = push.sliding(), push.premature_rolling(), push.jamming()
     safe = sliding.subtract(rolling).subtract(jamming)
     return safe, {
-        "no sliding": Intervals.of((lo, hi)).subtract(sliding),
+        "no sliding": Intervals.of((push.lo, push.hi)).subtract(sliding),
         "premature rolling": rolling,
         "jamming": jamming,
     }
 
 
-def rest_possible_fast(pair: TipPair, thetas: NDArray[np.float64], z_ap) -> NDArray[np.bool_]:
+class _Push:
+    """The push at θ = 0 with A′ on e_i, as a function of A′'s height z: the contacts'
+    wrench columns, and the three sets of heights :func:`pushing_safe_set` checks."""
+
+    def __init__(self, pair: TipPair, frame: _PushFrame) -> None:
+        ei, lo, hi, u, p0, length, com = frame
+        self.pair, self.ei, self.lo, self.hi = pair, ei, lo, hi
+        self.u, self.p0, self.length = u, p0, length
+        self.scale = scale = pair.scale
+        self.b = np.array([0.0, 1.0, com[0] / scale])
+        v2 = np.array([length, 0.0])
+        slide_right = cone_generators(_UP, pair.mu_s, -1)[0]  # part moves along −t = +x
+        self.w_v1 = wrench(slide_right, (0.0, 0.0), scale)
+        self.w_v2 = wrench(slide_right, v2, scale)
+        self.full_v1 = [wrench(g, (0.0, 0.0), scale) for g in cone_generators(_UP, pair.mu_s, 0)]
+        self.full_v2 = [wrench(g, v2, scale) for g in cone_generators(_UP, pair.mu_s, 0)]
+        self.ap_full = cone_generators(ei.normal, pair.mu_t, 0)
+        self.t_i = tangent(ei.normal)
+
+    def pts(self, z: NDArray[np.float64]) -> NDArray[np.float64]:
+        """A′ at each height, (Z, 2)."""
+        return self.p0 + z[:, None] * self.u
+
+    def cols(
+        self,
+        fixed: Sequence[NDArray[np.float64]],
+        moving: Sequence[NDArray[np.float64]],
+        z: NDArray[np.float64],
+    ) -> NDArray[np.float64]:
+        """(Z, 3, columns): the ``fixed`` wrenches, then A′'s forces ``moving`` at each z."""
+        p = self.pts(z)
+        out = np.empty((len(z), 3, len(fixed) + len(moving)))
+        for c, w in enumerate(fixed):
+            out[:, :, c] = w
+        for c, g in enumerate(moving):
+            out[:, :, len(fixed) + c] = wrench(np.broadcast_to(g, p.shape), p, self.scale)
+        return out
+
+    def k2(self, z: NDArray[np.float64]) -> NDArray[np.float64]:
+        p = self.pts(z)
+        return z + self.ei.normal[1] / self.ei.normal[0] * (self.length - p[:, 0])
+
+    def ap_slip(self, z: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.sign((self.length - self.pts(z)[:, 0]) / self.t_i[1])
+
+    def sliding(self) -> Intervals:
+        """The heights at which v_1, v_2 slide right with A′ sticking (gravity balanced)."""
+        pair, b, lo, hi = self.pair, self.b, self.lo, self.hi
+
+        def sliding_cols(z: NDArray[np.float64]) -> NDArray[np.float64]:
+            return self.cols([self.w_v1, self.w_v2], self.ap_full, z)
+
+        cuts = list(subset_critical_values(sliding_cols, b, lo, hi, 2 if pair.mu_t > 0 else 1))
+        return cells_where(
+            lambda z: in_cone(np.broadcast_to(b, (len(z), 3)), sliding_cols(z)), lo, hi, cuts
+        )
+
+    def premature_rolling(self) -> Intervals:
+        """The heights at which the part can roll early, v_1 lifting (see the Notes of
+        :func:`pushing_safe_set`)."""
+        pair, ei, u, p0, length = self.pair, self.ei, self.u, self.p0, self.length
+        b, lo, hi, w_v2, full_v2 = self.b, self.lo, self.hi, self.w_v2, self.full_v2
+        # breakpoints where k2 = 0 or A′'s slip flips (x_A′ = L)
+        c_n = ei.normal[1] / ei.normal[0]
+        slope = 1 - c_n * u[0]
+        pcuts: list[float] = []
+        if slope != 0:
+            pcuts.append(-(c_n * (length - p0[0])) / slope)
+        if u[0] != 0:
+            pcuts.append((length - p0[0]) / u[0])
+        for sig in (-1, 1):
+            d = cone_generators(ei.normal, pair.mu_t, sig)
+            for fixed in ([w_v2], full_v2):
+                pcuts += list(
+                    subset_critical_values(functools.partial(self.cols, fixed, d), b, lo, hi, 1)
+                )
+
+        def premature(z: NDArray[np.float64]) -> NDArray[np.bool_]:
+            ok = np.zeros(len(z), dtype=bool)
+            kk = self.k2(z)
+            sg = self.ap_slip(z)
+            for sig in (-1.0, 0.0, 1.0):
+                for free in (False, True):
+                    sel = (sg == sig) & ((kk > 0) == free)
+                    if not sel.any():
+                        continue
+                    d = cone_generators(ei.normal, pair.mu_t, int(sig))
+                    fixed = full_v2 if free else [w_v2]
+                    ok[sel] = in_cone(
+                        np.broadcast_to(b, (int(sel.sum()), 3)), self.cols(fixed, d, z[sel])
+                    )
+            return ok
+
+        return cells_where(premature, lo, hi, pcuts)
+
+    def jamming(self) -> Intervals:
+        """The heights at which the table and A′ can wedge the part (no gravity)."""
+        pair, lo, hi, ap_full = self.pair, self.lo, self.hi, self.ap_full
+        b4 = np.array([0.0, 0.0, 0.0, 1.0])
+
+        def jam_cols(z: NDArray[np.float64]) -> NDArray[np.float64]:
+            c3 = self.cols(self.full_v1 + self.full_v2, ap_full, z)
+            marker = np.zeros((len(z), 1, c3.shape[2]))
+            marker[:, 0, -len(ap_full) :] = 1.0
+            return np.concatenate([c3, marker], axis=1)
+
+        jamming = Intervals()  # the forces alone mostly show that no height jams
+        table, tips = (np.array(g)[None] for g in (cone_generators(_UP, pair.mu_s, 0), ap_full))
+        if not jam_excluded(table, tips)[0]:
+            jcuts = subset_critical_values(jam_cols, b4, lo, hi, 2 if pair.mu_t > 0 else 1)
+            jamming = cells_where(
+                lambda z: in_cone(np.broadcast_to(b4, (len(z), 4)), jam_cols(z)), lo, hi, jcuts
+            )
+        return jamming
+
+
+def rest_possible_fast(
+    pair: TipPair, thetas: NDArray[np.float64], z_ap: ArrayLike
+) -> NDArray[np.bool_]:
     """Whether the part can rest on P and A′ (full cones, gravity) at each θ, vectorised;
     ``z_ap`` is one height or one per angle."""
     th = np.atleast_1d(np.asarray(thetas, dtype=float))
@@ -180,7 +228,9 @@ def rest_possible_fast(pair: TipPair, thetas: NDArray[np.float64], z_ap) -> NDAr
     )
 
 
-def rest_possible_many(part, i: int, mu_s, mu_t, thetas, z_ap) -> NDArray[np.bool_]:
+def rest_possible_many(
+    part: Part, i: int, mu_s: ArrayLike, mu_t: ArrayLike, thetas: ArrayLike, z_ap: ArrayLike
+) -> NDArray[np.bool_]:
     """:func:`rest_possible_fast` with its own friction values and z_A′ at every entry."""
     th = np.atleast_1d(np.asarray(thetas, dtype=float))
     mu_s, mu_t, z_ap = (
@@ -189,7 +239,7 @@ def rest_possible_many(part, i: int, mu_s, mu_t, thetas, z_ap) -> NDArray[np.boo
     scale = part.scale
     c, s = np.cos(th), np.sin(th)
 
-    def rot(p):
+    def rot(p: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.column_stack([c * p[0] - s * p[1], s * p[0] + c * p[1]])
 
     a = rot(part.vertices[i])
@@ -243,7 +293,12 @@ class RestWindows:
     next_rest: float
 
 
-def _bisect_many(pred, brackets, points: int = 31, tol: float = 1e-13) -> list[float]:
+def _bisect_many(
+    pred: Callable[[NDArray[np.intp], NDArray[np.float64]], ArrayLike],
+    brackets: Sequence[tuple[int, float, float, bool]],
+    points: int = 31,
+    tol: float = 1e-13,
+) -> list[float]:
     """Transitions of a boolean function of (job, θ), for many brackets in lockstep.
 
     ``brackets`` holds (job, a, b, fa): the value is fa at a and not fa at b.  Each round
@@ -273,7 +328,7 @@ def rest_windows(
     z_ap: float,
     theta_hi: float,
     step: float = math.radians(0.25),
-    predicate=None,
+    predicate: RestPredicate | None = None,
 ) -> RestWindows:
     """θ_f and the start of the next rest window on {P, A′}, scanning θ_t .. theta_hi.
 
@@ -290,37 +345,26 @@ def rest_windows(
 
 
 def rest_windows_many(
-    jobs, theta_hi: float, step: float = math.radians(0.25), predicate=None
+    jobs: Sequence[tuple[TipPair, float]],
+    theta_hi: float,
+    step: float = math.radians(0.25),
+    predicate: RestPredicate | None = None,
 ) -> list[RestWindows]:
     """:func:`rest_windows` for many (pair, z_A′) jobs on one part and pushing edge,
     scanned and bisected in lockstep (one predicate call per round for all of them)."""
     if not jobs:
         return []
-    part, i = jobs[0][0].part, jobs[0][0].i
-    tt = theta_t(part)
+    tt = theta_t(jobs[0][0].part)
     if theta_hi <= tt:
         return [RestWindows(tt, tt, math.inf) for _ in jobs]
-    mu_s = np.array([pair.mu_s for pair, _ in jobs])
-    mu_t = np.array([pair.mu_t for pair, _ in jobs])
-    zs = np.array([float(z) for _, z in jobs])
-
-    def pred(idx, th):
-        idx = np.asarray(idx, dtype=np.intp)
-        if predicate is None or predicate is rest_possible_fast:
-            return rest_possible_many(part, i, mu_s[idx], mu_t[idx], th, zs[idx])
-        out = np.zeros(len(idx), dtype=bool)
-        for q in np.unique(idx):
-            sel = idx == q
-            out[sel] = predicate(jobs[q][0], th[sel], float(zs[q]))
-        return out
-
+    pred = _jobs_predicate(jobs, predicate)
     n = max(2, math.ceil((theta_hi - tt) / step) + 1)
     grid = np.linspace(tt, theta_hi, n)
     grid[0] = tt + 1e-12
     ok = pred(np.repeat(np.arange(len(jobs)), n), np.tile(grid, len(jobs))).reshape(len(jobs), n)
     out: list[list[float]] = [[tt, math.inf] for _ in jobs]
     starts: dict[int, int] = {}
-    first = []  # θ_f brackets
+    first: list[tuple[int, float, float, bool]] = []  # θ_f brackets
     for q in range(len(jobs)):
         if not ok[q, 0]:
             starts[q] = 0
@@ -334,7 +378,7 @@ def rest_windows_many(
         first.append((q, grid[k - 1], grid[k], True))
     for (q, *_), x in zip(first, _bisect_many(pred, first), strict=True):
         out[q][0] = x
-    second = []  # next-window brackets
+    second: list[tuple[int, float, float, bool]] = []  # next-window brackets
     for q, k in starts.items():
         on = np.flatnonzero(ok[q, k:]) + k
         on = on[on > k] if ok[q, 0] else on
@@ -350,8 +394,32 @@ def rest_windows_many(
     return [RestWindows(tt, float(a), float(b)) for a, b in out]
 
 
+def _jobs_predicate(
+    jobs: Sequence[tuple[TipPair, float]], predicate: RestPredicate | None
+) -> Callable[[ArrayLike, NDArray[np.float64]], NDArray[np.bool_]]:
+    """The rest test of :func:`rest_windows_many`'s jobs: ``pred(idx, th)`` whether job
+    ``idx[k]`` can rest at angle ``th[k]`` — the closed form in one call for all of them
+    (the default), else ``predicate`` once per job."""
+    part, i = jobs[0][0].part, jobs[0][0].i
+    mu_s = np.array([pair.mu_s for pair, _ in jobs])
+    mu_t = np.array([pair.mu_t for pair, _ in jobs])
+    zs = np.array([float(z) for _, z in jobs])
+
+    def pred(idx: ArrayLike, th: NDArray[np.float64]) -> NDArray[np.bool_]:
+        idx = np.asarray(idx, dtype=np.intp)
+        if predicate is None or predicate is rest_possible_fast:
+            return rest_possible_many(part, i, mu_s[idx], mu_t[idx], th, zs[idx])
+        out = np.zeros(len(idx), dtype=bool)
+        for q in np.unique(idx):
+            sel = idx == q
+            out[sel] = predicate(jobs[q][0], th[sel], float(zs[q]))
+        return out
+
+    return pred
+
+
 def theta_f(pair: TipPair, z_ap: float, theta_hi: float | None = None) -> float:
-    """θ_f for one friction value: where the driven phase really ends (MODEL.md §3).
+    """θ_f for one friction value: where the driven phase really ends (docs/model.md §3).
 
     Never before θ_t (until the centre of mass passes over P the part cannot fall ahead
     of the jaw); ``theta_hi`` (default θ_max) ends the scan for the rest window above θ_t,
@@ -362,7 +430,7 @@ def theta_f(pair: TipPair, z_ap: float, theta_hi: float | None = None) -> float:
 
 
 def final_push(
-    part,
+    part: Part,
     theta_d: float,
     points: NDArray[np.float64],
     normals: NDArray[np.float64],
@@ -372,7 +440,7 @@ def final_push(
     mu_t_max: float,
 ) -> Reason | None:
     """Whether the left jaw's flush faces can push the part along the table at θ_d (the
-    fixturing phase, MODEL.md §3.4); None when they can, otherwise why not.
+    fixturing phase, docs/model.md §3.4); None when they can, otherwise why not.
 
     The part stands on P only (the pivot; nothing else touches the table at θ_d < θ_max)
     and touches the left jaw at ``points`` (both ends of every flush face, inward normals
@@ -402,36 +470,7 @@ def final_push(
             "the left jaw has no flush face to push with",
             theta=theta_d,
         )
-    scale = part.scale
-    c, s = math.cos(theta_d), math.sin(theta_d)
-    com_x = c * part.com[0] - s * part.com[1]
-    b = np.array([[0.0, 1.0, com_x / scale]])
-    t = tangent(normals)
-    zeros = np.zeros((1, 2))
-
-    def face_forces(mu):
-        return [normals - mu * t, normals + mu * t]
-
-    def face_cols(mu):
-        return [wrench(f, points, scale) for f in face_forces(mu)]
-
-    up = np.array([[0.0, 1.0]])
-    table = [up - mu_s_max * tangent(up), up + mu_s_max * tangent(up)]
-    p_cols = [wrench(e, zeros, scale) for e in table]
-    faces = face_cols(mu_t_max)
-    cols = np.concatenate(
-        [
-            np.concatenate([np.concatenate(p_cols, axis=0), np.zeros((2, 1))], axis=1),
-            *(np.concatenate([f, np.ones((len(f), 1))], axis=1) for f in faces),
-        ],
-        axis=0,
-    ).T[None]
-    # the forces alone mostly show that no jam is possible (see jam_excluded)
-    pushing = np.concatenate(face_forces(mu_t_max))
-    if (
-        not jam_excluded(np.concatenate(table)[None], pushing[None])[0]
-        and in_cone(np.array([[0.0, 0.0, 0.0, 1.0]]), cols)[0]
-    ):
+    if _final_push_jams(part, points, normals, mu_s_max, mu_t_max):
         return Reason.of(
             Phase.FINAL_PUSH,
             "jam",
@@ -439,9 +478,7 @@ def final_push(
             theta=theta_d,
             friction=mu_t_max,
         )
-    p_col = wrench(np.array([[-mu_s_max, 1.0]]), zeros, scale)  # (−μ_s N, N) at P
-    cols = np.concatenate([p_col, *face_cols(mu_t_min)], axis=0).T[None]
-    if not in_cone(b, cols)[0]:
+    if not _final_push_slides(part, theta_d, points, normals, mu_s_max, mu_t_min):
         return Reason.of(
             Phase.FINAL_PUSH,
             "no-sliding",
@@ -451,3 +488,65 @@ def final_push(
             friction=mu_t_min,
         )
     return None
+
+
+def _face_cols(
+    points: NDArray[np.float64], normals: NDArray[np.float64], mu: float, scale: float
+) -> list[NDArray[np.float64]]:
+    """The wrenches of the faces' cone edges n − μt and n + μt at their points."""
+    return [wrench(f, points, scale) for f in _face_forces(normals, mu)]
+
+
+def _face_forces(normals: NDArray[np.float64], mu: float) -> list[NDArray[np.float64]]:
+    t = tangent(normals)
+    return [normals - mu * t, normals + mu * t]
+
+
+def _final_push_jams(
+    part: Part,
+    points: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    mu_s_max: float,
+    mu_t_max: float,
+) -> bool:
+    """Whether P and the faces (full cones, μ_s,max, μ_t,max) can balance without gravity
+    with a unit face normal force in total (:func:`final_push`'s jam)."""
+    scale = part.scale
+    zeros = np.zeros((1, 2))
+    up = np.array([[0.0, 1.0]])
+    table = [up - mu_s_max * tangent(up), up + mu_s_max * tangent(up)]
+    p_cols = [wrench(e, zeros, scale) for e in table]
+    faces = _face_cols(points, normals, mu_t_max, scale)
+    cols = np.concatenate(
+        [
+            np.concatenate([np.concatenate(p_cols, axis=0), np.zeros((2, 1))], axis=1),
+            *(np.concatenate([f, np.ones((len(f), 1))], axis=1) for f in faces),
+        ],
+        axis=0,
+    ).T[None]
+    # the forces alone mostly show that no jam is possible (see jam_excluded)
+    pushing = np.concatenate(_face_forces(normals, mu_t_max))
+    return bool(
+        not jam_excluded(np.concatenate(table)[None], pushing[None])[0]
+        and in_cone(np.array([[0.0, 0.0, 0.0, 1.0]]), cols)[0]
+    )
+
+
+def _final_push_slides(
+    part: Part,
+    theta_d: float,
+    points: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    mu_s_max: float,
+    mu_t_min: float,
+) -> bool:
+    """Whether P sliding right (μ_s,max) and the faces sticking (μ_t,min) balance gravity at
+    θ_d (:func:`final_push`'s sliding)."""
+    scale = part.scale
+    c, s = math.cos(theta_d), math.sin(theta_d)
+    com_x = c * part.com[0] - s * part.com[1]
+    b = np.array([[0.0, 1.0, com_x / scale]])
+    zeros = np.zeros((1, 2))
+    p_col = wrench(np.array([[-mu_s_max, 1.0]]), zeros, scale)  # (−μ_s N, N) at P
+    cols = np.concatenate([p_col, *_face_cols(points, normals, mu_t_min, scale)], axis=0).T[None]
+    return bool(in_cone(b, cols)[0])

@@ -80,6 +80,13 @@ class Reason:
         """A reason from its words given as separate arguments."""
         return cls(phase, what, tuple(words), edges, theta, heights, friction, details)
 
+    @classmethod
+    def of_edge(
+        cls, phase: Phase, what: str, k: int, words: str, *, theta: float | None = None
+    ) -> Reason:
+        """A reason about edge ``k`` alone, in words that start with it (``e_k …``)."""
+        return cls(phase, what, (Edge(k), words), (k,), theta)
+
     def text(self, label: Callable[[int], int] | None = None) -> str:
         """The reason in words, canonical edge k written ``e_{label(k)}`` (``e_k`` when
         ``label`` is None)."""

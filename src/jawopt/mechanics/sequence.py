@@ -49,7 +49,7 @@ from jawopt.mechanics.height_sets import edge_states, feasible_sets, refine, tip
 from jawopt.mechanics.heights import FeasibilityOptions, HeightSample, PairFeasibility
 from jawopt.mechanics.intervals import Intervals
 from jawopt.mechanics.memo import AnalysisMemo
-from jawopt.mechanics.phases import rest_windows_many
+from jawopt.mechanics.phases import RestWindows, rest_windows_many
 from jawopt.mechanics.reasons import Edge, Phase, Reason
 from jawopt.part import Part
 
@@ -194,33 +194,17 @@ class Setup:
     def _why(pb: Problem, i: int, j: int) -> Reason | Intervals:
         part, theta_d = pb.part, pb.theta_d
         if not _facing(part, i, 0.0, +1):
-            return Reason.of(
-                Phase.SETUP,
-                "not-facing",
-                Edge(i),
-                " does not face the left jaw at θ = 0",
-                edges=(i,),
-                theta=0.0,
-            )
+            words = " does not face the left jaw at θ = 0"
+            return Reason.of_edge(Phase.SETUP, "not-facing", i, words, theta=0.0)
         if not _facing(part, i, theta_d, +1):
-            return Reason.of(
-                Phase.SETUP,
-                "stops-facing",
-                Edge(i),
+            words = (
                 f" no longer faces the left jaw at θ_d = {math.degrees(theta_d):.2f}° "
-                "(θ_d ≥ θ_max of the pushing edge)",
-                edges=(i,),
-                theta=theta_d,
+                "(θ_d ≥ θ_max of the pushing edge)"
             )
+            return Reason.of_edge(Phase.SETUP, "stops-facing", i, words, theta=theta_d)
         if not _facing(part, j, 0.0, -1):
-            return Reason.of(
-                Phase.SETUP,
-                "not-facing",
-                Edge(j),
-                " does not face the right jaw at θ = 0",
-                edges=(j,),
-                theta=0.0,
-            )
+            words = " does not face the right jaw at θ = 0"
+            return Reason.of_edge(Phase.SETUP, "not-facing", j, words, theta=0.0)
         n_theta = max(2, math.ceil(theta_d / (pb.options.theta_step / 4)) + 1)
         on_edge = _edge_height_range(part, i, np.linspace(0.0, theta_d, n_theta), pb.epsilon)
         if on_edge.empty:
@@ -378,7 +362,9 @@ class Fall:
                     st.decide(Intervals(), why)
 
 
-def _rest_windows(pb: Problem, jobs: list[tuple[TipPair, float]], theta_hi: float) -> list[Any]:
+def _rest_windows(
+    pb: Problem, jobs: list[tuple[TipPair, float]], theta_hi: float
+) -> list[RestWindows]:
     """``rest_windows_many`` with the answers of earlier jobs (same part, e_i, friction,
     z_A′, limit and step) reused; the others are computed in one batched call per pushing
     edge (jobs asked twice, by pairs sharing e_i, once)."""
@@ -423,15 +409,16 @@ class Toppling:
     phase: ClassVar[Phase] = Phase.TOPPLING
 
     def narrow(self, pb: Problem, states: list[HeightState]) -> None:
-        for st in states:
-            st.grid = self._grid(pb, st)
+        grids: dict[int, NDArray[np.float64]] = {}  # st.grid, not None
+        for n, st in enumerate(states):
+            st.grid = grids[n] = self._grid(pb, st)
         alive = {n: st for n, st in enumerate(states)}
         start = 1  # θ = 0, always the first sample, is ToppleStart's
         for size in _GRID_BLOCKS:
-            order = [n for n, st in alive.items() if start < len(st.grid)]
+            order = [n for n in alive if start < len(grids[n])]
             if not order:
                 break
-            parts = [alive[n].grid[start : start + size] for n in order]
+            parts = [grids[n][start : start + size] for n in order]
             thetas = np.concatenate(parts)
             zs = np.concatenate(
                 [np.full(len(t), alive[n].z_ap) for n, t in zip(order, parts, strict=True)]
@@ -453,7 +440,7 @@ class Toppling:
                         break
                 pos += len(part_thetas)
             start += size
-        zoom = {n: (st.grid, st.per_theta, st.running) for n, st in alive.items()}
+        zoom = {n: (grids[n], st.per_theta, st.running) for n, st in alive.items()}
         refined = (
             refine(zoom, [st.z_ap for st in states], [st.q for st in states], pb.feasible_many)
             if pb.options.refine
@@ -514,7 +501,8 @@ class PhaseSequence:
     @property
     def phases(self) -> tuple[Phase, ...]:
         """The phases in the order they are decided, each once, then the jaws'."""
-        seen = [p.phase for p in (*self.pair_phases, *self.height_phases)]
+        listed: tuple[PairPhase | HeightPhase, ...] = (*self.pair_phases, *self.height_phases)
+        seen = [p.phase for p in listed]
         tail = (Phase.JAWS, Phase.FINAL_PUSH, Phase.GRASP)
         return tuple(dict.fromkeys([*seen, *tail]))
 
