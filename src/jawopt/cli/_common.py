@@ -1,0 +1,134 @@
+"""What the ``jawopt`` commands share: the parser class, exit codes, argument types,
+loading an instance, and the optional libraries each command needs."""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import math
+import sys
+import warnings
+from collections.abc import Sequence
+from pathlib import Path
+
+from jawopt.errors import InstanceFormatError, JawoptError
+from jawopt.instance import Instance
+from jawopt.io import load_instance
+
+EXIT_OK, EXIT_FOUND_PROBLEM, EXIT_USAGE = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # argparse's own usage errors: status 2
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a positive whole number, got {text!r}"
+        ) from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive whole number, got {value}")
+    return value
+
+
+def _length(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a length (a number >= 0), got {text!r}"
+        ) from None
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"expected a length (a number >= 0), got {value}")
+    return value
+
+
+def _load(path: Path) -> Instance:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        inst = load_instance(path)
+    for w in caught:
+        print(f"{path}: warning: {w.message}", file=sys.stderr)
+    return inst
+
+
+def _solved(path: Path, rank: int, need_design: bool = True):
+    from jawopt.design import design_jaws
+
+    inst = _load(path)
+    result = design_jaws(inst, top=max(rank, 5))
+    if need_design and not result.designs:
+        raise InstanceFormatError(f"{path}: no design to draw or export: {result.diagnosis()}")
+    if need_design and rank > len(result.designs):
+        raise InstanceFormatError(
+            f"--design: expected a rank from 1 to {len(result.designs)}, got {rank}"
+        )
+    return inst, result
+
+
+def _modules(segments) -> str:
+    """One jaw's modules as "edge:z_lo–z_hi" (a dedicated tip module as "tip:…")."""
+    return " ".join(
+        f"{'tip' if m.is_tip else m.edge}:{m.z_lo:.4g}–{m.z_hi:.4g}" for m in segments
+    )
+
+
+_EXTRA_OF = {
+    "matplotlib": "plot",
+    "ezdxf": "export",
+    "stl": "export",
+    "fastapi": "web",
+    "starlette": "web",
+    "uvicorn": "web",
+    "pymunk": "sim",
+    "dask": "dask",
+    "distributed": "dask",
+}
+_DISTRIBUTION = {"stl": "numpy-stl", "distributed": "dask.distributed"}
+
+
+def _extras_needed(args: argparse.Namespace) -> list[tuple[str, tuple[str, ...]]]:
+    """(extra, its modules) of every extra this command line uses."""
+    c = args.command
+    if c == "serve":  # the page's downloads are the exports
+        return [("web", ("fastapi", "uvicorn", "matplotlib", "ezdxf", "stl"))]
+    if c == "simulate" or (c == "bench" and args.simulate):
+        return [("sim", ("pymunk",))]
+    if c == "render" or (c == "topple" and args.plot is not None):
+        return [("plot", ("matplotlib",))]
+    if c == "existence":
+        dask = [("dask", ("distributed",))] if args.scheduler else []
+        return [("plot", ("matplotlib",)), *dask]
+    if c == "export":
+        wanted = (("ezdxf", args.dxf), ("stl", args.stl), ("matplotlib", args.svg))
+        return [("export", tuple(m for m, path in wanted if path is not None))]
+    return []
+
+
+def _missing_extra(extras: Sequence[str], modules: Sequence[str]) -> JawoptError:
+    names = [_DISTRIBUTION.get(m, m) for m in modules]
+    listed = names[0] if len(names) == 1 else f"{', '.join(names[:-1])} and {names[-1]}"
+    return JawoptError(
+        f"{listed} {'is' if len(names) == 1 else 'are'} not installed; install "
+        f"{'the extra' if len(extras) == 1 else 'the extras'}: "
+        f"pip install 'jawopt[{','.join(extras)}]'"
+    )
+
+
+def _require_extras(args: argparse.Namespace) -> None:
+    """Stop before any work when the command needs an optional library that is missing."""
+    extras, missing = [], []
+    for extra, modules in _extras_needed(args):
+        absent = [m for m in modules if importlib.util.find_spec(m) is None]
+        if absent:
+            extras.append(extra)
+            missing += absent
+    if missing:
+        raise _missing_extra(extras, missing)
+
+

@@ -1,0 +1,407 @@
+"""The design commands: solve, render, export, simulate, bench."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from jawopt.cli._common import (
+    EXIT_FOUND_PROBLEM,
+    EXIT_OK,
+    _length,
+    _load,
+    _modules,
+    _positive_int,
+    _solved,
+)
+from jawopt.errors import InstanceFormatError
+
+__all__ = ["add_bench", "add_export", "add_render", "add_simulate", "add_solve"]
+
+
+def add_solve(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "solve",
+        help="design jaws for an instance (ranked designs or a diagnosis)",
+        description=(
+            "Design jaws for an instance and print the ranked designs, or why none exists. "
+            "FILE '-' reads the instance from standard input and writes the JSON result to "
+            "standard output, for programs that embed jawopt as a solver backend."
+        ),
+    )
+    p.add_argument("file", metavar="FILE", help="instance file, or - for standard input")
+    p.add_argument("--top", type=_positive_int, default=5, help="designs to keep (default 5)")
+    p.add_argument("--json", action="store_true", help="print the JSON result")
+    p.add_argument(
+        "--closure",
+        choices=["lp", "hull", "lp-cvxpy", "lp-inradius"],
+        default="lp",
+        help="form-closure backend (default lp)",
+    )
+    p.add_argument(
+        "--tip-margin",
+        type=_length,
+        default=None,
+        metavar="LENGTH",
+        help="least distance from the toppling tip to the ends of its feasible interval, in "
+        "the instance's units (default 1%% of the part's size)",
+    )
+    p.set_defaults(run=_cmd_solve)
+
+
+def _cmd_solve(args: argparse.Namespace) -> int:
+    from jawopt.design import design_jaws, result_to_json
+    from jawopt.io import load_instance_text
+
+    if args.file == "-":
+        inst = load_instance_text(sys.stdin.buffer.read(), source="<stdin>")
+        args.json = True
+        name = inst.name or "stdin"
+    else:
+        inst = _load(Path(args.file))
+        name = inst.name or Path(args.file).stem
+    from jawopt.design import DesignOptions
+
+    options = DesignOptions(tip_margin=args.tip_margin)
+    result = design_jaws(inst, top=args.top, closure=args.closure, options=options)
+    if args.json:
+        sys.stdout.write(result_to_json(result, instance_name=name))
+        return EXIT_OK
+    print(
+        f"{name}: θ_t = {math.degrees(result.report.theta_t):.3f}°, θ_d = "
+        f"{math.degrees(result.report.theta_d):.3f}°, closure by {args.closure}, tip margin "
+        f"{options.resolve(result.report.part.scale).tip_margin:.4g}"
+    )
+    if not result.found:
+        print(f"no design: {result.diagnosis()}")
+        return EXIT_OK
+    print(
+        f"{'rank':>4} {'contact':>9} {'margin':>8} {'tips (e_i/e_j)':>15} {'z_A′':>8} "
+        f"{'z_A ± tol':>16}  modules (edge: z_lo–z_hi), L | R"
+    )
+    for k, d in enumerate(result.designs, 1):
+        mods = f"{_modules(d.left)} | {_modules(d.right)}"
+        print(
+            f"{k:>4} {d.objective:>9.4g} {d.closure.margin:>8.3g} "
+            f"{f'e_{d.pair[0]}/e_{d.pair[1]}':>15} {d.z_ap:>8.4g} "
+            f"{f'{d.z_a:.4g} ± {d.tolerance:.3g}':>16}  {mods}"
+        )
+        for note in d.notes:
+            print(f"{'':>6}note: {note}")
+    return EXIT_OK
+
+
+def add_render(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "render",
+        help="draw a design: one picture, a strip of the motion, an animated GIF, or plots",
+        description=(
+            "Draw design K of FILE: the final grasp (default), the pose at --theta-deg, a strip "
+            "of --frames pictures over the motion, or (.gif) an animation; --functions draws the "
+            "rolling and jamming functions of the design's tip pair, --intervals the feasible "
+            "toppling-tip heights over θ. The output format follows -o's suffix."
+        ),
+    )
+    p.add_argument("file", metavar="FILE", type=Path)
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT")
+    p.add_argument("--design", type=_positive_int, default=1, help="design rank (default 1)")
+    p.add_argument("--theta-deg", type=float, default=None, help="draw the pose at this θ")
+    p.add_argument(
+        "--frames", type=_positive_int, default=None, help="a strip (or GIF) of N frames"
+    )
+    p.add_argument("--functions", action="store_true", help="plot H and J for the design's tips")
+    p.add_argument("--intervals", action="store_true", help="plot the feasible z_A per angle")
+    p.set_defaults(run=_cmd_render)
+
+
+def _cmd_render(args: argparse.Namespace) -> int:
+    from jawopt.exports import drawing
+
+    suffix = args.output.suffix.lower()
+    allowed = (".gif",) if args.frames and suffix == ".gif" else (".svg", ".png", ".pdf", ".gif")
+    if suffix not in allowed:
+        raise InstanceFormatError(
+            f"-o: expected a .svg, .png, .pdf or .gif file name, got {str(args.output)!r}"
+        )
+    inst, result = _solved(args.file, args.design)
+    k = args.design - 1
+    d = result.designs[k]
+    f = inst.friction
+    pair = next(
+        p
+        for p in result.report.pairs
+        if (result.report.label(p.i), result.report.label(p.j)) == d.pair
+    )
+    if args.functions or args.intervals:
+        from jawopt.plots import plot_geometric_functions, plot_tip_intervals
+
+        friction = {"mu_s_max": f.mu_s_max, "mu_t_min": f.mu_t_min, "mu_t_max": f.mu_t_max}
+        if args.functions:
+            plot_geometric_functions(
+                result.report,
+                pair,
+                args.output,
+                epsilon=inst.epsilon,
+                tips=(d.z_ap, d.z_a, d.tolerance),
+                **friction,
+            )
+        else:
+            plot_tip_intervals(
+                result.report,
+                pair,
+                args.output,
+                z_ap=d.z_ap,
+                z_a=d.z_a,
+                epsilon=inst.epsilon,
+                **friction,
+            )
+    elif suffix == ".gif":
+        drawing.render_gif(result, args.output, design=k, frames=args.frames or 40)
+    elif args.frames:
+        drawing.render_strip(result, args.output, design=k, frames=args.frames)
+    else:
+        try:
+            drawing.render(result, args.output, design=k, theta_deg=args.theta_deg)
+        except ValueError as exc:
+            raise InstanceFormatError(f"--{exc}") from None
+    print(f"wrote {args.output}")
+    return EXIT_OK
+
+
+def add_export(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "export",
+        help="write a design for making: DXF profiles, STL solids, SVG drawing, JSON",
+        description=(
+            "Write design K of FILE: --dxf (each jaw's profile, plate and modules on named "
+            "layers, in the instance's units), --stl (each jaw extruded to --thickness), --svg "
+            "(the drawing), --json (the design result)."
+        ),
+    )
+    p.add_argument("file", metavar="FILE", type=Path)
+    p.add_argument("--design", type=_positive_int, default=1, help="design rank (default 1)")
+    p.add_argument("--dxf", type=Path, metavar="OUT.dxf")
+    p.add_argument("--stl", type=Path, metavar="OUT.stl")
+    p.add_argument("--svg", type=Path, metavar="OUT.svg")
+    p.add_argument("--json", type=Path, metavar="OUT.json")
+    p.add_argument(
+        "--thickness", type=_length, default=None, help="STL extrusion (default 20%% of the part)"
+    )
+    p.add_argument(
+        "--separate", action="store_true", help="one STL file per jaw (OUT-L.stl, OUT-R.stl)"
+    )
+    p.add_argument("--made", default=None, help="date of making for the DXF title block")
+    p.set_defaults(run=_cmd_export)
+
+
+def _cmd_export(args: argparse.Namespace) -> int:
+    from jawopt.design import result_to_json
+    from jawopt.exports import drawing, write_dxf, write_stl
+
+    if not any((args.dxf, args.stl, args.svg, args.json)):
+        raise InstanceFormatError("export: expected at least one of --dxf, --stl, --svg, --json")
+    for flag, path, suffix in (
+        ("--dxf", args.dxf, ".dxf"),
+        ("--stl", args.stl, ".stl"),
+        ("--svg", args.svg, ".svg"),
+        ("--json", args.json, ".json"),
+    ):
+        if path is not None and path.suffix.lower() != suffix:
+            raise InstanceFormatError(f"{flag}: expected a {suffix} file name, got {str(path)!r}")
+    inst, result = _solved(args.file, args.design)
+    k = args.design - 1
+    name = inst.name or args.file.stem
+    if args.dxf:
+        n = write_dxf(
+            result, args.dxf, design=k, instance_name=name, units=inst.units, made=args.made
+        )
+        print(f"wrote {args.dxf} ({n} entities)")
+    if args.stl:
+        for p in write_stl(
+            result, args.stl, design=k, thickness=args.thickness, separate=args.separate
+        ):
+            print(f"wrote {p}")
+    if args.svg:
+        drawing.render(result, args.svg, design=k)
+        print(f"wrote {args.svg}")
+    if args.json:
+        args.json.write_text(result_to_json(result, instance_name=name), encoding="utf-8")
+        print(f"wrote {args.json}")
+    return EXIT_OK
+
+
+def add_simulate(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "simulate",
+        help="re-check a design in a rigid-body simulation (pymunk) at the friction corners",
+        description=(
+            "Simulate the whole closing of design K of FILE with pymunk: the part dynamic, the "
+            "jaws kinematic, closing slowly; run at the corners of the friction ranges. Prints, "
+            "per corner, the verdict, the final angle, the peak penetration and when each "
+            "phase began."
+        ),
+    )
+    p.add_argument("file", metavar="FILE", type=Path)
+    p.add_argument("--design", type=_positive_int, default=1, help="design rank (default 1)")
+    p.add_argument(
+        "--trajectory",
+        type=Path,
+        default=None,
+        metavar="OUT.json",
+        help="write every run's trajectory (t, θ°, x_P, z_P, x_L, x_R) as JSON",
+    )
+    p.set_defaults(run=_cmd_simulate)
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+
+    from jawopt.simulate import SimulationOptions, simulate_corners
+
+    inst, result = _solved(args.file, args.design)
+    runs = simulate_corners(
+        result,
+        inst,
+        args.design - 1,
+        options=SimulationOptions(trajectory=args.trajectory is not None),
+    )
+    print(
+        f"{'μ_s':>7} {'μ_t':>7} {'verdict':>7} {'final °':>9} {'θ_d °':>7} {'penetr.':>9}"
+        "  phases (s)"
+    )
+    for r in runs:
+        phases = " ".join(f"{k} {v:.1f}" for k, v in r.phase_times.items())
+        print(
+            f"{r.mu_s:>7.3g} {r.mu_t:>7.3g} {'pass' if r.passed else 'FAIL':>7} "
+            f"{r.final_angle_deg:>9.2f} {r.target_deg:>7.2f} {r.peak_penetration:>9.3g}  {phases}"
+        )
+        if r.reason:
+            print(f"{'':>16}{r.reason}")
+    if args.trajectory is not None:
+        args.trajectory.write_text(
+            json.dumps(
+                [
+                    {
+                        "mu_s": r.mu_s,
+                        "mu_t": r.mu_t,
+                        "passed": r.passed,
+                        "columns": ["t", "theta_deg", "x_P", "z_P", "x_L", "x_R"],
+                        "rows": [list(row) for row in r.trajectory],
+                    }
+                    for r in runs
+                ]
+            ),
+            encoding="utf-8",
+        )
+        print(f"wrote {args.trajectory}")
+    return EXIT_OK
+
+
+def add_bench(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "bench",
+        help="solve every instance in a folder and compare with the expected outcomes",
+        description=(
+            "Solve every instance in DIR (default: instances/) and print, per instance, n, the "
+            "median solve time over R runs, designs found, best objective, the best design's "
+            "closure verdict by both backends, and whether it matches the instance's expected "
+            "block. Exit status 1 on a mismatch."
+        ),
+    )
+    p.add_argument("dir", nargs="?", default="instances", type=Path, metavar="DIR")
+    p.add_argument("--repeat", type=_positive_int, default=1, help="runs per instance (default 1)")
+    p.add_argument(
+        "--simulate",
+        action="store_true",
+        help="also simulate every design found (pymunk, at the friction corners)",
+    )
+    p.set_defaults(run=_cmd_bench)
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    import statistics
+    import time
+
+    from jawopt.closure import form_closure
+    from jawopt.design import design_jaws
+    from jawopt.errors import InstanceFormatError
+
+    files = sorted(args.dir.glob("*.json")) if args.dir.is_dir() else []
+    if not files:
+        raise InstanceFormatError(
+            f"{args.dir}: expected a folder of instance .json files, found none"
+        )
+    print(
+        f"{'instance':<24} {'n':>3} {'time ms':>8} {'designs':>7} {'best':>9} "
+        f"{'lp':>10} {'hull':>10}  expected"
+    )
+    mismatches = 0
+    sims = [0, 0]  # designs simulated, passing every corner
+    bar = sys.stderr.isatty()  # a progress bar on a terminal only
+    for k, path in enumerate(files, 1):
+        if bar:
+            done = round(30 * (k - 1) / len(files))
+            print(
+                f"\r[{'#' * done}{'.' * (30 - done)}] {k}/{len(files)} solving {path.stem[:30]}",
+                end="",
+                file=sys.stderr,
+                flush=True,
+            )
+        inst = _load(path)
+        times = []
+        for _ in range(args.repeat):
+            t0 = time.perf_counter()
+            result = design_jaws(inst, top=5)
+            times.append(time.perf_counter() - t0)
+        verdicts = ["-", "-"]
+        best = result.designs[0] if result.designs else None
+        if best is not None:
+            scale = result.report.part.scale
+            verdicts = [
+                form_closure(*best.contacts, method=m, center=(0, 0), length=scale).status.value
+                for m in ("lp", "hull")
+            ]
+        exp = inst.expected or {}
+        status = "—"
+        if "design_exists" in exp:
+            ok = bool(exp["design_exists"]) == result.found
+            if ok and best is not None and "best_objective" in exp:
+                # 1e-3 relative: catches a changed design, not round-off
+                ok = abs(best.objective - exp["best_objective"]) <= 1e-3 * exp["best_objective"]
+            status = "ok" if ok else "MISMATCH"
+            mismatches += not ok
+        if bar:
+            print("\r\033[K", end="", file=sys.stderr, flush=True)  # clear the bar's line
+        print(
+            f"{path.stem:<24} {inst.part.n:>3} {statistics.median(times) * 1e3:>8.0f} "
+            f"{len(result.designs):>7} {best.objective if best else float('nan'):>9.4g} "
+            f"{verdicts[0]:>10} {verdicts[1]:>10}  {status}",
+            flush=True,
+        )
+        if args.simulate:
+            from jawopt.simulate import simulate_corners
+
+            for k, d in enumerate(result.designs):
+                runs = simulate_corners(result, inst, k)
+                sims[0] += 1
+                sims[1] += all(r.passed for r in runs)
+                worst = "; ".join(
+                    f"μ_s {r.mu_s:.3g}, μ_t {r.mu_t:.3g}: {r.reason}" for r in runs if not r.passed
+                )
+                corners = " ".join("pass" if r.passed else "FAIL" for r in runs)
+                print(
+                    f"    design {k + 1} ({d.objective:.4g}) simulated: {corners}"
+                    + (f" — {worst}" if worst else ""),
+                    flush=True,
+                )
+    print(f"\n{len(files)} instances, {mismatches} mismatches")
+    if args.simulate:
+        print(
+            f"simulation: {sims[1]} of {sims[0]} designs the analysis accepts pass at every "
+            "friction corner"
+        )
+    return EXIT_FOUND_PROBLEM if mismatches else EXIT_OK
+
+
