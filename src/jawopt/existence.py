@@ -1,4 +1,4 @@
-"""The existence map for triangles (MODEL.md §8): for which apex positions does any design exist?
+"""The existence map for triangles (docs/model.md §8): which apex positions have a design?
 
 The support edge runs from (0, 0) to (1, 0); the apex (x₃, z₃) is put on a grid over the
 stable region (x₃ ∈ (−1, 2), z₃ > 0) and the **full engine** is run at several desired

@@ -32,7 +32,7 @@ class Tolerances:
     closure : float
         Form-closure tolerance on scaled wrenches: the origin must lie inside the
         wrench hull by more than this (hull facet offset, LP margin).  Values 1e-12 to
-        1e-9 gave no false "closed" on exact-boundary sets (MODEL.md §6).
+        1e-9 gave no false "closed" on exact-boundary sets (docs/model.md §6).
     closure_lp : float
         Band around zero of the LP backend's balance margin (the least contact weight when
         the balancing weights have mean 1) inside which the verdict is *marginal*; set by
