@@ -14,6 +14,7 @@ from pathlib import Path
 from jawopt.generate import random_instance, regular_polygon
 from jawopt.instance import Instance
 from jawopt.io import save_instance
+from jawopt.mechanics.contacts import theta_t as contact_theta_t
 from jawopt.poses import stable_poses
 
 OUT = Path(__file__).resolve().parent.parent / "instances"
@@ -22,7 +23,7 @@ OUT = Path(__file__).resolve().parent.parent / "instances"
 def _midway(vertices, edge=0, com=None) -> float:
     inst = Instance(vertices=vertices, initial_edge=edge, com=com, rotation_deg=1.0)
     placed = inst.placed
-    theta_t = math.pi / 2 - math.atan2(placed.com[1], placed.com[0])
+    theta_t = contact_theta_t(placed)
     theta_max = placed.exterior_angle(0)
     return float(round(math.degrees(0.5 * (theta_t + theta_max))))
 

@@ -83,6 +83,7 @@ def existence_point(args: tuple[float, float, float, tuple[float, ...]]) -> tupl
     from jawopt.design import design_jaws
     from jawopt.errors import JawoptError
     from jawopt.instance import Friction, Instance
+    from jawopt.mechanics.contacts import theta_t as contact_theta_t
 
     x3, z3, friction_deg, fractions = args
     verts = ((0.0, 0.0), (1.0, 0.0), (float(x3), float(z3)))
@@ -92,7 +93,7 @@ def existence_point(args: tuple[float, float, float, tuple[float, ...]]) -> tupl
         placed = probe.placed
     except JawoptError as exc:
         return False, f"not a usable triangle: {exc}"
-    theta_t = math.pi / 2 - math.atan2(placed.com[1], placed.com[0])
+    theta_t = contact_theta_t(placed)
     theta_max = placed.exterior_angle(0)
     if theta_t >= theta_max:
         return False, "θ_t ≥ θ_max: the part falls back before its COM passes over the pivot"

@@ -12,6 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jawopt.instance import Friction, Instance
+from jawopt.mechanics.contacts import theta_t as contact_theta_t
 from jawopt.part import Part
 from jawopt.poses import place_on_edge, stable_poses
 
@@ -100,7 +101,7 @@ def random_instance(
     poses = stable_poses(part)
     best = max(poses, key=lambda p: p.margin)
     placed = place_on_edge(part, best.edge)
-    theta_t = math.pi / 2 - math.atan2(placed.com[1], placed.com[0])
+    theta_t = contact_theta_t(placed)
     theta_max = placed.exterior_angle(0)
     if theta_t < theta_max:
         theta_d = theta_t + rotation_fraction * (theta_max - theta_t)

@@ -133,6 +133,7 @@ def _part_info(req: PartRequest, config: ServerConfig) -> dict[str, Any]:
 
     import numpy as np
 
+    from jawopt.mechanics.contacts import theta_t
     from jawopt.part import Part
     from jawopt.poses import place_on_edge, stable_poses
 
@@ -165,9 +166,7 @@ def _part_info(req: PartRequest, config: ServerConfig) -> dict[str, Any]:
                 "placed": [[round(float(x), 9), round(float(z), 9)] for x, z in placed.vertices],
                 "com": [round(float(c), 9) for c in placed.com],
                 "support_length": round(length, 9),
-                "theta_t_deg": round(
-                    math.degrees(math.pi / 2 - math.atan2(placed.com[1], placed.com[0])), 6
-                ),
+                "theta_t_deg": round(math.degrees(theta_t(placed)), 6),
                 "ccw_limit_deg": round(math.degrees(placed.exterior_angle(0)), 6),
                 "cw_limit_deg": round(math.degrees(placed.exterior_angle(1)), 6),
                 "com_fraction": round(pose.com_fraction, 6),
