@@ -14,6 +14,7 @@ from collections.abc import Callable, Mapping, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from jawopt.geometry.transforms import rotate_many
 from jawopt.mechanics.backends import BACKENDS, MechanicsBackend
 from jawopt.mechanics.functions import TipPair
 from jawopt.mechanics.heights import FeasibilityOptions
@@ -30,17 +31,15 @@ def edge_states(
     """Per angle: whether edge k faces the right jaw (n_x < 0 outward), and the lowest
     and highest heights of its part ε from its vertices (lo > hi when the edge is
     shorter than 2ε)."""
-    th = np.asarray(thetas, dtype=float)
-    c, s = np.cos(th), np.sin(th)
+    th = np.atleast_1d(np.asarray(thetas, dtype=float))
     a0, b0 = part.vertices[k % part.n], part.vertices[(k + 1) % part.n]
-    n0 = part.inward_normals[k % part.n]
-    facing = -(c * n0[0] - s * n0[1]) > 1e-9
+    facing = -rotate_many(part.inward_normals[k % part.n], th)[:, 0] > 1e-9
     length = float(part.edge_lengths[k % part.n])
     if 2 * epsilon >= length:
         return facing, np.full(th.shape, np.inf), np.full(th.shape, -np.inf)
     u = (b0 - a0) / length
-    p0, p1 = a0 + epsilon * u, b0 - epsilon * u
-    z0, z1 = s * p0[0] + c * p0[1], s * p1[0] + c * p1[1]
+    ends = rotate_many(np.stack([a0 + epsilon * u, b0 - epsilon * u]), th)  # (T, 2, 2)
+    z0, z1 = ends[:, 0, 1], ends[:, 1, 1]
     return facing, np.minimum(z0, z1), np.maximum(z0, z1)
 
 

@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from jawopt.errors import InvalidArgumentError
+from jawopt.geometry.transforms import rotate_many
 from jawopt.mechanics._checks import angle, finite, height
 from jawopt.mechanics.cones import (
     cone_generators,
@@ -237,14 +238,10 @@ def rest_possible_many(
         np.broadcast_to(np.asarray(x, dtype=float), th.shape) for x in (mu_s, mu_t, z_ap)
     )
     scale = part.scale
-    c, s = np.cos(th), np.sin(th)
-
-    def rot(p: NDArray[np.float64]) -> NDArray[np.float64]:
-        return np.column_stack([c * p[0] - s * p[1], s * p[0] + c * p[1]])
-
-    a = rot(part.vertices[i])
-    b = rot(part.vertices[(i + 1) % part.n])
-    n = rot(part.inward_normals[i])
+    # e_i's ends and inward normal at every angle, (T, 3, 2)
+    a, b, n = rotate_many(
+        np.stack([part.vertices[i], part.vertices[(i + 1) % part.n], part.inward_normals[i]]), th
+    ).transpose(1, 0, 2)
     dz = b[:, 1] - a[:, 1]
     valid = (
         (np.minimum(a[:, 1], b[:, 1]) - 1e-12 <= z_ap)
@@ -272,7 +269,7 @@ def rest_possible_many(
     )
     rhs = np.zeros((len(p), 3))
     rhs[:, 1] = 1.0
-    rhs[:, 2] = (c[valid] * part.com[0] - s[valid] * part.com[1]) / scale
+    rhs[:, 2] = rotate_many(part.com, th)[valid, 0] / scale  # the COM's x
     out[valid] = in_cone(rhs, cols)
     return out
 
