@@ -255,3 +255,18 @@ def test_downloads_the_design_for_making(page, fmt, tmp_path):
 
         mesh = trimesh.load(target)
         assert mesh.is_watertight and mesh.body_count == 2
+
+
+def test_regression_a_download_after_changing_an_option_was_another_design(page):
+    """Changing designs-to-keep, the closure method or a manufacturing option left the
+    design on screen while the downloads solved again with the new options: a DXF of a
+    design the user never saw. The design is now cleared (and its downloads disabled)."""
+    load_example(page, "square")
+    page.click("#design")
+    page.wait_for_selector("[data-role=module]", timeout=60000)
+    assert not page.is_disabled("#dl-dxf")
+    page.click("details summary")  # open "Manufacturing and search"
+    page.fill("#max-modules", "2")
+    page.dispatch_event("#max-modules", "change")
+    assert page.locator("[data-role=module]").count() == 0
+    assert page.is_disabled("#dl-dxf") and page.is_disabled("#dl-design")

@@ -657,6 +657,8 @@ function wire() {
   $("theta-slider").addEventListener("input", (e) => { stopPlay(); state.frame = Number(e.target.value); drawDesign(); });
   for (const id of ["mu-s", "mu-t-min", "mu-t-max", "epsilon"]) $(id).addEventListener("change", () => { invalidateDesign(); clearErrors(); try { frictionDoc(); } catch (e) { showError(e.field, e.message); } drawPart(); updatePermalink(); });
   for (const r of document.querySelectorAll('input[name="units"]')) r.addEventListener("change", () => { invalidateDesign(); updatePermalink(); });
+  // the design shown and its downloads are those of the options it was designed with
+  for (const id of ["top", "closure", "min-height", "min-gap", "max-modules", "tip-margin"]) $(id).addEventListener("change", () => { invalidateDesign(); drawPart(); });
   $("dl-instance").addEventListener("click", () => { try { download("instance.json", "application/json", JSON.stringify(instanceDoc(), null, 2)); } catch (e) { showError(e.field, e.message); } });
   $("dl-design").addEventListener("click", () => { if (state.result) download("design.json", "application/json", JSON.stringify(state.result.result, null, 2)); });
   $("dl-svg").addEventListener("click", () => {
