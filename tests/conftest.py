@@ -9,7 +9,7 @@ from hypothesis import settings
 # Every property test runs the same examples on every run and machine (tests must be
 # deterministic); a failure hypothesis finds becomes a named regression test.  A longer
 # fuzzing campaign, outside the suite: JAWOPT_FUZZ_SCALE=k multiplies the fuzz tests'
-# example counts, JAWOPT_FUZZ_RANDOM=1 draws new examples each run (README, Reliability).
+# example counts, JAWOPT_FUZZ_RANDOM=1 draws new examples each run (docs/testing.md).
 FUZZ_SCALE = float(os.environ.get("JAWOPT_FUZZ_SCALE", "1"))
 FUZZ_RANDOM = os.environ.get("JAWOPT_FUZZ_RANDOM", "") == "1"
 settings.register_profile("jawopt", derandomize=not FUZZ_RANDOM, database=None)
