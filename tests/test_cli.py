@@ -186,3 +186,16 @@ def test_bench_checks_expected_outcomes(tmp_path, capsys):
 def test_bench_rejects_an_empty_folder(tmp_path, capsys):
     assert main(["bench", str(tmp_path)]) == 2
     assert "expected a folder of instance .json files" in capsys.readouterr().err
+
+
+def test_the_closure_choices_are_the_closure_backends():
+    """`--closure` offers exactly the registered form-closure backends (a new backend in
+    closure.METHODS must be offered by the command line too)."""
+    from jawopt.cli import _build_parser
+    from jawopt.closure import METHODS
+
+    solve = next(
+        a for a in _build_parser()._subparsers._group_actions[0].choices["solve"]._actions
+        if "--closure" in a.option_strings
+    )
+    assert sorted(solve.choices) == sorted(METHODS)

@@ -84,6 +84,7 @@ def existence_point(args: tuple[float, float, float, tuple[float, ...]]) -> tupl
     from jawopt.errors import JawoptError
     from jawopt.instance import Friction, Instance
     from jawopt.mechanics.contacts import theta_t as contact_theta_t
+    from jawopt.mechanics.memo import AnalysisMemo
 
     x3, z3, friction_deg, fractions = args
     verts = ((0.0, 0.0), (1.0, 0.0), (float(x3), float(z3)))
@@ -98,9 +99,10 @@ def existence_point(args: tuple[float, float, float, tuple[float, ...]]) -> tupl
     if theta_t >= theta_max:
         return False, "θ_t ≥ θ_max: the part falls back before its COM passes over the pivot"
     why = ""
+    memo = AnalysisMemo()  # the rotations share the pushing phase's answers
     for f in sorted(fractions, key=lambda f: abs(f - 0.5)):
         deg = math.degrees(theta_t + f * (theta_max - theta_t))
-        result = design_jaws(probe.replace(rotation_deg=deg), top=1)
+        result = design_jaws(probe.replace(rotation_deg=deg), top=1, memo=memo)
         if result.found:
             return True, ""
         why = why or result.diagnosis()

@@ -203,3 +203,23 @@ def test_a_tip_tolerance_below_the_margin_is_marked_marginal():
         assert any(n.startswith("marginal:") for n in d.notes)
     default = design_jaws(_inst("pentagon-house"), top=1).designs[0]
     assert not any(n.startswith("marginal:") for n in default.notes)
+
+
+def test_reasons_are_keyed_by_the_users_edge_numbers():
+    """DesignResult.reasons is keyed as Design.pair is, by the user's edge numbers (on a
+    clockwise instance resting on edge 2 the canonical numbers differ), and why_not()
+    puts each reason in words in that numbering."""
+    from jawopt import Instance
+    from jawopt.generate import regular_polygon
+
+    inst = Instance(vertices=regular_polygon(5, 20.0), initial_edge=2, rotation_deg=-50.0)
+    result = design_jaws(inst, top=1)
+    report = result.report
+    assert any(report.label(k) != k for k in report.edge_labels)  # the numberings differ
+    assert any(not p.feasible for p in report.pairs)
+    for p in report.pairs:
+        if not p.feasible:
+            assert result.reasons[report.label(p.i), report.label(p.j)] is p.reason
+    assert set(result.reasons) <= {(report.label(p.i), report.label(p.j)) for p in report.pairs}
+    for i, j, words in result.why_not():
+        assert words == result.reasons[i, j].text(report.label)

@@ -12,7 +12,7 @@ def test_passing_profiles_decide_pushes_only_as_far_as_asked():
 
     def push(p):
         asked.append(p)
-        return "" if p % 2 == 0 else "fails"
+        return None if p % 2 == 0 else "fails"
 
     lazy = PassingProfiles([1, 2, 3, 4, 6, 7], push)
     assert lazy.has(0) and lazy[0] == 2 and asked == [1, 2]

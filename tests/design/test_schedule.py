@@ -31,7 +31,7 @@ from jawopt.design.schedule import (
     Close,
     ClosingSchedule,
     Drive,
-    Fall,
+    Dwell,
     Hold,
     Track,
 )
@@ -60,7 +60,7 @@ def test_rotate_many_shapes_direction_and_bits():
 
 
 def test_default_schedule():
-    assert [type(p) for p in DEFAULT_SCHEDULE.phases] == [Drive, Fall, Close, Hold]
+    assert [type(p) for p in DEFAULT_SCHEDULE.phases] == [Drive, Dwell, Close, Hold]
     assert DEFAULT_SCHEDULE.phases[1].dwell == 1.5 and DEFAULT_SCHEDULE.phases[2].squeeze == 0.002
     tuned = DEFAULT_SCHEDULE.override(dwell=0.5, squeeze=0.01, speed=0.05)
     assert tuned.phases[1].dwell == 0.5 and tuned.phases[2].squeeze == 0.01
@@ -85,7 +85,7 @@ def test_motion_spans_follow_the_schedule():
 
 
 @dataclass(frozen=True)
-class ClosingFall(Fall):
+class ClosingFall(Dwell):
     """The fall with the right jaw closing on: ``rate`` instance units per radian of the
     part's turn in the motion, the closing speed in the simulation."""
 
@@ -198,3 +198,15 @@ def test_the_web_page_draws_the_plates_as_thick():
     """app.js cannot read the plate's thickness from the scene (the wire format has none)."""
     js = (ROOT / "src" / "jawopt" / "web" / "static" / "app.js").read_text(encoding="utf-8")
     assert f"thick = part.scale * {PLATE_THICKNESS}" in js
+
+
+def test_design_jaws_designs_for_the_schedule_it_is_given(hexagon):
+    """The schedule reaches the design: its jaw motion (which the modules must clear) is
+    sampled under it, and the design carries it to its scene and simulation."""
+    inst, result = hexagon
+    other = design_jaws(inst, top=1, schedule=CLOSING_FALL)
+    assert other.designs[0].motion.schedule is CLOSING_FALL
+    assert result.designs[0].motion.schedule is DEFAULT_SCHEDULE
+    d, e = result.designs[0], other.designs[0]
+    if d.theta_end < result.report.theta_d:  # there is a fall: the right jaw moves in it
+        assert not np.array_equal(d.motion.x_right, e.motion.x_right)

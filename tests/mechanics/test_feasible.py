@@ -151,3 +151,34 @@ def test_clockwise_instance_is_solved_mirrored():
     assert b.mirrored and not a.mirrored
     assert [p.feasible for p in a.pairs] == [p.feasible for p in b.pairs]
     assert a.pairs[0].best() == pytest.approx(b.pairs[0].best())
+
+
+@pytest.mark.parametrize("name", ["square", "hexagon-regular", "pentagon-house", "rectangle-1x2"])
+def test_the_phase_sequence_without_its_cheap_first_screen_answers_the_same(name):
+    """ToppleStart (toppling at θ = 0 before the fall) only saves work: a sequence without
+    it gives every pair the same feasible heights (the reasons of failing heights may name
+    the fall instead), so the phases compose as the sequence lists them."""
+    from jawopt import load_instance
+    from jawopt.mechanics.analysis import analyse_toppling
+    from jawopt.mechanics.feasible import DEFAULT_OPTIONS, feasible_tip_heights_many
+    from jawopt.mechanics.sequence import (
+        DEFAULT_SEQUENCE,
+        Fall,
+        PhaseSequence,
+        Pushing,
+        Setup,
+        Toppling,
+    )
+
+    inst = load_instance(ROOT / "instances" / f"{name}.json")
+    report = analyse_toppling(inst)
+    f = inst.friction
+    tips = [(p.i, p.j) for p in report.pairs]
+    kw = dict(epsilon=inst.epsilon, mu_s_max=f.mu_s_max, mu_t_min=f.mu_t_min, mu_t_max=f.mu_t_max)
+    plain = PhaseSequence((Setup(), Pushing()), (Fall(), Toppling()))
+    a = feasible_tip_heights_many(report.part, tips, inst.theta_d, **kw, sequence=plain)
+    b = feasible_tip_heights_many(
+        report.part, tips, inst.theta_d, **kw, sequence=DEFAULT_SEQUENCE, options=DEFAULT_OPTIONS
+    )
+    assert [[s.z_a for s in p.samples] for p in a] == [[s.z_a for s in p.samples] for p in b]
+    assert any(p.feasible for p in b) == any(p.feasible for p in a)

@@ -22,7 +22,6 @@ toppling-tip tolerance (docs/model.md §7).
 from __future__ import annotations
 
 import dataclasses
-import numbers
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -31,7 +30,8 @@ import numpy as np
 from jawopt.closure import METHODS, ClosureResult
 from jawopt.design.grasp import Candidate
 from jawopt.design.motion import JawMotion
-from jawopt.design.options import DesignOptions
+from jawopt.design.options import DesignOptions, _whole
+from jawopt.design.schedule import DEFAULT_SCHEDULE, ClosingSchedule
 from jawopt.design.search import PairSearch, SearchContext
 from jawopt.design.segments import Module
 from jawopt.errors import InvalidArgumentError, UnknownMethodError
@@ -105,8 +105,9 @@ class DesignResult:
     ----------
     designs : tuple of Design, best first
     report : ToppleReport, the toppling analysis behind them
-    reasons : dict (i, j) -> Reason, why each tip pair (canonical edges) gave no design;
-        :meth:`why_not` puts them in words in the user's numbering
+    reasons : dict (i, j) -> Reason, why each tip pair gave no design, keyed by the user's
+        edge numbers as :attr:`Design.pair` is (the Reason names canonical edges inside;
+        :meth:`why_not` puts it in words in the user's numbering)
     closure_method : str
     """
 
@@ -122,8 +123,7 @@ class DesignResult:
     def why_not(self) -> list[tuple[int, int, str]]:
         """(e_i, e_j, why) for each tip pair without a design: the edges in the user's
         numbering, the reason in words."""
-        label = self.report.label
-        return [(label(i), label(j), r.text(label)) for (i, j), r in self.reasons.items()]
+        return [(i, j, self.report.words(r)) for (i, j), r in self.reasons.items()]
 
     def diagnosis(self) -> str:
         """Why there is no design, in words ("" when there are designs)."""
@@ -141,6 +141,7 @@ def design_jaws(
     closure: str = "lp",
     options: DesignOptions = _DEFAULTS,
     memo: AnalysisMemo | None = None,
+    schedule: ClosingSchedule = DEFAULT_SCHEDULE,
 ) -> DesignResult:
     """Design jaws for an instance: the ``top`` best designs, or a diagnosis.
 
@@ -153,6 +154,9 @@ def design_jaws(
     memo : AnalysisMemo or None, answers of the toppling analysis to reuse and extend: a
         caller that designs the same part again (other options, θ_d, closure) keeps one
         across calls; by default each call starts afresh
+    schedule : ClosingSchedule, how the gripper closes (:mod:`jawopt.design.schedule`):
+        the jaws' motion that the modules must clear follows it, and so do the design's
+        scene and simulation
 
     Examples
     --------
@@ -163,25 +167,27 @@ def design_jaws(
     """
     _check_arguments(instance, top, closure, options)
     report = analyse_toppling(instance, options.feasibility, memo=memo)
-    ctx = SearchContext.create(instance, report, options.resolve(report.part.scale), top, closure)
+    resolved = options.resolve(report.part.scale)
+    ctx = SearchContext.create(instance, report, resolved, top, closure, schedule)
     reasons: dict[tuple[int, int], Reason] = {}
-    # first every feasible pair at its spans' ends and centres, then the full toppling-tip
+    # first every feasible pair at its spans' centres, then the full toppling-tip
     # grid for the pairs with the best designs so far (the search budget: see DesignOptions)
     first: dict[int, list[Candidate]] = {}
     for n, pair in enumerate(report.pairs):
+        key = (report.label(pair.i), report.label(pair.j))
         if not pair.feasible:
-            reasons[pair.i, pair.j] = _given(pair.reason)
+            reasons[key] = _given(pair.reason)
             continue
         found, why = PairSearch(ctx, pair).designs(grid=1)
         first[n] = found
         if not found:
-            reasons[pair.i, pair.j] = _given(why)
+            reasons[key] = _given(why)
 
     def best(n: int) -> float:
         return -max((c.design.objective for c in first[n]), default=-1.0)
 
     for n in sorted(first, key=best)[: ctx.options.grid_pairs]:
-        if ctx.options.tip_grid > 1:  # a search of its own: its left jaws set up afresh
+        if ctx.options.tip_grid > 1:  # a second search of the pair, on the full grid
             found, _ = PairSearch(ctx, report.pairs[n]).designs()
             first[n] += found
     candidates = [c for found in first.values() for c in found]
@@ -202,7 +208,7 @@ def _check_arguments(instance: Any, top: Any, closure: Any, options: Any) -> Non
             "with jawopt.load_instance(path) or build it with jawopt.Instance(...)",
             field="instance",
         )
-    if not isinstance(top, numbers.Integral) or isinstance(top, bool) or top < 1:
+    if not _whole(top) or top < 1:
         raise InvalidArgumentError(
             f"top: expected a whole number of designs >= 1, got {top!r}", field="top"
         )

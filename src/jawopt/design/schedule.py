@@ -19,9 +19,9 @@ The default schedule, :data:`DEFAULT_SCHEDULE` (close, dwell, close, hold):
    topple the part up to θ_end, each on its edge.  The simulation starts the jaws clear of
    the part and closes both at the closing speed until their separation is the design's at
    θ_end (stages "approach", "push" when the left jaw touches, "topple" when the right does).
-2. :class:`Fall` — both jaws rest while gravity carries the part from θ_end to θ_d onto the
-   left jaw (L stays on A′, P slides by ∫ k_A′ dθ, R — at rest in the world — moves left in
-   the pivot frame by as much); the simulation dwells ``dwell`` seconds ("dwell").
+2. :class:`Dwell` — the fall: both jaws rest while gravity carries the part from θ_end to
+   θ_d onto the left jaw (L stays on A′, P slides by ∫ k_A′ dθ, R — at rest in the world —
+   moves left in the pivot frame by as much); the simulation dwells ``dwell`` seconds.
 3. :class:`Close` — the final closing at θ_d: R closes onto its flush position.  The
    simulation closes both jaws to the final grasp's separation less ``squeeze`` of the
    part's size, so that they press ("close").
@@ -29,7 +29,7 @@ The default schedule, :data:`DEFAULT_SCHEDULE` (close, dwell, close, hold):
 
 A new schedule — say, the right jaw keeps closing during the fall — is one new phase class
 here (its θ interval and jaw tracks, its frames, its control) and one new
-:class:`ClosingSchedule` value with it in place of :class:`Fall`; the motion, the scene and
+:class:`ClosingSchedule` value with it in place of :class:`Dwell`; the motion, the scene and
 the simulation follow the schedule they are given.
 """
 
@@ -54,7 +54,7 @@ __all__ = [
     "ClosingSchedule",
     "DEFAULT_SCHEDULE",
     "Drive",
-    "Fall",
+    "Dwell",
     "FrameSpec",
     "Hold",
     "MotionState",
@@ -272,7 +272,7 @@ class Drive(SchedulePhase):
 
 
 @dataclass(frozen=True)
-class Fall(SchedulePhase):
+class Dwell(SchedulePhase):
     """The fall from θ_end to θ_d with the jaws at rest: L stays on A′ while P slides by
     Δx_P(θ) = ∫ k_A′ dθ (K2), and R, at rest in the world, moves left in the pivot frame by
     as much.
@@ -367,7 +367,7 @@ class ClosingSchedule:
     motion_frames : int, about how many samples of the jaw motion the animation shows
     """
 
-    phases: tuple[SchedulePhase, ...] = (Drive(), Fall(), Close(), Hold())
+    phases: tuple[SchedulePhase, ...] = (Drive(), Dwell(), Close(), Hold())
     speed: float = 0.02
     motion_frames: int = 240
 

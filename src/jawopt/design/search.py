@@ -28,6 +28,7 @@ from jawopt.design.graph import Profile, best_profiles
 from jawopt.design.grasp import Candidate, GraspCache, pair_profiles
 from jawopt.design.motion import JawMotion, jaw_motion
 from jawopt.design.options import ResolvedOptions
+from jawopt.design.schedule import DEFAULT_SCHEDULE, ClosingSchedule
 from jawopt.design.segments import CandidateSegment, JawCandidates, Module, TipModule
 from jawopt.design.slices import part_right_extent
 from jawopt.instance import Instance
@@ -85,8 +86,10 @@ def tip_choices(pair: PairFeasibility, margin: float, grid: int = 8) -> list[Tip
 class JawCache:
     """The jaws' motions and the part's vertex tracks, kept for one design_jaws call."""
 
-    def __init__(self, part: Part, theta_d: float) -> None:
-        self.part, self.theta_d = part, theta_d
+    def __init__(
+        self, part: Part, theta_d: float, schedule: ClosingSchedule = DEFAULT_SCHEDULE
+    ) -> None:
+        self.part, self.theta_d, self.schedule = part, theta_d, schedule
         self._motions: dict[tuple[Any, ...], JawMotion] = {}
         self._vertices: dict[bytes, NDArray[np.float64]] = {}
 
@@ -96,7 +99,14 @@ class JawCache:
         key = (pair.i, pair.j, sample.z_ap, z_a, sample.theta_end)
         if key not in self._motions:
             self._motions[key] = jaw_motion(
-                self.part, pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, self.theta_d
+                self.part,
+                pair.i,
+                pair.j,
+                sample.z_ap,
+                z_a,
+                sample.theta_end,
+                self.theta_d,
+                schedule=self.schedule,
             )
         return self._motions[key]
 
@@ -107,12 +117,10 @@ class JawCache:
         their angles (on 16 generated 10-gons 199 jaws had 35 distinct grids)."""
         return self._vertices.get(motion.thetas.tobytes())
 
-    def left_jaw(
-        self, motion: JawMotion, epsilon: float, min_h: float, x_left: float | None = None
-    ) -> JawCandidates:
-        """The left :class:`JawCandidates` of a motion (its final position ``x_left``, by
-        default the motion's last), on the vertex tracks kept for its angles."""
-        x_left = float(motion.x_left[-1]) if x_left is None else x_left
+    def left_jaw(self, motion: JawMotion, epsilon: float, min_h: float) -> JawCandidates:
+        """The left :class:`JawCandidates` of a motion (in its final position, the motion's
+        last), on the vertex tracks kept for its angles."""
+        x_left = float(motion.x_left[-1])
         jaw = JawCandidates(
             self.part, motion, self.theta_d, epsilon, -1, x_left, min_h, self.vertices(motion)
         )
@@ -139,6 +147,7 @@ class SearchContext:
         options: ResolvedOptions,
         top: int,
         closure: str,
+        schedule: ClosingSchedule = DEFAULT_SCHEDULE,
     ) -> SearchContext:
         part, theta_d = report.part, report.theta_d
         return cls(
@@ -146,7 +155,7 @@ class SearchContext:
             report,
             options,
             top,
-            JawCache(part, theta_d),
+            JawCache(part, theta_d, schedule),
             GraspCache(part, theta_d, instance.friction, closure),
         )
 
@@ -374,9 +383,7 @@ class PairSearch:
         ctx, pair, opts = self.ctx, self.pair, self.ctx.options
         part, theta_d, scale = ctx.part, ctx.theta_d, ctx.part.scale
         if left_jaw is None:
-            left_jaw = ctx.jaws.left_jaw(
-                motion, ctx.instance.epsilon, opts.min_module_height, float(motion.x_left[-1])
-            )
+            left_jaw = ctx.jaws.left_jaw(motion, ctx.instance.epsilon, opts.min_module_height)
         vertices = left_jaw.vertices
 
         def pushing_module(segments: list[CandidateSegment]) -> CandidateSegment | None:

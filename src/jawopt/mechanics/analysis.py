@@ -22,6 +22,7 @@ from jawopt.mechanics.feasible import (
 from jawopt.mechanics.functions import TipPair, jamming_height, rolling_height
 from jawopt.mechanics.memo import AnalysisMemo
 from jawopt.mechanics.reasons import Reason
+from jawopt.mechanics.sequence import DEFAULT_SEQUENCE, PhaseSequence
 from jawopt.part import Part
 
 __all__ = ["ToppleReport", "analyse_toppling", "geometric_functions", "thales_value"]
@@ -100,11 +101,13 @@ def analyse_toppling(
     options: FeasibilityOptions = DEFAULT_OPTIONS,
     *,
     memo: AnalysisMemo | None = None,
+    sequence: PhaseSequence = DEFAULT_SEQUENCE,
 ) -> ToppleReport:
     """Feasible tip heights for every tip-edge pair of an instance.
 
     ``memo`` keeps the pushing phase's and the fall's answers for later analyses of the
-    same part (:class:`~jawopt.mechanics.memo.AnalysisMemo`; a fresh one when None).
+    same part (:class:`~jawopt.mechanics.memo.AnalysisMemo`; a fresh one when None);
+    ``sequence`` is the phases of the closing to check (:mod:`jawopt.mechanics.sequence`).
 
     The instance is solved in its canonical frame (pivot at the origin, counter-clockwise
     rotation; a clockwise instance is mirrored).  Edge indices in the result are canonical;
@@ -126,6 +129,7 @@ def analyse_toppling(
             mu_t_max=f.mu_t_max,
             options=options,
             memo=memo,
+            sequence=sequence,
         )
     )
     labels = {k: instance.part.input_edge(_to_part_edge(instance, k))[0] for k in range(part.n)}

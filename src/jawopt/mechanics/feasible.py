@@ -5,8 +5,9 @@ desired rotation θ_d, find the heights (z_A′, z_A) at which closing the gripp
 part, topples it about P to θ_end = min(θ_f, θ_d), lets it fall on to θ_d, for every
 friction value in the ranges.
 
-The conditions, in order (the first that fails is the diagnosis; each is a phase of
-:mod:`jawopt.mechanics.sequence`, which this module's front ends walk):
+The conditions (each a phase of :mod:`jawopt.mechanics.sequence`, which this module's
+front ends walk in the order Setup 1–2, Pushing 3, ToppleStart 5 at θ = 0, Fall 4,
+Toppling 5; the first that fails is the diagnosis):
 
 1. e_i faces the left jaw at 0 and at θ_d, e_j faces the right jaw at 0;
 2. A′ stays on e_i, at least ε from its vertices, for θ in [0, θ_d] (a fixed height on the
@@ -21,11 +22,11 @@ The conditions, in order (the first that fails is the diagnosis; each is a phase
    μ_s,max, μ_t,max).
 
 Friction (docs/model.md §4.3): H is non-decreasing in μ_s (so μ_s,max), but not monotone in
-μ_t, so the rolling set is intersected over ``mu_t_samples`` values spread over
-[μ_t,min, μ_t,max]; the wedge and pinch sets only grow with the cones, so their worst case
-is (μ_s,max, μ_t,max); premature rolling is worst at μ_t,min and jamming at μ_t,max, both
-covered by the samples; θ_f is taken at the friction corner that maximises it and the next
-rest window at the corner that minimises it.
+μ_t, so the rolling set is intersected over the jaw-friction values of a grid of
+``mu_t_step`` over [μ_t,min, μ_t,max]; the wedge and pinch sets only grow with the cones,
+so their worst case is (μ_s,max, μ_t,max); premature rolling is worst at μ_t,min and
+jamming at μ_t,max, both covered by the samples; θ_f is taken at the friction corner that
+maximises it and the next rest window at the corner that minimises it.
 
 Sampling (docs/model.md §4.4): θ on a grid of ``theta_step`` plus 0, θ_t and θ_end, with a
 batched zoom (two rounds of 12 angles) around the angle that binds each end of the
@@ -52,7 +53,7 @@ from jawopt.mechanics.heights import (
 )
 from jawopt.mechanics.intervals import Intervals
 from jawopt.mechanics.memo import AnalysisMemo
-from jawopt.mechanics.sequence import DEFAULT_SEQUENCE, PhaseSequence, Problem
+from jawopt.mechanics.sequence import DEFAULT_SEQUENCE, AnalysisProblem, PhaseSequence
 from jawopt.part import Part
 
 __all__ = [
@@ -189,7 +190,7 @@ def feasible_tip_heights_many(
                 f"tips: expected (i, j) pairs of edge indices, got {tip!r:.60}"
             )
         check_problem(part, tip[0], tip[1], theta_d, epsilon, mu_s_max, mu_t_min, mu_t_max)
-    pb = Problem(
+    pb = AnalysisProblem(
         part,
         tuple((tip[0], tip[1]) for tip in tips),
         theta_d,
@@ -224,7 +225,9 @@ def tip_heights_at(
     z_ap = height(z_ap, part.scale, "z_ap")
     mus = tuple(mu_t_values(mu_t_min, mu_t_max, options.mu_t_step))
     memo = AnalysisMemo() if memo is None else memo
-    pb = Problem(part, ((i, j),), theta_d, epsilon, mu_s_max, mus, theta_t(part), options, memo)
+    pb = AnalysisProblem(
+        part, ((i, j),), theta_d, epsilon, mu_s_max, mus, theta_t(part), options, memo
+    )
     return sequence.heights(pb, [(0, z_ap)])[0]
 
 

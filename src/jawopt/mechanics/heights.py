@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from jawopt.errors import InvalidArgumentError, UnknownMethodError
 from jawopt.mechanics.backends import BACKENDS
 from jawopt.mechanics.intervals import Intervals
 from jawopt.mechanics.reasons import Reason
@@ -45,14 +46,24 @@ class FeasibilityOptions:
     backend: str = "closed-form"
 
     def __post_init__(self) -> None:
-        if self.backend not in BACKENDS:
-            raise ValueError(f"backend: expected one of {sorted(BACKENDS)}, got {self.backend!r}")
+        if not isinstance(self.backend, str) or self.backend not in BACKENDS:
+            known = "; ".join(f"{b.name} ({b.description})" for b in BACKENDS.values())
+            raise UnknownMethodError(
+                f"backend: expected one of {known}; got {self.backend!r}", field="backend"
+            )
         if not (0 < self.theta_step <= math.radians(15)):
-            raise ValueError(f"theta_step: expected (0, 15°] in radians, got {self.theta_step}")
-        if not self.mu_t_step > 0 or self.z_ap_samples < 1:
-            raise ValueError(
-                f"mu_t_step must be > 0 and z_ap_samples >= 1, got {self.mu_t_step}, "
-                f"{self.z_ap_samples}"
+            raise InvalidArgumentError(
+                f"theta_step: expected (0, 15°] in radians, got {self.theta_step}",
+                field="theta_step",
+            )
+        if not self.mu_t_step > 0:
+            raise InvalidArgumentError(
+                f"mu_t_step: expected a step > 0, got {self.mu_t_step}", field="mu_t_step"
+            )
+        if self.z_ap_samples < 1:
+            raise InvalidArgumentError(
+                f"z_ap_samples: expected a whole number >= 1, got {self.z_ap_samples}",
+                field="z_ap_samples",
             )
 
 

@@ -95,7 +95,6 @@ def _solve(
     b_eq: ArrayLike,
     a_in: ArrayLike,
     b_in: ArrayLike,
-    bounds_tau: object = None,  # unused
 ) -> tuple[bool, NDArray[np.float64] | None]:
     """minimise qᵀx s.t. a_eq x = b_eq, a_in x >= b_in (Clarabel)."""
     a_eq = np.atleast_2d(np.asarray(a_eq, float)).reshape(-1, len(q))

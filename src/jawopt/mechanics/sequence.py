@@ -54,6 +54,7 @@ from jawopt.mechanics.reasons import Edge, Phase, Reason
 from jawopt.part import Part
 
 __all__ = [
+    "AnalysisProblem",
     "DEFAULT_SEQUENCE",
     "Fall",
     "HeightPhase",
@@ -61,7 +62,6 @@ __all__ = [
     "PairPhase",
     "PairState",
     "PhaseSequence",
-    "Problem",
     "Pushing",
     "Setup",
     "ToppleStart",
@@ -74,7 +74,7 @@ _GRID_BLOCKS = (4, 8, 10**9)
 
 
 @dataclass(frozen=True)
-class Problem:
+class AnalysisProblem:
     """What every phase of one analysis sees: the placed part, the rotation, the
     clearance, the friction samples, the sampling options and the memo."""
 
@@ -111,7 +111,7 @@ class Problem:
 class PairState:
     """One tip pair as the pair phases narrow it (``result`` once decided)."""
 
-    q: int  # index into Problem.tips
+    q: int  # index into AnalysisProblem.tips
     i: int
     j: int
     candidates: Intervals = field(default_factory=Intervals)
@@ -131,16 +131,17 @@ class PairState:
 class HeightState:
     """One (tip pair, pushing-tip height) as the height phases narrow it."""
 
-    q: int  # index into Problem.tips
+    q: int  # index into AnalysisProblem.tips
     z_ap: float
-    theta_f: float = 0.0
-    theta_end: float = 0.0
+    theta_f: float | None = None  # the driven phase's end, once a phase has found it
+    theta_end: float | None = None
     per_theta: list[Intervals] = field(default_factory=list)  # the sets at the grid's angles
-    running: Intervals = field(default_factory=Intervals)  # their intersection so far
-    grid: NDArray[np.float64] | None = None
+    running: Intervals = field(default_factory=lambda: Intervals.of((-math.inf, math.inf)))
     result: HeightSample | None = None
 
     def decide(self, z_a: Intervals, reason: Reason | None) -> None:
+        if self.theta_f is None or self.theta_end is None:
+            raise AssertionError("a height was decided before its driven phase's end was set")
         self.result = HeightSample(self.z_ap, z_a, self.theta_f, self.theta_end, reason)
 
 
@@ -150,7 +151,7 @@ class PairPhase(Protocol):
 
     phase: ClassVar[Phase]
 
-    def narrow(self, pb: Problem, states: list[PairState]) -> None: ...
+    def narrow(self, pb: AnalysisProblem, states: list[PairState]) -> None: ...
 
 
 class HeightPhase(Protocol):
@@ -159,7 +160,7 @@ class HeightPhase(Protocol):
 
     phase: ClassVar[Phase]
 
-    def narrow(self, pb: Problem, states: list[HeightState]) -> None: ...
+    def narrow(self, pb: AnalysisProblem, states: list[HeightState]) -> None: ...
 
 
 def _facing(part: Part, k: int, theta: float, side: int) -> bool:
@@ -182,7 +183,7 @@ class Setup:
 
     phase: ClassVar[Phase] = Phase.SETUP
 
-    def narrow(self, pb: Problem, states: list[PairState]) -> None:
+    def narrow(self, pb: AnalysisProblem, states: list[PairState]) -> None:
         for st in states:
             why = self._why(pb, st.i, st.j)
             if isinstance(why, Reason):
@@ -191,7 +192,7 @@ class Setup:
                 st.candidates = why
 
     @staticmethod
-    def _why(pb: Problem, i: int, j: int) -> Reason | Intervals:
+    def _why(pb: AnalysisProblem, i: int, j: int) -> Reason | Intervals:
         part, theta_d = pb.part, pb.theta_d
         if not _facing(part, i, 0.0, +1):
             words = " does not face the left jaw at θ = 0"
@@ -229,7 +230,7 @@ class Pushing:
 
     phase: ClassVar[Phase] = Phase.PUSHING
 
-    def narrow(self, pb: Problem, states: list[PairState]) -> None:
+    def narrow(self, pb: AnalysisProblem, states: list[PairState]) -> None:
         for st in states:
             i, j, on_edge = st.i, st.j, st.candidates
             safe = on_edge
@@ -271,7 +272,9 @@ class Pushing:
             st.z_aps = spread(safe, pb.options.z_ap_samples)
 
 
-def _pushing(pb: Problem, i: int, j: int, mu_t: float) -> tuple[Intervals, dict[str, Intervals]]:
+def _pushing(
+    pb: AnalysisProblem, i: int, j: int, mu_t: float
+) -> tuple[Intervals, dict[str, Intervals]]:
     """The pushing-safe set of e_i and its failures (the backend's ``pushing_safe``),
     remembered per e_i: every pair sharing e_i asks the same."""
     part, mu_s, backend, memo = pb.part, pb.mu_s_max, pb.options.backend, pb.memo
@@ -313,7 +316,7 @@ class ToppleStart:
 
     phase: ClassVar[Phase] = Phase.TOPPLING
 
-    def narrow(self, pb: Problem, states: list[HeightState]) -> None:
+    def narrow(self, pb: AnalysisProblem, states: list[HeightState]) -> None:
         firsts = pb.feasible_many(
             np.zeros(len(states)), [s.z_ap for s in states], [s.q for s in states]
         )
@@ -332,7 +335,7 @@ class Fall:
 
     phase: ClassVar[Phase] = Phase.FALL
 
-    def narrow(self, pb: Problem, states: list[HeightState]) -> None:
+    def narrow(self, pb: AnalysisProblem, states: list[HeightState]) -> None:
         part, tips, theta_d, mu_s_max, mus = pb.part, pb.tips, pb.theta_d, pb.mu_s_max, pb.mus
         corners = sorted({(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])})
         limit = max(theta_d, pb.theta_t) + math.radians(1)
@@ -363,7 +366,7 @@ class Fall:
 
 
 def _rest_windows(
-    pb: Problem, jobs: list[tuple[TipPair, float]], theta_hi: float
+    pb: AnalysisProblem, jobs: list[tuple[TipPair, float]], theta_hi: float
 ) -> list[RestWindows]:
     """``rest_windows_many`` with the answers of earlier jobs (same part, e_i, friction,
     z_A′, limit and step) reused; the others are computed in one batched call per pushing
@@ -408,12 +411,14 @@ class Toppling:
 
     phase: ClassVar[Phase] = Phase.TOPPLING
 
-    def narrow(self, pb: Problem, states: list[HeightState]) -> None:
-        grids: dict[int, NDArray[np.float64]] = {}  # st.grid, not None
-        for n, st in enumerate(states):
-            st.grid = grids[n] = self._grid(pb, st)
+    def narrow(self, pb: AnalysisProblem, states: list[HeightState]) -> None:
+        grids = {n: self._grid(pb, st) for n, st in enumerate(states)}
         alive = {n: st for n, st in enumerate(states)}
-        start = 1  # θ = 0, always the first sample, is ToppleStart's
+        # θ = 0, always the first sample, is ToppleStart's when it ran before
+        done = {len(st.per_theta) for st in states}
+        if len(done) != 1 or done - {0, 1}:
+            raise AssertionError(f"the heights come with {sorted(done)} angles decided")
+        start = done.pop()
         for size in _GRID_BLOCKS:
             order = [n for n in alive if start < len(grids[n])]
             if not order:
@@ -461,11 +466,13 @@ class Toppling:
             st.decide(running, reason)
 
     @staticmethod
-    def _grid(pb: Problem, st: HeightState) -> NDArray[np.float64]:
+    def _grid(pb: AnalysisProblem, st: HeightState) -> NDArray[np.float64]:
         """The driven phase's angles: [0, θ_f) — at θ_f itself N_A reaches 0 and the mode
         changes, so the last sample sits just short of it (θ_d itself when θ_d < θ_f) —
         every ``theta_step``, and θ_t."""
         th_f, th_end = st.theta_f, st.theta_end
+        if th_f is None or th_end is None:
+            raise AssertionError("Toppling needs a phase before it that finds θ_f (Fall)")
         top = th_end - _THETA_F_GAP if th_f <= pb.theta_d else th_end
         return np.unique(
             np.concatenate(
@@ -477,7 +484,7 @@ class Toppling:
         )
 
     @staticmethod
-    def _no_common_height(pb: Problem, st: HeightState, theta: float) -> Reason:
+    def _no_common_height(pb: AnalysisProblem, st: HeightState, theta: float) -> Reason:
         i, j = pb.tips[st.q]
         return Reason.of(
             Phase.TOPPLING,
@@ -498,15 +505,7 @@ class PhaseSequence:
     pair_phases: tuple[PairPhase, ...]
     height_phases: tuple[HeightPhase, ...]
 
-    @property
-    def phases(self) -> tuple[Phase, ...]:
-        """The phases in the order they are decided, each once, then the jaws'."""
-        listed: tuple[PairPhase | HeightPhase, ...] = (*self.pair_phases, *self.height_phases)
-        seen = [p.phase for p in listed]
-        tail = (Phase.JAWS, Phase.FINAL_PUSH, Phase.GRASP)
-        return tuple(dict.fromkeys([*seen, *tail]))
-
-    def heights(self, pb: Problem, items: list[tuple[int, float]]) -> list[HeightSample]:
+    def heights(self, pb: AnalysisProblem, items: list[tuple[int, float]]) -> list[HeightSample]:
         """The height phases for (index into ``pb.tips``, z_A′) ``items``, in lockstep."""
         states = [HeightState(q, z) for q, z in items]
         for phase in self.height_phases:
@@ -519,7 +518,7 @@ class PhaseSequence:
             raise AssertionError(f"the height phases left {len(missing)} heights undecided")
         return [st.result for st in states if st.result is not None]
 
-    def pairs(self, pb: Problem) -> list[PairFeasibility]:
+    def pairs(self, pb: AnalysisProblem) -> list[PairFeasibility]:
         """Every tip pair of ``pb``: the pair phases, then the height phases for the
         z_A′ samples of the pairs still alive; a pair whose every sample fails gets its
         first sample's reason."""
