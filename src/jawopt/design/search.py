@@ -415,19 +415,25 @@ class PairSearch:
             return LeftJaw(None, why, vertices)
         sin_i = abs(edge_at(part, pair.i, theta_d).direction[1])
         a_mod = CandidateSegment("L", pair.i, z_ap, a_mod.z_hi, (a_mod.z_hi - z_ap) / sin_i)
-        profiles = best_profiles(
-            lefts,
-            required=[a_mod],
-            min_gap=opts.min_gap,
-            max_modules=opts.max_modules,
-            k=opts.profiles_per_jaw,
-        )
+        profiles = self._profiles(lefts, a_mod)
         if not profiles:
             return LeftJaw(None, _NO_PROFILE, vertices)
         passing = PassingProfiles(profiles, ctx.grasps.final_push)
         if not passing.has(0):
             return LeftJaw(None, ctx.grasps.final_push(profiles[0]), vertices)
         return LeftJaw(passing, None, vertices)
+
+    def _profiles(self, segments: list[CandidateSegment], required: Module) -> list[Profile]:
+        """A jaw's k best profiles that carry its tip's module, within the manufacturing
+        limits (:func:`jawopt.design.graph.best_profiles`)."""
+        opts = self.ctx.options
+        return best_profiles(
+            segments,
+            required=[required],
+            min_gap=opts.min_gap,
+            max_modules=opts.max_modules,
+            k=opts.profiles_per_jaw,
+        )
 
     def tip_frame(self, sample: HeightSample, z_a: float) -> _Frame | Reason:
         """The jaw motion of one tip choice and both jaws' final positions, (motion,
@@ -507,13 +513,7 @@ class PairSearch:
             right_jaw = self._right_jaw(motion, x_right, left.vertices)
         rights = right_jaw.refined()
         t_mod, tip_kind = self._toppling_module(rights, flush_tip, z_a)
-        right_profiles = best_profiles(
-            rights,
-            required=[t_mod],
-            min_gap=opts.min_gap,
-            max_modules=opts.max_modules,
-            k=opts.profiles_per_jaw,
-        )
+        right_profiles = self._profiles(rights, t_mod)
         if not right_profiles:
             return None, _NO_PROFILE
         setup = TipSetup(

@@ -163,25 +163,11 @@ def _edge_and_rolling_entry(
     right jaw, heights ``e_lo`` to ``e_hi``) in every rolling set, or why it is empty."""
     deg = math.degrees(th)
     if not facing:
-        why = Reason.of(
-            Phase.TOPPLING,
-            "stops-facing",
-            Edge(j),
-            f" stops facing the right jaw at θ = {deg:.2f}°",
-            edges=(j,),
-            theta=th,
-        )
-        return Intervals(), why
+        words = f" stops facing the right jaw at θ = {deg:.2f}°"
+        return Intervals(), Reason.of_edge(Phase.TOPPLING, "stops-facing", j, words, theta=th)
     if not e_hi >= max(e_lo, 0.0):
-        why = Reason.of(
-            Phase.TOPPLING,
-            "off-edge",
-            Edge(j),
-            f" has no height ε from its vertices at θ = {deg:.2f}°",
-            edges=(j,),
-            theta=th,
-        )
-        return Intervals(), why
+        words = f" has no height ε from its vertices at θ = {deg:.2f}°"
+        return Intervals(), Reason.of_edge(Phase.TOPPLING, "off-edge", j, words, theta=th)
     f = Intervals.of((max(float(e_lo), 0.0), float(e_hi)))
     for sets in rolling:
         f = f.intersect(sets)

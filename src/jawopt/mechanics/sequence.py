@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, Protocol
 
@@ -498,6 +498,15 @@ class Toppling:
         )
 
 
+def _walk(phases: Sequence[Any], pb: AnalysisProblem, states: Sequence[Any]) -> None:
+    """Each phase in turn narrows the states it has not decided yet."""
+    for phase in phases:
+        alive = [st for st in states if st.result is None]
+        if not alive:
+            return
+        phase.narrow(pb, alive)
+
+
 @dataclass(frozen=True)
 class PhaseSequence:
     """The phases the analysis walks, in order (see the module docstring)."""
@@ -508,11 +517,7 @@ class PhaseSequence:
     def heights(self, pb: AnalysisProblem, items: list[tuple[int, float]]) -> list[HeightSample]:
         """The height phases for (index into ``pb.tips``, z_A′) ``items``, in lockstep."""
         states = [HeightState(q, z) for q, z in items]
-        for phase in self.height_phases:
-            alive = [st for st in states if st.result is None]
-            if not alive:
-                break
-            phase.narrow(pb, alive)
+        _walk(self.height_phases, pb, states)
         missing = [st for st in states if st.result is None]
         if missing:
             raise AssertionError(f"the height phases left {len(missing)} heights undecided")
@@ -523,11 +528,7 @@ class PhaseSequence:
         z_A′ samples of the pairs still alive; a pair whose every sample fails gets its
         first sample's reason."""
         states = [PairState(q, i, j) for q, (i, j) in enumerate(pb.tips)]
-        for phase in self.pair_phases:
-            alive = [st for st in states if st.result is None]
-            if not alive:
-                break
-            phase.narrow(pb, alive)
+        _walk(self.pair_phases, pb, states)
         pending = [st for st in states if st.result is None]
         items = [(st.q, z) for st in pending for z in st.z_aps]
         samples = self.heights(pb, items) if items else []
