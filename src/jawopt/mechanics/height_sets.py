@@ -220,27 +220,16 @@ def _wedge_and_pinch(
         if f.empty or k not in wedges:
             out.append((f, why))
             continue
-        deg = math.degrees(float(thetas[k]))
+        th, j = float(thetas[k]), int(j_of[k])
+        deg = math.degrees(th)
         f = f.subtract(wedges[k])
-        j = int(j_of[k])
         if f.empty:
-            wedge = Reason.of(
-                Phase.TOPPLING,
-                "wedge",
-                f"the tips wedge the part at every rolling height at θ = {deg:.2f}°",
-                edges=(j,),
-                theta=float(thetas[k]),
-            )
-            out.append((f, wedge))
+            words = f"the tips wedge the part at every rolling height at θ = {deg:.2f}°"
+            out.append((f, Reason.of(Phase.TOPPLING, "wedge", words, edges=(j,), theta=th)))
             continue
         f = f.subtract(pinches.get(k, Intervals()))
-        lift = Reason.of(
-            Phase.TOPPLING,
-            "lift-off",
-            f"the part could lift off the table at θ = {deg:.2f}°",
-            edges=(j,),
-            theta=float(thetas[k]),
-        )
+        words = f"the part could lift off the table at θ = {deg:.2f}°"
+        lift = Reason.of(Phase.TOPPLING, "lift-off", words, edges=(j,), theta=th)
         out.append((f, lift if f.empty else None))
     return out
 
