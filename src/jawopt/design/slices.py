@@ -74,7 +74,18 @@ def part_right_extent(
     return out
 
 
-def _crossings(part, thetas, heights, vertices):
+_Crossings = tuple[
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.bool_],
+    NDArray[np.float64],
+    NDArray[np.bool_],
+]
+
+
+def _crossings(
+    part: Part, thetas: ArrayLike, heights: ArrayLike, vertices: NDArray[np.float64] | None
+) -> _Crossings:
     """Per angle, edge and height: :func:`_edge_crossings` of every edge of the part."""
     v = rotated_vertices(part, thetas) if vertices is None else vertices  # (T, n, 2)
     z = np.asarray(heights, dtype=float)[None, None, :]  # (1, 1, Z)
@@ -83,7 +94,9 @@ def _crossings(part, thetas, heights, vertices):
     )
 
 
-def _edge_crossings(a, b, z, eps: float):
+def _edge_crossings(
+    a: NDArray[np.float64], b: NDArray[np.float64], z: NDArray[np.float64], eps: float
+) -> _Crossings:
     """For edges from a to b (..., 2) and heights z (broadcast against a[..., 0]): the
     edges' end x, where they cross the height, their x there, and which are horizontal
     (|Δz| <= ``eps``) at that height."""
@@ -98,7 +111,15 @@ def _edge_crossings(a, b, z, eps: float):
     return ax, bx, crosses, x, flat
 
 
-def _extent(ax, bx, crosses, x, flat, *, lower: bool) -> NDArray[np.float64]:
+def _extent(
+    ax: NDArray[np.float64],
+    bx: NDArray[np.float64],
+    crosses: NDArray[np.bool_],
+    x: NDArray[np.float64],
+    flat: NDArray[np.bool_],
+    *,
+    lower: bool,
+) -> NDArray[np.float64]:
     """Each edge's lowest (or highest) x at each height: its crossing, both ends of a
     (nearly) horizontal edge at the height, ±inf where it misses."""
     if lower:
@@ -106,7 +127,15 @@ def _extent(ax, bx, crosses, x, flat, *, lower: bool) -> NDArray[np.float64]:
     return np.where(flat, np.maximum(ax, bx), np.where(crosses, x, -np.inf))
 
 
-def _side(ax, bx, crosses, x, flat, *, lower: bool) -> NDArray[np.float64]:
+def _side(
+    ax: NDArray[np.float64],
+    bx: NDArray[np.float64],
+    crosses: NDArray[np.bool_],
+    x: NDArray[np.float64],
+    flat: NDArray[np.bool_],
+    *,
+    lower: bool,
+) -> NDArray[np.float64]:
     """The lowest (or highest) x at each angle and height over the edges (axis 1)."""
     vals = _extent(ax, bx, crosses, x, flat, lower=lower)
     return vals.min(axis=1) if lower else vals.max(axis=1)
