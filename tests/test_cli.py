@@ -11,7 +11,7 @@ import pytest
 import jawopt
 from jawopt.cli import main
 
-from .conftest import INSTANCES
+from .conftest import INSTANCES, ROOT
 
 SQUARE = next(p for p in INSTANCES if p.stem == "square")
 
@@ -199,3 +199,16 @@ def test_the_closure_choices_are_the_closure_backends():
         if "--closure" in a.option_strings
     )
     assert sorted(solve.choices) == sorted(METHODS)
+
+
+@pytest.mark.slow
+def test_simulate_names_the_design_labels_the_corners_and_exits_1_when_one_fails(capsys):
+    """The simulation is the gate: `jawopt simulate` says which instance and design it ran,
+    labels each friction corner, and exits 1 when any corner fails (the regular hexagon's
+    best design fails at the table's low end: the part turns back as the jaws close)."""
+    status = main(["simulate", str(ROOT / "instances" / "hexagon-regular.json")])
+    out = capsys.readouterr().out
+    assert out.startswith("hexagon-regular, design 1 of 5")
+    assert "table low, jaw" in out and "table max, jaw" in out
+    assert ("FAIL" in out) == (status == 1)
+    assert status == 1

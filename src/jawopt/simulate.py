@@ -22,14 +22,22 @@ began.  Everything is in the engine's canonical frame (pivot P at the origin at 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 from jawopt.design.engine import DesignResult
 from jawopt.design.scene import DesignScene, design_scene, plate_thickness
 
-__all__ = ["SimulationOptions", "SimulationResult", "simulate_corners", "simulate_design"]
+__all__ = [
+    "SimulationOptions",
+    "SimulationResult",
+    "friction_corners",
+    "simulate_corners",
+    "simulate_design",
+]
 
 
 @dataclass(frozen=True)
@@ -76,6 +84,8 @@ class SimulationResult:
         "hold")
     mu_s, mu_t : float, the friction values of this run
     trajectory : tuple of (t, θ_deg, x_P, z_P, x_L, x_R), empty unless asked for
+    corner : str, which corner of the friction ranges this run is (set by
+        :func:`simulate_corners`, e.g. "table low, jaw max"; "" for a single run)
     """
 
     passed: bool
@@ -87,6 +97,7 @@ class SimulationResult:
     mu_s: float
     mu_t: float
     trajectory: tuple[tuple[float, ...], ...] = field(default=(), repr=False)
+    corner: str = ""
 
 
 def simulate_design(
@@ -273,23 +284,37 @@ class _View:
         return self._motion[0].left, self._motion[0].right
 
 
+def friction_corners(instance: Any) -> list[tuple[str, float, float]]:
+    """The corners of an instance's friction ranges a design is simulated at: (label, μ_s,
+    μ_t) for the table's low end and μ_s,max, each with μ_t,min and μ_t,max.  The table's
+    low end is 5 % of μ_s,max (it stands for 0: on a frictionless table nothing holds a
+    leaning part while the jaws dwell)."""
+    f = instance.friction
+    tables = (("table low", 0.05 * f.mu_s_max), ("table max", f.mu_s_max))
+    jaws = (
+        (("jaw min", f.mu_t_min), ("jaw max", f.mu_t_max))
+        if f.mu_t_min < f.mu_t_max
+        else (("jaw", f.mu_t_max),)
+    )
+    out: dict[tuple[float, float], str] = {}
+    for tl, ms in tables:
+        for jl, mt in jaws:
+            out.setdefault((ms, mt), f"{tl}, {jl}")
+    return [(label, ms, mt) for (ms, mt), label in sorted(out.items())]
+
+
 def simulate_corners(
     result: DesignResult,
-    instance,
+    instance: Any,
     k: int = 0,
     *,
     options: SimulationOptions = SimulationOptions(),
 ) -> list[SimulationResult]:
-    """The design at the corners of the friction ranges: μ_s ∈ {low, max} (a small table
-    friction, 5 % of the maximum, stands for 0: on a frictionless table nothing holds a
-    leaning part while the jaws dwell) and μ_t ∈ {min, max}."""
-    f = instance.friction
-    corners = sorted(
-        {
-            (0.05 * f.mu_s_max, f.mu_t_min),
-            (0.05 * f.mu_s_max, f.mu_t_max),
-            (f.mu_s_max, f.mu_t_min),
-            (f.mu_s_max, f.mu_t_max),
-        }
-    )
-    return [simulate_design(result, k, mu_s=ms, mu_t=mt, options=options) for ms, mt in corners]
+    """The design at the corners of the friction ranges (:func:`friction_corners`), each
+    run labelled with its corner."""
+    return [
+        dataclasses.replace(
+            simulate_design(result, k, mu_s=ms, mu_t=mt, options=options), corner=label
+        )
+        for label, ms, mt in friction_corners(instance)
+    ]

@@ -267,18 +267,29 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         args.design - 1,
         options=SimulationOptions(trajectory=args.trajectory is not None),
     )
+    name = inst.name or Path(args.file).stem
+    failed = [r for r in runs if not r.passed]
     print(
-        f"{'μ_s':>7} {'μ_t':>7} {'verdict':>7} {'final °':>9} {'θ_d °':>7} {'penetr.':>9}"
-        "  phases (s)"
+        f"{name}, design {args.design} of {len(result.designs)} "
+        f"({result.designs[args.design - 1].objective:.4g} of contact): "
+        + (
+            f"FAILS at {len(failed)} of {len(runs)} friction corners"
+            if failed
+            else f"passes at all {len(runs)} friction corners"
+        )
+    )
+    print(
+        f"{'corner':<20} {'μ_s':>7} {'μ_t':>7} {'verdict':>7} {'final °':>9} {'θ_d °':>7} "
+        f"{'penetr.':>9}  phases (s)"
     )
     for r in runs:
         phases = " ".join(f"{k} {v:.1f}" for k, v in r.phase_times.items())
         print(
-            f"{r.mu_s:>7.3g} {r.mu_t:>7.3g} {'pass' if r.passed else 'FAIL':>7} "
+            f"{r.corner:<20} {r.mu_s:>7.3g} {r.mu_t:>7.3g} {'pass' if r.passed else 'FAIL':>7} "
             f"{r.final_angle_deg:>9.2f} {r.target_deg:>7.2f} {r.peak_penetration:>9.3g}  {phases}"
         )
         if r.reason:
-            print(f"{'':>16}{r.reason}")
+            print(f"{'':>21}{r.reason}")
     if args.trajectory is not None:
         args.trajectory.write_text(
             json.dumps(
@@ -296,7 +307,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             encoding="utf-8",
         )
         print(f"wrote {args.trajectory}")
-    return EXIT_OK
+    return EXIT_FOUND_PROBLEM if failed else EXIT_OK
 
 
 def add_bench(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -388,7 +399,9 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                 sims[0] += 1
                 sims[1] += all(r.passed for r in runs)
                 worst = "; ".join(
-                    f"μ_s {r.mu_s:.3g}, μ_t {r.mu_t:.3g}: {r.reason}" for r in runs if not r.passed
+                    f"{r.corner} (μ_s {r.mu_s:.3g}, μ_t {r.mu_t:.3g}): {r.reason}"
+                    for r in runs
+                    if not r.passed
                 )
                 corners = " ".join("pass" if r.passed else "FAIL" for r in runs)
                 print(
@@ -402,6 +415,5 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             f"simulation: {sims[1]} of {sims[0]} designs the analysis accepts pass at every "
             "friction corner"
         )
-    return EXIT_FOUND_PROBLEM if mismatches else EXIT_OK
-
-
+    failing = sims[0] - sims[1] if args.simulate else 0
+    return EXIT_FOUND_PROBLEM if mismatches or failing else EXIT_OK
