@@ -77,7 +77,8 @@ def test_the_json_export_needs_no_extra(monkeypatch, tmp_path):
     assert cli._extras_needed(
         cli._build_parser().parse_args(["export", SQUARE, "--json", str(tmp_path / "d.json")])
     ) == [("export", ())]
-    assert main(["export", SQUARE, "--json", str(tmp_path / "d.json")]) == 0
+    hexagon = str(next(p for p in INSTANCES if p.stem == "hexagon-regular"))
+    assert main(["export", hexagon, "--json", str(tmp_path / "d.json")]) == 0
 
 
 def test_an_unforeseen_missing_extra_is_still_named(monkeypatch, capsys):

@@ -29,7 +29,6 @@ FEASIBLE = [
     "pentagon-house",
     "pentagon-regular",
     "rectangle-1x2",
-    "square",
 ]  # designs found (jawopt bench; recorded in each instance's expected block)
 
 
@@ -138,7 +137,8 @@ def test_json_is_deterministic_and_versioned():
     b = result_to_json(design_jaws(inst, top=2), instance_name="p")
     assert a == b
     data = json.loads(a)
-    assert data["format"] == "jawopt-design-result" and data["version"] == 1
+    assert data["format"] == "jawopt-design-result" and data["version"] == 2
+    assert data["vertex_clearance"] == pytest.approx(0.01 * inst.part.scale)
     assert data["status"] == "designs" and data["designs"][0]["rank"] == 1
 
 
@@ -180,15 +180,24 @@ def test_best_profiles_respect_required_gap_and_count():
     assert [p.length for p in gapped] == [19, 10]  # 10 -> 10 is closer than the gap
 
 
-def test_a_pushing_tip_on_the_pivot_vertex_is_noted():
-    """With ε = 0 the engine may put A′ on the pivot vertex (z_A′ = 0); the simulation
-    finds that fragile (docs/simulation.md), so the design says so; with ε > 0 it does not
-    arise."""
+def test_tips_keep_off_the_vertices_by_default_and_say_so():
+    """A tip on a vertex is fragile (the simulation's pushes on the pivot vertex fail):
+    by default the tips and faces keep min_clearance (1 % of the part's size) off every
+    vertex when the instance's ε is smaller, and each design says so. With min_clearance
+    0 and ε = 0 the engine may put A′ on the pivot vertex (z_A′ = 0), and the design
+    says that instead; with ε > min_clearance nothing is added."""
+    from jawopt.design import DesignOptions
+
     inst = _inst("pentagon-house")
+    c = 0.01 * inst.part.scale
     d = design_jaws(inst, top=1).designs[0]
-    assert d.z_ap == 0 and any("pivot vertex" in n for n in d.notes)
-    off = design_jaws(inst.replace(epsilon=0.5), top=1).designs[0]
-    assert off.z_ap > 0 and not any("pivot vertex" in n for n in off.notes)
+    assert d.z_ap >= c * (1 - 1e-9) and not any("pivot vertex" in n for n in d.notes)
+    assert any("off every vertex" in n and "min_clearance" in n for n in d.notes)
+    bare = design_jaws(inst, top=1, options=DesignOptions(min_clearance=0.0)).designs[0]
+    assert bare.z_ap == 0 and any("pivot vertex" in n for n in bare.notes)
+    off = design_jaws(inst.replace(epsilon=0.5), top=1)
+    assert off.vertex_clearance == 0.5
+    assert not any("min_clearance" in n or "pivot vertex" in n for n in off.designs[0].notes)
 
 
 def test_a_tip_tolerance_below_the_margin_is_marked_marginal():
@@ -201,7 +210,7 @@ def test_a_tip_tolerance_below_the_margin_is_marked_marginal():
     for d in r.designs:
         assert d.tolerance < 5.0
         assert any(n.startswith("marginal:") for n in d.notes)
-    default = design_jaws(_inst("pentagon-house"), top=1).designs[0]
+    default = design_jaws(_inst("hexagon-regular"), top=1).designs[0]
     assert not any(n.startswith("marginal:") for n in default.notes)
 
 

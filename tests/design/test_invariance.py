@@ -76,7 +76,7 @@ def test_optimiser_matches_brute_force_over_segment_subsets(base):
         part,
         best.motion,
         theta_d,
-        inst.epsilon,
+        result.vertex_clearance,  # the instance's ε or min_clearance, as the engine ran
         x_final_left=best.x_final[0],
         x_final_right=best.x_final[1],
         min_height=0.01 * part.scale,
@@ -109,7 +109,7 @@ def test_optimiser_matches_brute_force_over_segment_subsets(base):
     assert [p.length for p in dp] == pytest.approx(enum[: len(dp)])
 
 
-@pytest.mark.parametrize("name", ["square", "rectangle-1x2", "pentagon-house"])
+@pytest.mark.parametrize("name", ["hexagon-regular", "rectangle-1x2", "pentagon-house"])
 def test_optimiser_matches_brute_force_over_tip_heights(name):
     """Brute force over the tips: every feasible pushing-tip sample of every pair, the
     toppling tip on a 17-point grid over each span (within the tip margin), each set up
@@ -121,6 +121,7 @@ def test_optimiser_matches_brute_force_over_tip_heights(name):
 
     inst = load_instance(ROOT / "instances" / f"{name}.json")
     result = design_jaws(inst, top=1)
+    work = inst.replace(epsilon=result.vertex_clearance)  # as the engine ran it
     report, options = result.report, DesignOptions()
     margin = 0.01 * report.part.scale
     best = -np.inf
@@ -131,7 +132,7 @@ def test_optimiser_matches_brute_force_over_tip_heights(name):
                     continue
                 for z in np.linspace(lo + margin, hi - margin, 17):
                     resolved = options.resolve(report.part.scale)
-                    ctx = SearchContext.create(inst, report, resolved, 1, "lp")  # fresh
+                    ctx = SearchContext.create(work, report, resolved, 1, "lp")  # fresh
                     st, _ = PairSearch(ctx, pair).tip_setup(sample, float(z), (lo, hi))
                     found = pair_profiles(st, 1, ctx.grasps)[0] if st is not None else []
                     best = max([best, *(c.design.objective for c in found)])

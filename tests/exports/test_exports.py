@@ -25,7 +25,7 @@ from jawopt.exports.drawing import render, render_gif, render_strip
 from ..conftest import ROOT
 
 
-@pytest.fixture(scope="module", params=["pentagon-regular", "square"])
+@pytest.fixture(scope="module", params=["pentagon-regular", "hexagon-regular"])
 def solved(request):
     inst = load_instance(ROOT / "instances" / f"{request.param}.json")
     return inst, design_jaws(inst, top=2)
@@ -139,7 +139,7 @@ def test_mirrored_instance_exports_the_mirror_image():
 
 @pytest.mark.slow
 def test_cli_export_writes_every_format(tmp_path):
-    inst = ROOT / "instances" / "square.json"
+    inst = ROOT / "instances" / "hexagon-regular.json"
     out = subprocess.run(
         [
             sys.executable,

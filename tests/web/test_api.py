@@ -12,6 +12,9 @@ from jawopt.web import ServerConfig, create_app
 from ..conftest import ROOT
 
 SQUARE = json.loads((ROOT / "instances" / "square.json").read_text(encoding="utf-8"))
+# an instance with designs (the square's one design pushed on the pivot vertex; with the
+# tips kept off the vertices by default it has none)
+HEXAGON = json.loads((ROOT / "instances" / "hexagon-regular.json").read_text(encoding="utf-8"))
 
 
 @pytest.fixture(scope="module")
@@ -98,7 +101,7 @@ def test_part_rejects_bad_outlines(client, body, field, words):
 
 
 def test_design_returns_ranked_designs_with_drawings(client):
-    r = client.post("/api/design", json={"instance": SQUARE, "top": 2})
+    r = client.post("/api/design", json={"instance": HEXAGON, "top": 2})
     assert r.status_code == 200
     body = r.json()
     assert body["result"]["status"] == "designs"
@@ -181,7 +184,7 @@ def test_no_endpoint_writes(client):
     ("fmt", "magic"), [("dxf", b"SECTION"), ("stl", None), ("svg", b"<svg"), ("png", b"\x89PNG")]
 )
 def test_export_returns_the_file(client, fmt, magic):
-    r = client.post("/api/export", json={"instance": SQUARE, "format": fmt})
+    r = client.post("/api/export", json={"instance": HEXAGON, "format": fmt})
     assert r.status_code == 200, r.text
     assert "attachment" in r.headers["content-disposition"]
     if magic:
@@ -194,9 +197,10 @@ def test_export_without_design_or_bad_format(client):
     doc = json.loads((ROOT / "instances" / "triangle-obtuse.json").read_text(encoding="utf-8"))
     r = client.post("/api/export", json={"instance": doc, "format": "dxf"})
     assert r.status_code == 422 and "no design" in err(r)["message"]
-    assert client.post("/api/export", json={"instance": SQUARE, "format": "exe"}).status_code == 422
-    r = client.post("/api/export", json={"instance": SQUARE, "format": "dxf", "design": 9})
-    assert r.status_code == 422 and "rank from 1" in err(r)["message"]
+    assert client.post("/api/export", json={"instance": HEXAGON, "format": "exe"}).status_code == 422
+    rect = json.loads((ROOT / "instances" / "rectangle-1x2.json").read_text(encoding="utf-8"))
+    r = client.post("/api/export", json={"instance": rect, "format": "dxf", "design": 9})
+    assert r.status_code == 422 and "rank from 1 to 4" in err(r)["message"]
 
 
 def test_streamed_body_limit_without_a_length():

@@ -238,7 +238,7 @@ def test_drag_a_vertex_to_edit_the_outline(page):
 
 @pytest.mark.parametrize("fmt", ["dxf", "stl"])
 def test_downloads_the_design_for_making(page, fmt, tmp_path):
-    load_example(page, "square")
+    load_example(page, "hexagon-regular")
     page.click("#design")
     page.wait_for_selector("[data-role=module]", timeout=60000)
     with page.expect_download() as info:
@@ -261,7 +261,7 @@ def test_regression_a_download_after_changing_an_option_was_another_design(page)
     """Changing designs-to-keep, the closure method or a manufacturing option left the
     design on screen while the downloads solved again with the new options: a DXF of a
     design the user never saw. The design is now cleared (and its downloads disabled)."""
-    load_example(page, "square")
+    load_example(page, "hexagon-regular")
     page.click("#design")
     page.wait_for_selector("[data-role=module]", timeout=60000)
     assert not page.is_disabled("#dl-dxf")

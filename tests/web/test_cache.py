@@ -15,7 +15,8 @@ from jawopt.web.cache import CachedResult, ResultCache, request_key
 
 from ..conftest import ROOT
 
-SQUARE = json.loads((ROOT / "instances" / "square.json").read_text(encoding="utf-8"))
+# an instance with designs
+HEXAGON = json.loads((ROOT / "instances" / "hexagon-regular.json").read_text(encoding="utf-8"))
 NONE = json.loads((ROOT / "instances" / "triangle-obtuse.json").read_text(encoding="utf-8"))
 
 
@@ -36,10 +37,10 @@ def test_a_repeated_design_is_answered_from_memory_with_the_same_bytes():
     app = create_app(ServerConfig(workers=1))
     calls = _counting(app)
     with TestClient(app) as c:
-        first = c.post("/api/design", json={"instance": SQUARE})
-        reordered = dict(reversed(list(SQUARE.items())))  # key order does not matter
+        first = c.post("/api/design", json={"instance": HEXAGON})
+        reordered = dict(reversed(list(HEXAGON.items())))  # key order does not matter
         second = c.post("/api/design", json={"instance": reordered})
-        third = c.post("/api/design", json={"instance": SQUARE, "top": 2})  # another request
+        third = c.post("/api/design", json={"instance": HEXAGON, "top": 2})  # another request
         stats = c.get("/api/health").json()["cache"]
     assert first.status_code == second.status_code == third.status_code == 200
     assert second.content == first.content and second.headers["content-type"] == "application/json"
@@ -52,9 +53,9 @@ def test_export_of_a_designed_instance_only_makes_the_file_and_matches_a_fresh_s
     app = create_app(ServerConfig(workers=1))
     calls = _counting(app)
     with TestClient(app) as c, TestClient(create_app(ServerConfig(cache_bytes=0))) as fresh:
-        assert c.post("/api/design", json={"instance": SQUARE}).status_code == 200
+        assert c.post("/api/design", json={"instance": HEXAGON}).status_code == 200
         for fmt in ("dxf", "stl", "svg"):
-            body = {"instance": SQUARE, "format": fmt}
+            body = {"instance": HEXAGON, "format": fmt}
             cached, solved = c.post("/api/export", json=body), fresh.post("/api/export", json=body)
             assert cached.status_code == solved.status_code == 200
             assert cached.content == solved.content, fmt

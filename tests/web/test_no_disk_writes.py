@@ -48,6 +48,7 @@ sys.addaudithook(_hook)
 """
 
 SQUARE = json.loads((ROOT / "instances" / "square.json").read_text(encoding="utf-8"))
+HEXAGON = json.loads((ROOT / "instances" / "hexagon-regular.json").read_text(encoding="utf-8"))
 
 
 def _tree(root: Path) -> dict[str, tuple[int, int]]:
@@ -129,7 +130,7 @@ def test_no_request_writes_to_disk(tmp_path):
                 ("/api/design", {"instance": triangle}, 200),
                 ("/api/design", {"instance": {"vertices": "x"}}, 422),
                 *[
-                    ("/api/export", {"instance": SQUARE, "format": f}, 200)
+                    ("/api/export", {"instance": HEXAGON, "format": f}, 200)
                     for f in ("dxf", "stl", "svg", "png")
                 ],
                 ("/api/export", {"instance": triangle, "format": "dxf"}, 422),

@@ -49,6 +49,15 @@ def add_solve(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg
         help="least distance from the toppling tip to the ends of its feasible interval, in "
         "the instance's units (default 1%% of the part's size)",
     )
+    p.add_argument(
+        "--min-clearance",
+        type=_length,
+        default=None,
+        metavar="LENGTH",
+        help="least distance of the tips and module faces from the part's vertices, applied "
+        "when the instance's epsilon is smaller (default 1%% of the part's size; 0 allows a "
+        "tip on a vertex)",
+    )
     p.set_defaults(run=_cmd_solve)
 
 
@@ -65,7 +74,7 @@ def _cmd_solve(args: argparse.Namespace) -> int:
         name = inst.name or Path(args.file).stem
     from jawopt.design import DesignOptions
 
-    options = DesignOptions(tip_margin=args.tip_margin)
+    options = DesignOptions(tip_margin=args.tip_margin, min_clearance=args.min_clearance)
     result = design_jaws(inst, top=args.top, closure=args.closure, options=options)
     if args.json:
         sys.stdout.write(result_to_json(result, instance_name=name))

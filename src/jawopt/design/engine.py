@@ -109,12 +109,15 @@ class DesignResult:
         edge numbers as :attr:`Design.pair` is (the Reason names canonical edges inside;
         :meth:`why_not` puts it in words in the user's numbering)
     closure_method : str
+    vertex_clearance : float, how far the tips and module faces stay from the part's
+        vertices: the instance's ε, or ``min_clearance`` when that is larger
     """
 
     designs: tuple[Design, ...]
     report: ToppleReport
     reasons: dict[tuple[int, int], Reason]
     closure_method: str
+    vertex_clearance: float = 0.0
 
     @property
     def found(self) -> bool:
@@ -166,8 +169,11 @@ def design_jaws(
     (3, 1)
     """
     _check_arguments(instance, top, closure, options)
+    resolved = options.resolve(instance.part.scale)
+    given = instance
+    if resolved.min_clearance > instance.epsilon:  # tips and faces off every vertex
+        instance = instance.replace(epsilon=resolved.min_clearance)
     report = analyse_toppling(instance, options.feasibility, memo=memo)
-    resolved = options.resolve(report.part.scale)
     ctx = SearchContext.create(instance, report, resolved, top, closure, schedule)
     reasons: dict[tuple[int, int], Reason] = {}
     # first every feasible pair at its spans' centres, then the full toppling-tip
@@ -192,7 +198,14 @@ def design_jaws(
             first[n] += found
     candidates = [c for found in first.values() for c in found]
     designs = [_finished(c, ctx.options.tip_margin) for c in _ranked(candidates, ctx)[:top]]
-    return DesignResult(tuple(designs), report, reasons, closure)
+    if instance is not given:
+        note = (
+            f"the tips and module faces keep {instance.epsilon:.3g} off every vertex of the "
+            f"part (min_clearance, by default 1 % of its size; the instance's ε is "
+            f"{given.epsilon:g})"
+        )
+        designs = [dataclasses.replace(d, notes=(note, *d.notes)) for d in designs]
+    return DesignResult(tuple(designs), report, reasons, closure, instance.epsilon)
 
 
 def _given(reason: Reason | None) -> Reason:

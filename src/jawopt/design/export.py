@@ -1,4 +1,8 @@
-"""Design results as JSON-ready dictionaries (format ``jawopt-design-result``, version 1)."""
+"""Design results as JSON-ready dictionaries (format ``jawopt-design-result``, version 2).
+
+Version 2 adds ``vertex_clearance``: how far the tips and module faces keep from the part's
+vertices (the instance's ε, or the design option ``min_clearance`` when larger).
+"""
 
 from __future__ import annotations
 
@@ -12,7 +16,7 @@ from jawopt.design.segments import Module
 __all__ = ["RESULT_FORMAT", "RESULT_VERSION", "result_to_dict", "result_to_json"]
 
 RESULT_FORMAT = "jawopt-design-result"
-RESULT_VERSION = 1
+RESULT_VERSION = 2
 
 
 def _num(x: float) -> float | None:
@@ -69,6 +73,7 @@ def result_to_dict(result: DesignResult, *, instance_name: str = "") -> dict[str
         "instance": instance_name,
         "status": "designs" if result.found else "no design",
         "closure_method": result.closure_method,
+        "vertex_clearance": _num(result.vertex_clearance),
         "theta_t_deg": _num(math.degrees(result.report.theta_t)),
         "theta_d_deg": _num(math.degrees(result.report.theta_d)),
         "mirrored": result.report.mirrored,

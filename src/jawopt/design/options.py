@@ -24,8 +24,10 @@ PART_SHARES: dict[str, float] = {
     "tip_module_height": 0.05,
     "plate_clearance": 0.02,
     "tip_margin": 0.01,
+    "min_clearance": 0.01,
 }
 _LENGTHS = (
+    "min_clearance",
     "min_module_height",
     "min_gap",
     "clearance",
@@ -66,6 +68,11 @@ class DesignOptions:
         samples with the longest left profiles, for the ``grid_pairs`` tip pairs whose
         designs at the spans' ends and centres are best
     grid_pairs : int, how many tip pairs get the full toppling-tip grid
+    min_clearance : float or None, the least distance of the tips and module faces from
+        the part's vertices (default 1 % of the part's size), applied when the instance's
+        ε is smaller: a tip on (or within a hair of) a vertex — above all the pushing tip
+        on the pivot vertex — is a contact the rigid-body simulation finds fragile, and a
+        machined jaw cannot place it. 0 keeps the instance's ε as it is
     feasibility : FeasibilityOptions, the toppling analysis' sampling
     """
 
@@ -80,6 +87,7 @@ class DesignOptions:
     tip_grid: int = 8
     grid_pairs: int = 3
     feasibility: FeasibilityOptions = DEFAULT_OPTIONS
+    min_clearance: float | None = None
 
     def __post_init__(self) -> None:
         for name in _LENGTHS:
@@ -128,3 +136,4 @@ class ResolvedOptions:
     tip_grid: int
     grid_pairs: int
     feasibility: FeasibilityOptions
+    min_clearance: float
