@@ -67,7 +67,7 @@ def test_optimiser_matches_brute_force_over_segment_subsets(base):
     """For the engine's tip heights, every subset of each jaw's candidate segments that
     contains the tip modules and fits (no overlaps) is tried; the best form-closed total
     must equal the optimiser's best objective."""
-    inst, result = base
+    _, result = base
     best = result.designs[0]
     part, theta_d = result.report.part, result.report.theta_d
     from jawopt.design.segments import candidate_segments
