@@ -197,7 +197,8 @@ def test_export_without_design_or_bad_format(client):
     doc = json.loads((ROOT / "instances" / "triangle-obtuse.json").read_text(encoding="utf-8"))
     r = client.post("/api/export", json={"instance": doc, "format": "dxf"})
     assert r.status_code == 422 and "no design" in err(r)["message"]
-    assert client.post("/api/export", json={"instance": HEXAGON, "format": "exe"}).status_code == 422
+    bad_format = {"instance": HEXAGON, "format": "exe"}
+    assert client.post("/api/export", json=bad_format).status_code == 422
     rect = json.loads((ROOT / "instances" / "rectangle-1x2.json").read_text(encoding="utf-8"))
     r = client.post("/api/export", json={"instance": rect, "format": "dxf", "design": 9})
     assert r.status_code == 422 and "rank from 1 to 4" in err(r)["message"]
