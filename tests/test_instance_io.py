@@ -74,7 +74,7 @@ def test_minimal_document_gets_defaults():
         ({"target_edge": 3}, "exactly one of rotation_deg"),
         ({"epsilon": -1}, "epsilon: Input should be greater than or equal to 0"),
         ({"colour": "red"}, "colour: Extra inputs are not permitted"),
-        ({"version": 2}, "version: Input should be 1"),
+        ({"version": 3}, "version: Input should be 1 or 2"),
         ({"rotation_deg": True}, "rotation_deg: Input should be a valid number"),
     ],
 )
@@ -185,7 +185,7 @@ def test_round_trip_of_generated_instances(n, seed):
 
 def test_json_schema_is_published():
     schema = instance_json_schema()
-    assert schema["$id"].endswith("jawopt-instance-1.json")
+    assert schema["$id"].endswith("jawopt-instance-2.json")
     assert {"vertices", "initial_edge"} <= set(schema["required"])
 
 
@@ -194,3 +194,37 @@ def test_instance_constructor_validates():
         Instance(vertices=BASE["vertices"], initial_edge=0)
     inst = Instance(vertices=BASE["vertices"], initial_edge=0, rotation_deg=30)
     assert inst.placed.vertices[0].tolist() == [0, 0]
+
+
+
+def test_version_1_files_load_with_the_table_friction_from_zero():
+    """Format version 2 adds friction.table_min (the table's range [table_min, table_max]);
+    a version-1 document still loads and means table_min = 0, the paper's problem; saving
+    writes version 2 and keeps a given table_min."""
+    one = load_instance_text(_doc(version=1))
+    assert one.friction.table_min == 0.0 and one.friction.mu_s_min == 0.0
+    two = load_instance_text(_doc(version=2, friction={"table_min_deg": 2, "table_max_deg": 10}))
+    assert two.friction.mu_s_min == pytest.approx(math.tan(math.radians(2)))
+    again = load_instance_text(dump_instance(two))
+    assert again.friction.table_min == 2 and json.loads(dump_instance(two))["version"] == 2
+
+
+@pytest.mark.parametrize(
+    "friction",
+    [{"table_min_deg": 12, "table_max_deg": 10}, {"table_min": 0.3, "table_max": 0.2}],
+)
+def test_an_inverted_table_range_is_named(friction):
+    with pytest.raises(InstanceFormatError, match="table_max.*must be ≥ table_min") as info:
+        load_instance_text(_doc(friction=friction))
+    assert info.value.field is not None and "table_max" in info.value.field
+
+
+def test_an_empty_or_inverted_table_range_from_the_api_is_named():
+    from jawopt import Friction, InvalidFrictionError
+
+    with pytest.raises(InvalidFrictionError, match="table friction range is empty") as info:
+        Friction.from_degrees(10, 10, 10, table_min=12)
+    assert info.value.field == "friction.table_max_deg"
+    with pytest.raises(InvalidFrictionError, match="must be ≥ 0") as info:
+        Friction.from_coefficients(0.2, 0.1, 0.1, table_min=-0.1)
+    assert info.value.field == "friction.table_min"

@@ -64,3 +64,26 @@ def test_no_design_is_refused():
     inst = load_instance(ROOT / "instances" / "triangle-obtuse.json")
     with pytest.raises(ValueError, match="no design to simulate"):
         simulate_design(design_jaws(inst), mu_s=0.1, mu_t=0.1)
+
+
+def test_the_friction_corners_are_the_ends_of_the_instances_ranges():
+    """The table's low corner is μ_s,min (5 % of μ_s,max stands for 0); the jaw corners
+    are μ_t,min and μ_t,max, one corner when the jaw friction is fixed."""
+    import math
+
+    from jawopt import Friction
+    from jawopt.simulate import friction_corners
+
+    inst = load_instance(ROOT / "instances" / "hexagon-regular.json")
+    ranged = inst.replace(friction=Friction.from_degrees(10, 5, 15, table_min=2))
+    corners = friction_corners(ranged)
+    tan = [math.tan(math.radians(a)) for a in (2, 5, 10, 15)]
+    assert [(label, round(ms, 9), round(mt, 9)) for label, ms, mt in corners] == [
+        ("table low, jaw min", round(tan[0], 9), round(tan[1], 9)),
+        ("table low, jaw max", round(tan[0], 9), round(tan[3], 9)),
+        ("table max, jaw min", round(tan[2], 9), round(tan[1], 9)),
+        ("table max, jaw max", round(tan[2], 9), round(tan[3], 9)),
+    ]
+    fixed = friction_corners(inst)
+    assert [label for label, _, _ in fixed] == ["table low, jaw", "table max, jaw"]
+    assert fixed[0][1] == 0.05 * inst.friction.mu_s_max

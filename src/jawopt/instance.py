@@ -25,7 +25,9 @@ MAX_FRICTION_COEFFICIENT = math.tan(math.radians(_MAX_HALF_ANGLE_DEG))  # 57.29
 
 @dataclass(frozen=True)
 class Friction:
-    """Friction ranges: part–table μ_s ∈ [0, table_max], part–jaw μ_t ∈ [jaw_min, jaw_max].
+    """Friction ranges: part–table μ_s ∈ [table_min, table_max], part–jaw μ_t ∈ [jaw_min,
+    jaw_max].  ``table_min`` defaults to 0, the paper's problem (and what a version-1
+    instance file means).
 
     The values are kept in the unit they were given in (``unit``) so that nothing the user
     wrote is changed; :attr:`mu_s_max`, :attr:`mu_t_min`, :attr:`mu_t_max` give
@@ -42,6 +44,7 @@ class Friction:
     jaw_min: float = 10.0
     jaw_max: float = 10.0
     unit: Literal["degrees", "coefficient"] = "degrees"
+    table_min: float = 0.0
 
     def __post_init__(self) -> None:
         if self.unit not in ("degrees", "coefficient"):
@@ -50,7 +53,7 @@ class Friction:
                 field="friction.unit",
             )
         suffix = "_deg" if self.unit == "degrees" else ""
-        for name in ("table_max", "jaw_min", "jaw_max"):
+        for name in ("table_min", "table_max", "jaw_min", "jaw_max"):
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise InvalidFrictionError(
@@ -75,6 +78,13 @@ class Friction:
                     f"(tan {_MAX_HALF_ANGLE_DEG:g}°, the same limit as for angles), got {value}",
                     field=f"friction.{name}",
                 )
+        if self.table_max < self.table_min:
+            raise InvalidFrictionError(
+                f"friction.table_max{suffix}: must be ≥ table_min{suffix}, got "
+                f"{self.table_max} < {self.table_min}; the table friction range is empty "
+                "(swap the two, or lower table_min)",
+                field=f"friction.table_max{suffix}",
+            )
         if self.jaw_max < self.jaw_min:
             raise InvalidFrictionError(
                 f"friction.jaw_max{suffix}: must be ≥ jaw_min{suffix}, got "
@@ -83,17 +93,26 @@ class Friction:
             )
 
     @classmethod
-    def from_degrees(cls, table_max: float, jaw_min: float, jaw_max: float) -> Friction:
+    def from_degrees(
+        cls, table_max: float, jaw_min: float, jaw_max: float, table_min: float = 0.0
+    ) -> Friction:
         """Friction ranges from cone half-angles in degrees."""
-        return cls(table_max, jaw_min, jaw_max, "degrees")
+        return cls(table_max, jaw_min, jaw_max, "degrees", table_min)
 
     @classmethod
-    def from_coefficients(cls, table_max: float, jaw_min: float, jaw_max: float) -> Friction:
+    def from_coefficients(
+        cls, table_max: float, jaw_min: float, jaw_max: float, table_min: float = 0.0
+    ) -> Friction:
         """Friction ranges from Coulomb coefficients."""
-        return cls(table_max, jaw_min, jaw_max, "coefficient")
+        return cls(table_max, jaw_min, jaw_max, "coefficient", table_min)
 
     def _mu(self, value: float) -> float:
         return math.tan(math.radians(value)) if self.unit == "degrees" else float(value)
+
+    @property
+    def mu_s_min(self) -> float:
+        """Smallest part–table coefficient."""
+        return self._mu(self.table_min)
 
     @property
     def mu_s_max(self) -> float:

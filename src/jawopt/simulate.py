@@ -287,10 +287,11 @@ class _View:
 def friction_corners(instance: Any) -> list[tuple[str, float, float]]:
     """The corners of an instance's friction ranges a design is simulated at: (label, μ_s,
     μ_t) for the table's low end and μ_s,max, each with μ_t,min and μ_t,max.  The table's
-    low end is 5 % of μ_s,max (it stands for 0: on a frictionless table nothing holds a
-    leaning part while the jaws dwell)."""
+    low end is μ_s,min — or, when that is 0, 5 % of μ_s,max, which stands for 0 (pymunk's
+    contacts do not settle on a perfectly frictionless table)."""
     f = instance.friction
-    tables = (("table low", 0.05 * f.mu_s_max), ("table max", f.mu_s_max))
+    low = f.mu_s_min if f.mu_s_min > 0 else 0.05 * f.mu_s_max
+    tables = (("table low", low), ("table max", f.mu_s_max))
     jaws = (
         (("jaw min", f.mu_t_min), ("jaw max", f.mu_t_max))
         if f.mu_t_min < f.mu_t_max

@@ -1,4 +1,5 @@
-"""Load and save instance files (JSON, format ``jawopt-instance`` version 1)."""
+"""Load and save instance files (JSON, format ``jawopt-instance``; version 2 is written,
+versions 1 and 2 are read)."""
 
 from __future__ import annotations
 
@@ -55,7 +56,7 @@ def _describe(errors: list[ErrorDetails]) -> tuple[tuple[str, ...], tuple[Proble
 
 def instance_from_document(doc: InstanceDocument) -> Instance:
     """Build and validate the core :class:`Instance` from a parsed document."""
-    table, jmin, jmax, unit = doc.friction.resolved()
+    table, jmin, jmax, unit, tmin = doc.friction.resolved()
     return Instance(
         vertices=tuple(doc.vertices),
         com=doc.com,
@@ -64,7 +65,7 @@ def instance_from_document(doc: InstanceDocument) -> Instance:
         target_edge=doc.target_edge,
         target_direction=doc.target_direction,
         epsilon=doc.epsilon,
-        friction=Friction(table, jmin, jmax, unit),  # type: ignore[arg-type]
+        friction=Friction(table, jmin, jmax, unit, tmin),  # type: ignore[arg-type]
         name=doc.name,
         description=doc.description,
         units=doc.units,
@@ -78,10 +79,18 @@ def instance_to_document(instance: Instance) -> InstanceDocument:
     f = instance.friction
     if f.unit == "degrees":
         friction = FrictionModel(
-            table_max_deg=f.table_max, jaw_min_deg=f.jaw_min, jaw_max_deg=f.jaw_max
+            table_min_deg=f.table_min or None,
+            table_max_deg=f.table_max,
+            jaw_min_deg=f.jaw_min,
+            jaw_max_deg=f.jaw_max,
         )
     else:
-        friction = FrictionModel(table_max=f.table_max, jaw_min=f.jaw_min, jaw_max=f.jaw_max)
+        friction = FrictionModel(
+            table_min=f.table_min or None,
+            table_max=f.table_max,
+            jaw_min=f.jaw_min,
+            jaw_max=f.jaw_max,
+        )
     return InstanceDocument(
         name=instance.name,
         description=instance.description,
@@ -157,7 +166,7 @@ def load_instance(path: str | os.PathLike[str]) -> Instance:
 
 
 def dump_instance(instance: Instance) -> str:
-    """The instance as JSON text (format version 1), ending with a newline."""
+    """The instance as JSON text (format version 2), ending with a newline."""
     doc = instance_to_document(instance)
     data = doc.model_dump(mode="json", exclude_none=True)
     data = {"format": data.pop("format"), "version": data.pop("version"), **data}

@@ -1,4 +1,8 @@
-"""The instance file format, version 1 (JSON), as pydantic models.
+"""The instance file format, version 2 (JSON), as pydantic models.
+
+Version 2 adds the table friction's lower bound (``friction.table_min`` /
+``table_min_deg``); a version-1 file still loads and means table_min = 0, the paper's
+problem.
 
 Lengths are in ``units`` (any consistent unit, millimetres by default); angles are in
 degrees and named ``*_deg``.  Edge k joins vertex k and vertex k + 1 (mod n) of
@@ -23,7 +27,7 @@ __all__ = [
 ]
 
 FORMAT_NAME = "jawopt-instance"
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 MAX_VERTICES = 1000
 
 Finite = Annotated[float, Field(strict=True, allow_inf_nan=False)]
@@ -64,11 +68,17 @@ class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, cache_strings="keys")
 
 
+_BOUNDS = ("table_min", "table_max", "jaw_min", "jaw_max", "jaw")
+
+
 class FrictionModel(_Model):
     """Friction ranges, each bound as a coefficient (``table_max``) or a cone half-angle in
-    degrees (``table_max_deg``); one unit for all three.  Default: 10° everywhere (the
-    applet's default).  ``jaw`` / ``jaw_deg`` sets both jaw bounds to one value."""
+    degrees (``table_max_deg``); one unit for all of them.  Default: the table from 0 to
+    10°, the jaws 10° (the applet's defaults).  ``jaw`` / ``jaw_deg`` sets both jaw bounds
+    to one value."""
 
+    table_min: Coefficient | None = None
+    table_min_deg: Annotated[NonNegative, Field(le=89)] | None = None
     table_max: Coefficient | None = None
     table_max_deg: Annotated[NonNegative, Field(le=89)] | None = None
     jaw_min: Coefficient | None = None
@@ -80,14 +90,8 @@ class FrictionModel(_Model):
 
     @model_validator(mode="after")
     def _one_unit(self) -> FrictionModel:
-        coef = [
-            k for k in ("table_max", "jaw_min", "jaw_max", "jaw") if getattr(self, k) is not None
-        ]
-        deg = [
-            k + "_deg"
-            for k in ("table_max", "jaw_min", "jaw_max", "jaw")
-            if getattr(self, k + "_deg") is not None
-        ]
+        coef = [k for k in _BOUNDS if getattr(self, k) is not None]
+        deg = [k + "_deg" for k in _BOUNDS if getattr(self, k + "_deg") is not None]
         if coef and deg:
             raise ValueError(
                 f"give every friction bound in one unit: got coefficients {coef} and "
@@ -104,15 +108,19 @@ class FrictionModel(_Model):
             raise FieldCheckError(
                 f"jaw_max{suffix}", f"must be ≥ jaw_min{suffix}, got {jmax} < {jmin}"
             )
+        tmin, tmax = getattr(self, "table_min" + suffix), getattr(self, "table_max" + suffix)
+        if tmin is not None and tmax is not None and tmax < tmin:
+            raise FieldCheckError(
+                f"table_max{suffix}",
+                f"must be ≥ table_min{suffix}, got {tmax} < {tmin}; the table friction "
+                "range is empty",
+            )
         return self
 
-    def resolved(self) -> tuple[float, float, float, str]:
-        """(table_max, jaw_min, jaw_max, unit) with the defaults filled in."""
-        deg = any(
-            getattr(self, k) is not None
-            for k in ("table_max_deg", "jaw_min_deg", "jaw_max_deg", "jaw_deg")
-        )
-        coef = any(getattr(self, k) is not None for k in ("table_max", "jaw_min", "jaw_max", "jaw"))
+    def resolved(self) -> tuple[float, float, float, str, float]:
+        """(table_max, jaw_min, jaw_max, unit, table_min) with the defaults filled in."""
+        deg = any(getattr(self, k + "_deg") is not None for k in _BOUNDS)
+        coef = any(getattr(self, k) is not None for k in _BOUNDS)
         if not coef:
             deg = True
         suffix = "_deg" if deg else ""
@@ -125,11 +133,13 @@ class FrictionModel(_Model):
             jmin = jmax = jaw
         jmin = default if jmin is None else jmin
         jmax = max(default, jmin) if jmax is None else jmax
+        tmin = getattr(self, "table_min" + suffix)
         return (
             default if table is None else table,
             jmin,
             jmax,
             "degrees" if deg else "coefficient",
+            0.0 if tmin is None else tmin,
         )
 
 
@@ -150,7 +160,7 @@ class InstanceDocument(_Model):
     """One design problem (docs/model.md §1)."""
 
     format: Literal["jawopt-instance"] = FORMAT_NAME
-    version: Literal[1] = SCHEMA_VERSION
+    version: Literal[1, 2] = SCHEMA_VERSION
     name: str = Field("", max_length=200)
     description: str = Field("", max_length=5000)
     units: str = Field("mm", max_length=20)

@@ -130,6 +130,7 @@ def analyse_toppling(
             options=options,
             memo=memo,
             sequence=sequence,
+            mu_s_min=f.mu_s_min,
         )
     )
     labels = {k: instance.part.input_edge(_to_part_edge(instance, k))[0] for k in range(part.n)}

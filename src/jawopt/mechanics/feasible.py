@@ -142,6 +142,7 @@ def feasible_tip_heights(
     options: FeasibilityOptions = DEFAULT_OPTIONS,
     memo: AnalysisMemo | None = None,
     sequence: PhaseSequence = DEFAULT_SEQUENCE,
+    mu_s_min: float = 0.0,
 ) -> PairFeasibility:
     """Feasible (z_A′, z_A) for A′ on e_i and A on e_j (placed part, counter-clockwise θ_d).
 
@@ -160,6 +161,7 @@ def feasible_tip_heights(
         options=options,
         memo=memo,
         sequence=sequence,
+        mu_s_min=mu_s_min,
     )[0]
 
 
@@ -175,6 +177,7 @@ def feasible_tip_heights_many(
     options: FeasibilityOptions = DEFAULT_OPTIONS,
     memo: AnalysisMemo | None = None,
     sequence: PhaseSequence = DEFAULT_SEQUENCE,
+    mu_s_min: float = 0.0,
 ) -> list[PairFeasibility]:
     """:func:`feasible_tip_heights` of several tip-edge pairs ``tips`` = [(i, j), ...] of
     one part, in lockstep: each stage of the height sampling (θ = 0, each block of the
@@ -200,7 +203,14 @@ def feasible_tip_heights_many(
         theta_t(part),
         options,
         memo,
+        friction(mu_s_min, "mu_s_min"),
     )
+    if pb.mu_s_min > mu_s_max:
+        raise InvalidArgumentError(
+            f"mu_s_min, mu_s_max: expected mu_s_min <= mu_s_max, got {mu_s_min!r} > "
+            f"{mu_s_max!r}; swap them",
+            field="mu_s_min",
+        )
     return sequence.pairs(pb)
 
 

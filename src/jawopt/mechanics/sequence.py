@@ -87,6 +87,7 @@ class AnalysisProblem:
     theta_t: float
     options: FeasibilityOptions
     memo: AnalysisMemo
+    mu_s_min: float = 0.0  # the table friction's lower bound (the fall's corners)
     feasible_many: Callable[..., list[tuple[Intervals, Reason | None]]] = field(
         init=False, repr=False, compare=False
     )
@@ -337,7 +338,9 @@ class Fall:
 
     def narrow(self, pb: AnalysisProblem, states: list[HeightState]) -> None:
         part, tips, theta_d, mu_s_max, mus = pb.part, pb.tips, pb.theta_d, pb.mu_s_max, pb.mus
-        corners = sorted({(ms, mt) for ms in (0.0, mu_s_max) for mt in (mus[0], mus[-1])})
+        corners = sorted(
+            {(ms, mt) for ms in (pb.mu_s_min, mu_s_max) for mt in (mus[0], mus[-1])}
+        )
         limit = max(theta_d, pb.theta_t) + math.radians(1)
         corner_pairs = {
             (q, ms, mt): TipPair(part, *tips[q], ms, mt)
