@@ -214,7 +214,7 @@ def test_version_1_files_load_with_the_table_friction_from_zero():
     [{"table_min_deg": 12, "table_max_deg": 10}, {"table_min": 0.3, "table_max": 0.2}],
 )
 def test_an_inverted_table_range_is_named(friction):
-    with pytest.raises(InstanceFormatError, match="table_max.*must be ≥ table_min") as info:
+    with pytest.raises(InstanceFormatError, match=r"table_max.*must be ≥ table_min") as info:
         load_instance_text(_doc(friction=friction))
     assert info.value.field is not None and "table_max" in info.value.field
 
