@@ -45,6 +45,10 @@ def _one(job: tuple[int, int, float, bool]) -> dict[str, object]:
 
         runs = simulate_corners(result, inst, 0)
         out["passed"] = all(r.passed for r in runs)
+        low = [r for r in runs if r.corner.startswith("table low")]
+        out["low_mu"] = low[0].mu_s
+        out["low_passed"] = all(r.passed for r in low)
+        out["lean"] = result.designs[0].lean_friction
         out["failures"] = [
             f"{getattr(r, 'corner', '') or f'μ_s {r.mu_s:.3g}'}: {r.reason}"
             for r in runs
@@ -97,6 +101,14 @@ def main(argv: list[str] | None = None) -> int:
         )
         for kind, count in kinds.most_common(8):
             print(f"  {count:4d}  {kind}")
+        held = [r for r in found if float(r["lean"]) <= float(r["low_mu"])]  # type: ignore[arg-type]
+        slips = [r for r in found if float(r["lean"]) > float(r["low_mu"])]  # type: ignore[arg-type]
+        print(
+            "the lean after the fall (static ladder condition) at the table's low corner: "
+            f"holds for {len(held)} designs, {sum(bool(r['low_passed']) for r in held)} of "
+            f"which pass there in simulation; fails for {len(slips)}, "
+            f"{sum(not r['low_passed'] for r in slips)} of which fail there in simulation"
+        )
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
             json.dump(rows, fh, indent=1)

@@ -232,3 +232,37 @@ def test_reasons_are_keyed_by_the_users_edge_numbers():
     assert set(result.reasons) <= {(report.label(p.i), report.label(p.j)) for p in report.pairs}
     for i, j, words in result.why_not():
         assert words == result.reasons[i, j].text(report.label)
+
+
+def test_a_design_states_the_table_friction_its_lean_after_the_fall_needs():
+    """After the fall the part rests on the left jaw while the jaws dwell; that lean holds
+    only with enough table friction (a ladder condition). Each design states the least
+    table friction (Design.lean_friction, in the JSON too) and says so in a note when the
+    instance's table friction starts below it — not when the range starts above it."""
+    import math
+
+    from jawopt import Friction
+    from jawopt.design.graph import Profile
+    from jawopt.design.grasp import grasp_contacts
+    from jawopt.design.segments import CandidateSegment
+    from jawopt.mechanics.phases import lean_friction
+
+    inst = _inst("hexagon-regular")
+    result = design_jaws(inst, top=1)
+    d, report = result.designs[0], result.report
+    assert d.theta_end < report.theta_d  # the part falls onto the left jaw
+    canon = {v: c for c, v in report.edge_labels.items()}
+    left = Profile(
+        tuple(CandidateSegment("L", canon[s.edge], s.z_lo, s.z_hi, s.length) for s in d.left), 0.0
+    )
+    pts, nrm = grasp_contacts(report.part, report.theta_d, left, Profile((), 0.0))
+    expect = lean_friction(report.part, report.theta_d, pts, nrm, mu_t=inst.friction.mu_t_min)
+    assert d.lean_friction == expect and 0 < expect < inst.friction.mu_s_max
+    assert any("rests on the left jaw after the fall" in n for n in d.notes)
+    assert json.loads(result_to_json(result))["designs"][0]["lean_friction"] == pytest.approx(
+        expect
+    )
+    above = math.degrees(math.atan(expect)) + 0.5
+    grippy = inst.replace(friction=Friction.from_degrees(10, 10, 10, table_min=above))
+    g = design_jaws(grippy, top=1).designs[0]
+    assert not any("rests on the left jaw" in n for n in g.notes)

@@ -220,3 +220,68 @@ def test_final_push_jams_when_the_face_force_line_falls_in_the_table_cone(mu_s, 
         mu_t_max=0.0,
     )
     assert (why is not None and why.what == "jam" and "jams" in why.text()) == jams
+
+
+def _ladder(part, theta, a, b, normal):
+    """The ladder condition in closed form for one frictionless face (μ_t = 0) from a to b
+    (canonical frame at θ) with inward normal n: a force F n at r on the face, the table's
+    (T, N) at P, gravity 1 at the COM.  F (r × n) = x_c, N = 1 − F n_z, |T| = F |n_x|, so the
+    friction needed, F |n_x| / (1 − F n_z), grows with F: the best r is the end of the face
+    with the largest r × n (the least F)."""
+    c, s = math.cos(theta), math.sin(theta)
+    x_c = c * part.com[0] - s * part.com[1]
+    best = math.inf
+    for r in (a, b):
+        cross = r[0] * normal[1] - r[1] * normal[0]
+        if cross == 0:
+            continue
+        f = x_c / cross
+        if f < 0 or 1 - f * normal[1] <= 0:
+            continue
+        best = min(best, f * abs(normal[0]) / (1 - f * normal[1]))
+    return best
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_lean_friction_is_the_ladder_condition_for_a_frictionless_face(seed):
+    """The least table friction that holds a part leaning on one frictionless flush face
+    at θ_d (the lean after the fall) equals the ladder condition in closed form, on random
+    parts, edges and angles past θ_t (the COM beyond the pivot)."""
+    from jawopt.generate import random_convex_polygon
+    from jawopt.mechanics.contacts import edge_at, theta_t
+    from jawopt.mechanics.phases import lean_friction
+    from jawopt.poses import place_on_edge, stable_poses
+
+    rng = np.random.default_rng(seed)
+    raw = Part.from_vertices(random_convex_polygon(6, rng=seed) * 10)
+    part = place_on_edge(raw, stable_poses(raw)[0].edge)
+    checked = 0
+    for k in range(1, part.n):
+        theta = theta_t(part) + rng.uniform(0.02, 0.4)
+        e = edge_at(part, k, theta)
+        if e.normal[0] <= 1e-6:  # faces the left jaw only when its normal points right
+            continue
+        a, b = e.point_at_height(e.heights(0.0)[0]), e.point_at_height(e.heights(0.0)[1])
+        pts, nrm = np.array([a, b]), np.array([e.normal, e.normal])
+        expect = _ladder(part, theta, a, b, e.normal)
+        got = lean_friction(part, theta, pts, nrm, mu_t=0.0)
+        if math.isinf(expect):
+            assert math.isinf(got) or got > 50
+        else:
+            assert got == pytest.approx(expect, rel=1e-6, abs=1e-9)
+            checked += 1
+    assert checked >= 1  # some edge faced the left jaw with a finite ladder friction
+
+
+def test_a_vertical_face_needs_the_classic_ladder_friction():
+    """A face on a vertical edge of a part leaning past its pivot: μ_s* = |x_c| / z_top —
+    the classic ladder against a frictionless wall, with the contact at the face's top."""
+    from jawopt.mechanics.phases import lean_friction
+
+    # a part whose COM sits left of P (x_c = -0.3) and whose left face is vertical at x = -1,
+    # from z = 0.5 to z = 2 (the part itself is irrelevant beyond its COM)
+    part = Part.from_vertices([(-1, 0.5), (0, 0), (0.5, 1), (-1, 2)], com=(-0.3, 0.8))
+    pts, nrm = np.array([[-1.0, 0.5], [-1.0, 2.0]]), np.array([[1.0, 0.0], [1.0, 0.0]])
+    assert lean_friction(part, 0.0, pts, nrm, mu_t=0.0) == pytest.approx(0.3 / 2.0, rel=1e-6)
+    # jaw friction helps: the face can also push up
+    assert lean_friction(part, 0.0, pts, nrm, mu_t=0.2) < 0.3 / 2.0

@@ -22,6 +22,7 @@ toppling-tip tolerance (docs/model.md §7).
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -38,6 +39,7 @@ from jawopt.errors import InvalidArgumentError, UnknownMethodError
 from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport, analyse_toppling
 from jawopt.mechanics.memo import AnalysisMemo
+from jawopt.mechanics.phases import lean_friction
 from jawopt.mechanics.reasons import Reason
 
 __all__ = ["Design", "DesignOptions", "DesignResult", "design_jaws"]
@@ -67,6 +69,10 @@ class Design:
     plates : (float, float), x of the left and right jaw plates in each jaw's frame (the
         tip at 0): every module runs from its plate to its face, and the bare plates stay
         ``plate_clearance`` clear of the part over the whole motion and in the final grasp
+    lean_friction : float, the least table friction μ_s at which the part, after the fall,
+        rests at θ_d leaning on the left jaw's faces while the jaws dwell (a ladder
+        condition, :func:`jawopt.mechanics.phases.lean_friction`, at μ_t,min); 0 when
+        there is no fall (θ_d ≤ θ_f) or the lean holds without table friction
     tip_setback : float, for a dedicated tip module: how far right of A its face's lower
         corner sits (the face runs from A down to (A_x + setback, A_z − height)), chosen so
         that the module clears the part over the whole motion and in the final grasp
@@ -89,6 +95,7 @@ class Design:
     contacts: tuple[np.ndarray, np.ndarray] = field(repr=False)
     motion: JawMotion = field(repr=False)
     notes: tuple[str, ...] = ()
+    lean_friction: float = 0.0
 
     @property
     def tolerance(self) -> float:
@@ -197,7 +204,7 @@ def design_jaws(
             found, _ = PairSearch(ctx, report.pairs[n]).designs()
             first[n] += found
     candidates = [c for found in first.values() for c in found]
-    designs = [_finished(c, ctx.options.tip_margin) for c in _ranked(candidates, ctx)[:top]]
+    designs = [_finished(c, ctx) for c in _ranked(candidates, ctx)[:top]]
     if instance is not given:
         note = (
             f"the tips and module faces keep {instance.epsilon:.3g} off every vertex of the "
@@ -262,15 +269,28 @@ def _ranked(candidates: list[Candidate], ctx: SearchContext) -> list[Candidate]:
     )
 
 
-def _finished(c: Candidate, margin: float) -> Design:
-    """A returned design with its tip setback and plates, and a note when its toppling-tip
-    tolerance is below the tip margin."""
+def _finished(c: Candidate, ctx: SearchContext) -> Design:
+    """A returned design with its tip setback, plates and lean friction, and notes when
+    its toppling-tip tolerance is below the tip margin or when its lean after the fall
+    needs more table friction than the instance's range starts at."""
     tip_setback, plates = c.finish()
     d = dataclasses.replace(c.design, tip_setback=tip_setback, plates=plates)
-    if d.tolerance >= margin * (1 - 1e-9):
-        return d
-    note = (
-        f"marginal: the toppling tip's tolerance ({d.tolerance:.3g}) is below the tip "
-        f"margin ({margin:.3g}); no feasible span of this pair is twice as wide"
-    )
-    return dataclasses.replace(d, notes=(*d.notes, note))
+    notes = list(d.notes)
+    f, theta_d = ctx.instance.friction, ctx.theta_d
+    if d.theta_end < theta_d - 1e-12:  # a fall: the part comes to rest leaning on the left jaw
+        lean = lean_friction(ctx.part, theta_d, *c.left_faces, mu_t=f.mu_t_min)
+        d = dataclasses.replace(d, lean_friction=lean)
+        if lean > f.mu_s_min:
+            notes.append(
+                f"the part rests on the left jaw after the fall only for table friction "
+                f"μ_s ≥ {lean:.3g} ({math.degrees(math.atan(lean)):.2g}°; a ladder "
+                f"condition): on a table down to μ_s = {f.mu_s_min:.3g} it can slide on past "
+                "θ_d while the jaws dwell"
+            )
+    margin = ctx.options.tip_margin
+    if d.tolerance < margin * (1 - 1e-9):
+        notes.append(
+            f"marginal: the toppling tip's tolerance ({d.tolerance:.3g}) is below the tip "
+            f"margin ({margin:.3g}); no feasible span of this pair is twice as wide"
+        )
+    return dataclasses.replace(d, notes=tuple(notes))

@@ -1,7 +1,9 @@
 """Design results as JSON-ready dictionaries (format ``jawopt-design-result``, version 2).
 
-Version 2 adds ``vertex_clearance``: how far the tips and module faces keep from the part's
-vertices (the instance's ε, or the design option ``min_clearance`` when larger).
+Version 2 adds ``vertex_clearance`` (how far the tips and module faces keep from the part's
+vertices: the instance's ε, or the design option ``min_clearance`` when larger) and each
+design's ``lean_friction`` (the least table friction that holds the part leaning on the
+left jaw after the fall; null when no table friction can).
 """
 
 from __future__ import annotations
@@ -62,6 +64,7 @@ def _design(rank: int, d: Design) -> dict[str, Any]:
         "theta_end_deg": _num(math.degrees(d.theta_end)),
         "theta_f_deg": _num(math.degrees(d.theta_f)),
         "notes": list(d.notes),
+        "lean_friction": _num(d.lean_friction),
     }
 
 

@@ -174,6 +174,7 @@ class Candidate(NamedTuple):
 
     design: Design
     finish: Callable[[], tuple[float, tuple[float, float]]]
+    left_faces: tuple[NDArray[np.float64], NDArray[np.float64]]  # contacts, inward normals
 
 
 class _Finisher:
@@ -282,7 +283,7 @@ def pair_profiles(
         if closure.is_closed:
             finish.keep_vertices(st)
             design = _design(st, lp, rp, closure, grasps)
-            out.append(Candidate(design, functools.partial(finish, lp, rp)))
+            out.append(Candidate(design, functools.partial(finish, lp, rp), grasps.faces(lp)))
         for na, nb in ((a + 1, b), (a, b + 1)):
             if lefts.has(na) and nb < len(rights) and (na, nb) not in seen:
                 seen.add((na, nb))

@@ -40,6 +40,7 @@ from jawopt.part import Part
 __all__ = [
     "RestWindows",
     "final_push",
+    "lean_friction",
     "pushing_safe_set",
     "rest_possible_fast",
     "rest_possible_many",
@@ -424,6 +425,64 @@ def theta_f(pair: TipPair, z_ap: float, theta_hi: float | None = None) -> float:
     """
     hi = theta_hi if theta_hi is not None else pair.part.exterior_angle(0)
     return rest_windows(pair, z_ap, hi).theta_f
+
+
+def lean_holds(
+    part: Part,
+    theta_d: float,
+    points: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    *,
+    mu_s: float,
+    mu_t: float,
+) -> bool:
+    """Whether the part can rest at θ_d on the table at P (friction ``mu_s``) leaning on the
+    left jaw's flush faces (contacts ``points``, inward ``normals``, friction ``mu_t``),
+    the jaws at rest: some non-negative forces in the cones balance gravity (docs/model.md
+    §3.3, the lean after the fall)."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    normals = np.asarray(normals, dtype=float).reshape(-1, 2)
+    if len(points) == 0:
+        return False
+    scale = part.scale
+    com_x = rotate_many(part.com, [theta_d])[0, 0]
+    b = np.array([[0.0, 1.0, com_x / scale]])  # what the contacts must supply: −gravity
+    up, zero = _UP[None], np.zeros((1, 2))
+    table = [
+        wrench(up - mu_s * tangent(up), zero, scale),
+        wrench(up + mu_s * tangent(up), zero, scale),
+    ]
+    cols = np.concatenate([*table, *_face_cols(points, normals, mu_t, scale)], axis=0).T[None]
+    return bool(in_cone(b, cols)[0])
+
+
+def lean_friction(
+    part: Part,
+    theta_d: float,
+    points: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    *,
+    mu_t: float,
+    mu_max: float = 57.29,
+    rel: float = 1e-9,
+) -> float:
+    """The least table friction μ_s at which the part rests at θ_d leaning on the left
+    jaw's flush faces (:func:`lean_holds`; a ladder condition): the lean holds for every
+    μ_s at or above it (the table's cone only widens).  0 when it holds on a frictionless
+    table, inf when it does not hold even at ``mu_max``.  Bisection to ``rel`` of μ_s."""
+
+    def holds(mu: float) -> bool:
+        return lean_holds(part, theta_d, points, normals, mu_s=mu, mu_t=mu_t)
+
+    if holds(0.0):
+        return 0.0
+    if not holds(mu_max):
+        return math.inf
+    lo, hi = 0.0, mu_max
+    while hi - lo > rel * hi:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if holds(mid) else (mid, hi)
+    return hi
 
 
 def final_push(
