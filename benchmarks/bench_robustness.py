@@ -39,6 +39,8 @@ def _one(job: tuple[int, int, float, bool]) -> dict[str, object]:
     if result.found:
         d = result.designs[0]
         out["vertex_push"] = d.z_ap <= 1e-9 * result.report.part.scale
+        out["certified"] = d.certified
+        out["ranged"] = d.table_range is not None
         out["notes"] = list(d.notes)
     if result.found and simulate:
         from jawopt.simulate import simulate_corners
@@ -97,10 +99,28 @@ def main(argv: list[str] | None = None) -> int:
             f"({100 * passed / len(found):.0f} %)"
         )
         kinds = collections.Counter(
-            _kind(f) for r in found for f in r["failures"]  # type: ignore[attr-defined]
+            _kind(f)
+            for r in found
+            for f in r["failures"]  # type: ignore[attr-defined]
         )
         for kind, count in kinds.most_common(8):
             print(f"  {count:4d}  {kind}")
+        for label, group in (
+            (
+                "certified for the instance's whole friction ranges",
+                [r for r in found if r["certified"]],
+            ),
+            (
+                "certified for a narrower table range (simulated at its corners)",
+                [r for r in found if not r["certified"] and r["ranged"]],
+            ),
+            (
+                "certified for no table friction in the range (simulated at the instance's)",
+                [r for r in found if not r["ranged"]],
+            ),
+        ):
+            ok = sum(bool(r["passed"]) for r in group)
+            print(f"  {label}: {len(group)} designs, {ok} pass at every corner")
         held = [r for r in found if float(r["lean"]) <= float(r["low_mu"])]  # type: ignore[arg-type]
         slips = [r for r in found if float(r["lean"]) > float(r["low_mu"])]  # type: ignore[arg-type]
         print(

@@ -284,13 +284,17 @@ class _View:
         return self._motion[0].left, self._motion[0].right
 
 
-def friction_corners(instance: Any) -> list[tuple[str, float, float]]:
-    """The corners of an instance's friction ranges a design is simulated at: (label, μ_s,
-    μ_t) for the table's low end and μ_s,max, each with μ_t,min and μ_t,max.  The table's
-    low end is μ_s,min — or, when that is 0, 5 % of μ_s,max, which stands for 0 (pymunk's
-    contacts do not settle on a perfectly frictionless table)."""
+def friction_corners(
+    instance: Any, table_range: tuple[float, float] | None = None
+) -> list[tuple[str, float, float]]:
+    """The corners of the friction ranges a design is simulated at: (label, μ_s, μ_t) for
+    the table's low end and μ_s,max, each with μ_t,min and μ_t,max.  The table's range is
+    ``table_range`` (a design's certified one) or the instance's; its low end, when 0, is
+    simulated at 5 % of μ_s,max, which stands for 0 (pymunk's contacts do not settle on a
+    perfectly frictionless table)."""
     f = instance.friction
-    low = f.mu_s_min if f.mu_s_min > 0 else 0.05 * f.mu_s_max
+    lo = f.mu_s_min if table_range is None else table_range[0]
+    low = lo if lo > 0 else 0.05 * f.mu_s_max
     tables = (("table low", low), ("table max", f.mu_s_max))
     jaws = (
         (("jaw min", f.mu_t_min), ("jaw max", f.mu_t_max))
@@ -311,11 +315,12 @@ def simulate_corners(
     *,
     options: SimulationOptions = SimulationOptions(),
 ) -> list[SimulationResult]:
-    """The design at the corners of the friction ranges (:func:`friction_corners`), each
-    run labelled with its corner."""
+    """The design at the corners of its certified friction ranges (:func:`friction_corners`
+    of ``Design.table_range``; the instance's when the design is certified for none of
+    its table range), each run labelled with its corner."""
     return [
         dataclasses.replace(
             simulate_design(result, k, mu_s=ms, mu_t=mt, options=options), corner=label
         )
-        for label, ms, mt in friction_corners(instance)
+        for label, ms, mt in friction_corners(instance, result.designs[k].table_range)
     ]

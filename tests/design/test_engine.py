@@ -236,9 +236,10 @@ def test_reasons_are_keyed_by_the_users_edge_numbers():
 
 def test_a_design_states_the_table_friction_its_lean_after_the_fall_needs():
     """After the fall the part rests on the left jaw while the jaws dwell; that lean holds
-    only with enough table friction (a ladder condition). Each design states the least
-    table friction (Design.lean_friction, in the JSON too) and says so in a note when the
-    instance's table friction starts below it — not when the range starts above it."""
+    only with enough table friction (a ladder condition). Each design states that least
+    friction (Design.lean_friction, in the JSON too) and the table range it is certified
+    for: from lean_safety × that friction when the instance's range starts lower (and it
+    says so), the instance's whole range — certified — when it starts higher."""
     import math
 
     from jawopt import Friction
@@ -253,16 +254,37 @@ def test_a_design_states_the_table_friction_its_lean_after_the_fall_needs():
     assert d.theta_end < report.theta_d  # the part falls onto the left jaw
     canon = {v: c for c, v in report.edge_labels.items()}
     left = Profile(
-        tuple(CandidateSegment("L", canon[s.edge], s.z_lo, s.z_hi, s.length) for s in d.left), 0.0
+        tuple(CandidateSegment("L", canon[s.edge], s.z_lo, s.z_hi, s.length) for s in d.left),
+        0.0,
     )
     pts, nrm = grasp_contacts(report.part, report.theta_d, left, Profile((), 0.0))
     expect = lean_friction(report.part, report.theta_d, pts, nrm, mu_t=inst.friction.mu_t_min)
-    assert d.lean_friction == expect and 0 < expect < inst.friction.mu_s_max
-    assert any("rests on the left jaw after the fall" in n for n in d.notes)
-    assert json.loads(result_to_json(result))["designs"][0]["lean_friction"] == pytest.approx(
-        expect
-    )
-    above = math.degrees(math.atan(expect)) + 0.5
+    assert d.lean_friction == expect and 0 < expect < inst.friction.mu_s_max / 2
+    assert not d.certified and d.table_range == (2 * expect, inst.friction.mu_s_max)
+    assert any(n.startswith("certified for table friction μ_s ∈") for n in d.notes)
+    data = json.loads(result_to_json(result))["designs"][0]
+    assert data["lean_friction"] == pytest.approx(expect) and data["certified"] is False
+    assert data["table_range"] == pytest.approx([2 * expect, inst.friction.mu_s_max])
+    above = math.degrees(math.atan(2 * expect)) + 0.5
     grippy = inst.replace(friction=Friction.from_degrees(10, 10, 10, table_min=above))
     g = design_jaws(grippy, top=1).designs[0]
-    assert not any("rests on the left jaw" in n for n in g.notes)
+    assert g.certified and g.table_range == (grippy.friction.mu_s_min, grippy.friction.mu_s_max)
+    assert not any(n.startswith("certified for") for n in g.notes)
+
+
+def test_certified_designs_rank_first():
+    """A design certified for the instance's whole friction ranges ranks before any that is
+    not, whatever their contact lengths."""
+    for name in ("hexagon-regular", "pentagon-regular", "rectangle-1x2"):
+        flags = [d.certified for d in design_jaws(_inst(name), top=5).designs]
+        assert flags == sorted(flags, reverse=True)
+
+
+def test_lean_safety_is_validated():
+    from jawopt.design import DesignOptions
+    from jawopt.errors import InvalidArgumentError
+
+    for bad in (0.5, math.nan, "2"):
+        with pytest.raises(InvalidArgumentError, match="lean_safety") as info:
+            DesignOptions(lean_safety=bad)
+        assert info.value.field == "lean_safety"

@@ -87,6 +87,14 @@ def _cmd_solve(args: argparse.Namespace) -> int:
     if not result.found:
         print(f"no design: {result.diagnosis()}")
         return EXIT_OK
+    certified = sum(d.certified for d in result.designs)
+    if certified < len(result.designs):
+        lows = [d.table_range[0] for d in result.designs if d.table_range and not d.certified]
+        rest = f"; the others from table friction μ_s ≥ {min(lows):.3g}" if lows else ""
+        print(
+            f"{certified} of {len(result.designs)} designs certified for the instance's whole "
+            f"friction ranges{rest} (see their notes)"
+        )
     print(
         f"{'rank':>4} {'contact':>9} {'margin':>8} {'tips (e_i/e_j)':>15} {'z_A′':>8} "
         f"{'z_A ± tol':>16}  modules (edge: z_lo–z_hi), L | R"

@@ -73,6 +73,12 @@ class Design:
         rests at θ_d leaning on the left jaw's faces while the jaws dwell (a ladder
         condition, :func:`jawopt.mechanics.phases.lean_friction`, at μ_t,min); 0 when
         there is no fall (θ_d ≤ θ_f) or the lean holds without table friction
+    certified : bool, whether the design is certified for the instance's whole friction
+        ranges (every condition is checked where it binds in them; the lean after the fall
+        with the safety factor ``lean_safety``)
+    table_range : (float, float) or None, the table friction range μ_s the design is
+        certified for: the instance's, or from ``lean_safety`` × ``lean_friction`` up when
+        that is higher; None when no table friction in the instance's range
     tip_setback : float, for a dedicated tip module: how far right of A its face's lower
         corner sits (the face runs from A down to (A_x + setback, A_z − height)), chosen so
         that the module clears the part over the whole motion and in the final grasp
@@ -96,6 +102,8 @@ class Design:
     motion: JawMotion = field(repr=False)
     notes: tuple[str, ...] = ()
     lean_friction: float = 0.0
+    certified: bool = True
+    table_range: tuple[float, float] | None = None
 
     @property
     def tolerance(self) -> float:
@@ -244,8 +252,9 @@ def _check_arguments(instance: Any, top: Any, closure: Any, options: Any) -> Non
 
 def _ranked(candidates: list[Candidate], ctx: SearchContext) -> list[Candidate]:
     """One candidate per distinct arrangement (tips and modules; the most tolerant kept),
-    ranked: designs within the tip margin first, then by contact length, closure margin
-    and tolerance."""
+    ranked: designs certified for the instance's friction ranges first (their lean after
+    the fall holds down to μ_s,min with the safety factor), then those within the tip
+    margin, then by contact length, closure margin and tolerance."""
     best: dict[tuple[Any, ...], Candidate] = {}
     for c in candidates:
         d = c.design
@@ -261,7 +270,8 @@ def _ranked(candidates: list[Candidate], ctx: SearchContext) -> list[Candidate]:
     return sorted(
         best.values(),
         key=lambda c: (
-            c.design.tolerance < margin * (1 - 1e-9),  # designs within the tip margin first
+            not c.certified,  # designs certified for the instance's friction ranges first
+            c.design.tolerance < margin * (1 - 1e-9),  # then those within the tip margin
             -round(c.design.objective, 9),
             -c.design.closure.margin,
             -c.design.tolerance,
@@ -277,16 +287,28 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
     d = dataclasses.replace(c.design, tip_setback=tip_setback, plates=plates)
     notes = list(d.notes)
     f, theta_d = ctx.instance.friction, ctx.theta_d
+    low = f.mu_s_min
     if d.theta_end < theta_d - 1e-12:  # a fall: the part comes to rest leaning on the left jaw
         lean = lean_friction(ctx.part, theta_d, *c.left_faces, mu_t=f.mu_t_min)
+        low = max(f.mu_s_min, ctx.options.lean_safety * lean)
         d = dataclasses.replace(d, lean_friction=lean)
-        if lean > f.mu_s_min:
-            notes.append(
-                f"the part rests on the left jaw after the fall only for table friction "
-                f"μ_s ≥ {lean:.3g} ({math.degrees(math.atan(lean)):.2g}°; a ladder "
-                f"condition): on a table down to μ_s = {f.mu_s_min:.3g} it can slide on past "
-                "θ_d while the jaws dwell"
+        if not c.certified:
+            safe = ctx.options.lean_safety
+            where = (
+                f"μ_s ∈ [{low:.3g}, {f.mu_s_max:.3g}] only"
+                if low <= f.mu_s_max
+                else "no table friction in the instance's range"
             )
+            notes.append(
+                f"certified for table friction {where}: the part rests on the left jaw after "
+                f"the fall only for μ_s ≥ {lean:.3g} ({math.degrees(math.atan(lean)):.2g}°, a "
+                f"ladder condition; ×{safe:g} for the impact, lean_safety), and the "
+                f"instance's table friction starts at {f.mu_s_min:.3g}: below that the part "
+                "can slide on past θ_d while the jaws dwell"
+            )
+    d = dataclasses.replace(
+        d, certified=c.certified, table_range=(low, f.mu_s_max) if low <= f.mu_s_max else None
+    )
     margin = ctx.options.tip_margin
     if d.tolerance < margin * (1 - 1e-9):
         notes.append(

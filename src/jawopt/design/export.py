@@ -65,6 +65,8 @@ def _design(rank: int, d: Design) -> dict[str, Any]:
         "theta_f_deg": _num(math.degrees(d.theta_f)),
         "notes": list(d.notes),
         "lean_friction": _num(d.lean_friction),
+        "certified": d.certified,
+        "table_range": None if d.table_range is None else [_num(x) for x in d.table_range],
     }
 
 

@@ -35,7 +35,7 @@ from jawopt.design.segments import REFINE, CandidateSegment, Module, vertex_trac
 from jawopt.design.slices import part_right_extent, rotated_vertices
 from jawopt.instance import Friction
 from jawopt.mechanics.contacts import edges_at
-from jawopt.mechanics.phases import final_push
+from jawopt.mechanics.phases import final_push, lean_holds
 from jawopt.mechanics.reasons import Phase, Reason
 from jawopt.part import Part
 
@@ -101,9 +101,18 @@ class GraspCache:
     refusals per design).
     """
 
-    def __init__(self, part: Part, theta_d: float, friction: Friction, closure: str):
+    def __init__(
+        self,
+        part: Part,
+        theta_d: float,
+        friction: Friction,
+        closure: str,
+        lean_safety: float = 2.0,
+    ):
         self.part, self.theta_d, self.friction, self.method = part, theta_d, friction, closure
+        self.lean_safety = lean_safety
         self._pushes: dict[tuple[Module, ...], Reason | None] = {}
+        self._leans: dict[tuple[Module, ...], bool] = {}
         self._faces: dict[tuple[Module, ...], tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
         self._columns: dict[tuple[Module, ...], NDArray[np.float64]] = {}
         # the axes and the last directions the LP refuted with (unit rows)
@@ -151,6 +160,23 @@ class GraspCache:
             )
         return self._columns[key]
 
+    def lean_certified(self, left: Profile) -> bool:
+        """Whether the part rests at θ_d leaning on the left jaw's flush faces (the jaws at
+        rest, jaw friction μ_t,min) with the table friction μ_s,min / lean_safety: the
+        lean holds down to the instance's μ_s,min with the safety factor. One cone test,
+        kept per profile."""
+        key = left.segments
+        if key not in self._leans:
+            f = self.friction
+            self._leans[key] = lean_holds(
+                self.part,
+                self.theta_d,
+                *self.faces(left),
+                mu_s=f.mu_s_min / self.lean_safety,
+                mu_t=f.mu_t_min,
+            )
+        return self._leans[key]
+
     def final_push(self, left: Profile) -> Reason | None:
         """Why the left jaw's flush faces cannot make the final push (None when they can)."""
         key = left.segments
@@ -175,6 +201,7 @@ class Candidate(NamedTuple):
     design: Design
     finish: Callable[[], tuple[float, tuple[float, float]]]
     left_faces: tuple[NDArray[np.float64], NDArray[np.float64]]  # contacts, inward normals
+    certified: bool  # its lean after the fall (if any) holds down to the instance's μ_s,min
 
 
 class _Finisher:
@@ -283,7 +310,15 @@ def pair_profiles(
         if closure.is_closed:
             finish.keep_vertices(st)
             design = _design(st, lp, rp, closure, grasps)
-            out.append(Candidate(design, functools.partial(finish, lp, rp), grasps.faces(lp)))
+            out.append(
+                Candidate(
+                    design,
+                    functools.partial(finish, lp, rp),
+                    grasps.faces(lp),
+                    st.sample.theta_end >= st.report.theta_d - 1e-12  # no fall: no lean
+                    or grasps.lean_certified(lp),
+                )
+            )
         for na, nb in ((a + 1, b), (a, b + 1)):
             if lefts.has(na) and nb < len(rights) and (na, nb) not in seen:
                 seen.add((na, nb))

@@ -68,6 +68,11 @@ class DesignOptions:
         samples with the longest left profiles, for the ``grid_pairs`` tip pairs whose
         designs at the spans' ends and centres are best
     grid_pairs : int, how many tip pairs get the full toppling-tip grid
+    lean_safety : float, the safety factor on the table friction the lean after the fall
+        needs (its static ladder condition, :func:`jawopt.mechanics.phases.lean_friction`):
+        a design is certified down to the instance's μ_s,min only when μ_s,min ≥
+        lean_safety × that friction. The simulation shows the falling part overshooting
+        θ_d at up to ~1.9× the static friction (the impact), hence the default 2
     min_clearance : float or None, the least distance of the tips and module faces from
         the part's vertices (default 1 % of the part's size), applied when the instance's
         ε is smaller: a tip on (or within a hair of) a vertex — above all the pushing tip
@@ -88,6 +93,7 @@ class DesignOptions:
     grid_pairs: int = 3
     feasibility: FeasibilityOptions = DEFAULT_OPTIONS
     min_clearance: float | None = None
+    lean_safety: float = 2.0
 
     def __post_init__(self) -> None:
         for name in _LENGTHS:
@@ -104,6 +110,12 @@ class DesignOptions:
                 raise InvalidArgumentError(
                     f"{name}: expected a whole number >= {least}, got {v!r}", field=name
                 )
+        safety = self.lean_safety
+        if not (_real(safety) and math.isfinite(safety)) or safety < 1:
+            raise InvalidArgumentError(
+                f"lean_safety: expected a factor >= 1, got {self.lean_safety!r}",
+                field="lean_safety",
+            )
         if not isinstance(self.feasibility, FeasibilityOptions):
             raise InvalidArgumentError(
                 "feasibility: expected a FeasibilityOptions, got "
@@ -137,3 +149,4 @@ class ResolvedOptions:
     grid_pairs: int
     feasibility: FeasibilityOptions
     min_clearance: float
+    lean_safety: float

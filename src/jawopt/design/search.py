@@ -156,7 +156,7 @@ class SearchContext:
             options,
             top,
             JawCache(part, theta_d, schedule),
-            GraspCache(part, theta_d, instance.friction, closure),
+            GraspCache(part, theta_d, instance.friction, closure, options.lean_safety),
         )
 
     @property
