@@ -204,11 +204,12 @@ def test_the_closure_choices_are_the_closure_backends():
 @pytest.mark.slow
 def test_simulate_names_the_design_labels_the_corners_and_exits_1_when_one_fails(capsys):
     """The simulation is the gate: `jawopt simulate` says which instance and design it ran,
-    labels each friction corner, and exits 1 when any corner fails (the regular hexagon's
-    best design fails at the table's low end: the part turns back as the jaws close)."""
-    status = main(["simulate", str(ROOT / "instances" / "hexagon-regular.json")])
+    labels each friction corner, and exits 1 when any corner fails (the 1×2 rectangle's
+    best design is certified for no table friction in its range — its lean after the fall
+    needs more than half of μ_s,max — and overshoots θ_d at the table's low end)."""
+    status = main(["simulate", str(ROOT / "instances" / "rectangle-1x2.json")])
     out = capsys.readouterr().out
-    assert out.startswith("hexagon-regular, design 1 of 5")
+    assert out.startswith("rectangle-1x2, design 1 of 4")
     assert "table low, jaw" in out and "table max, jaw" in out
     assert ("FAIL" in out) == (status == 1)
     assert status == 1

@@ -50,14 +50,18 @@ def test_a_design_without_its_toppling_tip_fails(hexagon):
 
 
 @pytest.mark.slow
-def test_corners_cover_the_friction_ranges(hexagon):
+def test_corners_cover_the_certified_friction_ranges(hexagon):
+    """The design is simulated at the corners of the ranges it is certified for: the
+    hexagon's best design from twice its lean friction up to μ_s,max, and it passes."""
     inst, result = hexagon
     runs = simulate_corners(result, inst)
-    f = inst.friction
+    f, d = inst.friction, result.designs[0]
+    assert d.table_range is not None and d.table_range[0] > 0.05 * f.mu_s_max
     assert {(round(r.mu_s, 9), round(r.mu_t, 9)) for r in runs} == {
-        (round(0.05 * f.mu_s_max, 9), round(f.mu_t_min, 9)),
+        (round(d.table_range[0], 9), round(f.mu_t_min, 9)),
         (round(f.mu_s_max, 9), round(f.mu_t_max, 9)),
     }
+    assert all(r.passed for r in runs), [r.reason for r in runs]
 
 
 def test_no_design_is_refused():
