@@ -37,7 +37,7 @@ def part_slices(
     x_min, x_max : (T, Z) float; +inf / −inf where the height misses the part at that angle.
     """
     xs = _crossings(part, thetas, heights, vertices)
-    return _side(*xs, lower=True), _side(*xs, lower=False)
+    return _side(xs, lower=True), _side(xs, lower=False)
 
 
 def part_right_extent(
@@ -68,7 +68,7 @@ def part_right_extent(
     if ti.size == 0:
         return out
     a, b = v[ti, ki][:, None, :], v[ti, nxt[ki]][:, None, :]  # (P, 1, 2): one edge per row
-    vals = _extent(*_edge_crossings(a, b, z[None, :], eps), lower=False)  # (P, Z)
+    vals = _extent(_edge_crossings(a, b, z[None, :], eps), lower=False)  # (P, Z)
     first = np.flatnonzero(np.concatenate([[True], ti[1:] != ti[:-1]]))
     out[ti[first]] = np.maximum.reduceat(vals, first, axis=0)
     return out
@@ -111,31 +111,16 @@ def _edge_crossings(
     return ax, bx, crosses, x, flat
 
 
-def _extent(
-    ax: NDArray[np.float64],
-    bx: NDArray[np.float64],
-    crosses: NDArray[np.bool_],
-    x: NDArray[np.float64],
-    flat: NDArray[np.bool_],
-    *,
-    lower: bool,
-) -> NDArray[np.float64]:
+def _extent(crossings: _Crossings, *, lower: bool) -> NDArray[np.float64]:
     """Each edge's lowest (or highest) x at each height: its crossing, both ends of a
     (nearly) horizontal edge at the height, ±inf where it misses."""
+    ax, bx, crosses, x, flat = crossings
     if lower:
         return np.where(flat, np.minimum(ax, bx), np.where(crosses, x, np.inf))
     return np.where(flat, np.maximum(ax, bx), np.where(crosses, x, -np.inf))
 
 
-def _side(
-    ax: NDArray[np.float64],
-    bx: NDArray[np.float64],
-    crosses: NDArray[np.bool_],
-    x: NDArray[np.float64],
-    flat: NDArray[np.bool_],
-    *,
-    lower: bool,
-) -> NDArray[np.float64]:
+def _side(crossings: _Crossings, *, lower: bool) -> NDArray[np.float64]:
     """The lowest (or highest) x at each angle and height over the edges (axis 1)."""
-    vals = _extent(ax, bx, crosses, x, flat, lower=lower)
+    vals = _extent(crossings, lower=lower)
     return vals.min(axis=1) if lower else vals.max(axis=1)

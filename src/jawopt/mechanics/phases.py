@@ -444,15 +444,27 @@ def lean_holds(
     normals = np.asarray(normals, dtype=float).reshape(-1, 2)
     if len(points) == 0:
         return False
+    up = _UP[None]
+    table = np.concatenate([up - mu_s * tangent(up), up + mu_s * tangent(up)])  # P's cone
+    return _faces_hold(part, theta_d, table, points, normals, mu_t)
+
+
+def _faces_hold(
+    part: Part,
+    theta_d: float,
+    at_p: NDArray[np.float64],
+    points: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    mu_t: float,
+) -> bool:
+    """Whether forces ``at_p`` (rows, at P) and the faces' cones (μ_t) — each with a
+    non-negative weight — balance gravity at θ_d: the contacts supply (0, 1, x_c / s)."""
     scale = part.scale
-    com_x = rotate_many(part.com, [theta_d])[0, 0]
-    b = np.array([[0.0, 1.0, com_x / scale]])  # what the contacts must supply: −gravity
-    up, zero = _UP[None], np.zeros((1, 2))
-    table = [
-        wrench(up - mu_s * tangent(up), zero, scale),
-        wrench(up + mu_s * tangent(up), zero, scale),
-    ]
-    cols = np.concatenate([*table, *_face_cols(points, normals, mu_t, scale)], axis=0).T[None]
+    c, s = math.cos(theta_d), math.sin(theta_d)
+    com_x = c * part.com[0] - s * part.com[1]
+    b = np.array([[0.0, 1.0, com_x / scale]])
+    p_cols = wrench(at_p, np.zeros((len(at_p), 2)), scale)
+    cols = np.concatenate([p_cols, *_face_cols(points, normals, mu_t, scale)], axis=0).T[None]
     return bool(in_cone(b, cols)[0])
 
 
@@ -598,11 +610,5 @@ def _final_push_slides(
 ) -> bool:
     """Whether P sliding right (μ_s,max) and the faces sticking (μ_t,min) balance gravity at
     θ_d (:func:`final_push`'s sliding)."""
-    scale = part.scale
-    c, s = math.cos(theta_d), math.sin(theta_d)
-    com_x = c * part.com[0] - s * part.com[1]
-    b = np.array([[0.0, 1.0, com_x / scale]])
-    zeros = np.zeros((1, 2))
-    p_col = wrench(np.array([[-mu_s_max, 1.0]]), zeros, scale)  # (−μ_s N, N) at P
-    cols = np.concatenate([p_col, *_face_cols(points, normals, mu_t_min, scale)], axis=0).T[None]
-    return bool(in_cone(b, cols)[0])
+    sliding = np.array([[-mu_s_max, 1.0]])  # (−μ_s N, N) at P
+    return _faces_hold(part, theta_d, sliding, points, normals, mu_t_min)
