@@ -270,3 +270,23 @@ def test_regression_a_download_after_changing_an_option_was_another_design(page)
     page.dispatch_event("#max-modules", "change")
     assert page.locator("[data-role=module]").count() == 0
     assert page.is_disabled("#dl-dxf") and page.is_disabled("#dl-design")
+
+
+def test_the_table_friction_range_is_set_on_the_page(page):
+    """The page sets the table friction's lower end (format version 2): an inverted range
+    is reported by the friction inputs; a range that starts high enough certifies the
+    hexagon's designs, which then carry no 'certified for' note."""
+    load_example(page, "hexagon-regular")
+    assert page.input_value("#mu-s-min") == "0"
+    page.fill("#mu-s-min", "12")
+    page.dispatch_event("#mu-s-min", "change")
+    page.click("#design")
+    wait_until(page, lambda: page.inner_text("#friction-msg") != "")
+    assert "table friction range is empty" in page.inner_text("#friction-msg")
+    assert all("status of 422" in e for e in page.errors), page.errors
+    page.errors.clear()
+    page.fill("#mu-s-min", "5")
+    page.dispatch_event("#mu-s-min", "change")
+    page.click("#design")
+    page.wait_for_selector("[data-role=module]", timeout=60000)
+    assert "certified for table friction" not in page.inner_text("body")

@@ -109,7 +109,8 @@ function fitView(points) {
 // "epsilon", "options.tip_margin", "top"). Its message goes to the .msg whose data-field
 // lists the field's first name; the inputs it is about are outlined (.invalid).
 const FIELD_INPUTS = {
-  friction: ["mu-s", "mu-t-min", "mu-t-max"],
+  friction: ["mu-s-min", "mu-s", "mu-t-min", "mu-t-max"],
+  "friction.table_min": ["mu-s-min"], "friction.table_min_deg": ["mu-s-min"],
   "friction.table_max": ["mu-s"], "friction.table_max_deg": ["mu-s"],
   "friction.jaw_min": ["mu-t-min"], "friction.jaw_min_deg": ["mu-t-min"],
   "friction.jaw_max": ["mu-t-max"], "friction.jaw_max_deg": ["mu-t-max"],
@@ -151,21 +152,22 @@ document.addEventListener("input", (e) => { if (e.target.classList) e.target.cla
 // ---------- the instance the page describes ----------
 function frictionDoc() {
   const deg = document.querySelector('input[name="units"]:checked').value === "deg";
-  const vals = ["mu-s", "mu-t-min", "mu-t-max"].map((id) => $(id).value);
+  const ids = ["mu-s-min", "mu-s", "mu-t-min", "mu-t-max"];
+  const vals = ids.map((id) => $(id).value);
   const bad = [];
-  ["table_max", "jaw_min", "jaw_max"].forEach((key, k) => {
+  ["table_min", "table_max", "jaw_min", "jaw_max"].forEach((key, k) => {
     const ok = vals[k] !== "" && Number.isFinite(Number(vals[k]));
-    $(["mu-s", "mu-t-min", "mu-t-max"][k]).classList.toggle("invalid", !ok);
+    $(ids[k]).classList.toggle("invalid", !ok);
     if (!ok) bad.push(`friction.${key}${deg ? "_deg" : ""}`);
   });
   if (bad.length) throw { field: bad[0], message: "friction: every value must be a number" };
-  const [s, tmin, tmax] = vals.map(Number);
-  return deg ? { table_max_deg: s, jaw_min_deg: tmin, jaw_max_deg: tmax }
-    : { table_max: s, jaw_min: tmin, jaw_max: tmax };
+  const [s0, s, tmin, tmax] = vals.map(Number);
+  return deg ? { table_min_deg: s0, table_max_deg: s, jaw_min_deg: tmin, jaw_max_deg: tmax }
+    : { table_min: s0, table_max: s, jaw_min: tmin, jaw_max: tmax };
 }
 function instanceDoc() {
   const doc = {
-    format: "jawopt-instance", version: 1, name: "web", units: "mm",
+    format: "jawopt-instance", version: 2, name: "web", units: "mm",
     vertices: state.vertices.map((p) => [round(p[0]), round(p[1])]),
     initial_edge: 0,  // once placed, the outline is renumbered from its support edge
     rotation_deg: round(state.rotation, 6) || 0,
@@ -572,6 +574,7 @@ async function loadDoc(doc) {
   const f = doc.friction || {};
   const deg = "table_max_deg" in f || "jaw_min_deg" in f || !("table_max" in f);
   document.querySelector(`input[name="units"][value="${deg ? "deg" : "coef"}"]`).checked = true;
+  $("mu-s-min").value = deg ? (f.table_min_deg ?? 0) : (f.table_min ?? 0);
   $("mu-s").value = deg ? (f.table_max_deg ?? 10) : f.table_max;
   $("mu-t-min").value = deg ? (f.jaw_min_deg ?? 10) : f.jaw_min;
   $("mu-t-max").value = deg ? (f.jaw_max_deg ?? 10) : f.jaw_max;
@@ -655,7 +658,7 @@ function wire() {
   $("next").addEventListener("click", () => { if (state.result && state.designIndex < state.result.scenes.length - 1) { state.designIndex++; showResult(); } });
   $("play").addEventListener("click", play);
   $("theta-slider").addEventListener("input", (e) => { stopPlay(); state.frame = Number(e.target.value); drawDesign(); });
-  for (const id of ["mu-s", "mu-t-min", "mu-t-max", "epsilon"]) $(id).addEventListener("change", () => { invalidateDesign(); clearErrors(); try { frictionDoc(); } catch (e) { showError(e.field, e.message); } drawPart(); updatePermalink(); });
+  for (const id of ["mu-s-min", "mu-s", "mu-t-min", "mu-t-max", "epsilon"]) $(id).addEventListener("change", () => { invalidateDesign(); clearErrors(); try { frictionDoc(); } catch (e) { showError(e.field, e.message); } drawPart(); updatePermalink(); });
   for (const r of document.querySelectorAll('input[name="units"]')) r.addEventListener("change", () => { invalidateDesign(); updatePermalink(); });
   // the design shown and its downloads are those of the options it was designed with
   for (const id of ["top", "closure", "min-height", "min-gap", "max-modules", "tip-margin"]) $(id).addEventListener("change", () => { invalidateDesign(); drawPart(); });
