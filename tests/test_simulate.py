@@ -91,3 +91,16 @@ def test_the_friction_corners_are_the_ends_of_the_instances_ranges():
     fixed = friction_corners(inst)
     assert [label for label, _, _ in fixed] == ["table low, jaw", "table max, jaw"]
     assert fixed[0][1] == 0.05 * inst.friction.mu_s_max
+
+
+@pytest.mark.slow
+def test_the_verdicts_do_not_depend_on_the_time_step(hexagon):
+    """Halving the simulation's time step changes no verdict (the regular hexagon's best
+    design at the corners of its certified ranges; on the bundled designs 0 of 16 changed,
+    benchmarks/RESULTS.md)."""
+    inst, result = hexagon
+    base = simulate_corners(result, inst)
+    fine = simulate_corners(result, inst, options=SimulationOptions(dt=1.0 / 800.0))
+    assert [r.passed for r in base] == [r.passed for r in fine]
+    for a, b in zip(base, fine, strict=True):
+        assert a.final_angle_deg == pytest.approx(b.final_angle_deg, abs=0.5)
