@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import pytest
 
@@ -104,3 +105,43 @@ def test_the_verdicts_do_not_depend_on_the_time_step(hexagon):
     assert [r.passed for r in base] == [r.passed for r in fine]
     for a, b in zip(base, fine, strict=True):
         assert a.final_angle_deg == pytest.approx(b.final_angle_deg, abs=0.5)
+
+
+def test_the_standard_perturbations_are_the_designs_stated_tolerances(hexagon):
+    """The errors a design is checked against: its toppling tip at either end of its stated
+    tolerance, the COM 0.5 % of the part's size off four ways, the part 1 % off its place
+    either way, one jaw 10 % faster either way."""
+    from jawopt.simulate import perturbations
+
+    _, result = hexagon
+    d, size = result.designs[0], result.report.part.scale
+    errors = perturbations(result, 0)
+    assert len(errors) == 10 and len({e.label for e in errors}) == 10
+    assert {e.jaw_dz for e in errors} >= {(0.0, d.tolerance), (0.0, -d.tolerance)}
+    shifts = [e.com_shift for e in errors if e.com_shift != (0.0, 0.0)]
+    assert len(shifts) == 4 and all(abs(math.hypot(*s) - 0.005 * size) < 1e-12 for s in shifts)
+    assert {e.speed_ratio for e in errors} >= {(1.1, 0.9), (0.9, 1.1)}
+
+
+@pytest.mark.slow
+def test_a_nominal_perturbation_changes_nothing_and_an_error_is_applied(hexagon):
+    from jawopt.simulate import Perturbation
+
+    inst, result = hexagon
+    f = inst.friction
+    plain = simulate_design(result, mu_s=f.mu_s_max, mu_t=f.mu_t_max)
+    nominal = simulate_design(
+        result,
+        mu_s=f.mu_s_max,
+        mu_t=f.mu_t_max,
+        options=SimulationOptions(perturbation=Perturbation()),
+    )
+    assert nominal.final_angle_deg == plain.final_angle_deg
+    assert nominal.phase_times == plain.phase_times
+    shifted = simulate_design(
+        result,
+        mu_s=f.mu_s_max,
+        mu_t=f.mu_t_max,
+        options=SimulationOptions(perturbation=Perturbation(speed_ratio=(1.1, 0.9))),
+    )
+    assert shifted.phase_times != plain.phase_times  # the jaws met the part at other times

@@ -28,16 +28,47 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from jawopt.design.engine import DesignResult
 from jawopt.design.scene import DesignScene, design_scene, plate_thickness
 
 __all__ = [
+    "NOMINAL",
+    "Perturbation",
     "SimulationOptions",
     "SimulationResult",
     "friction_corners",
+    "perturbations",
     "simulate_corners",
     "simulate_design",
+    "simulate_perturbed",
 ]
+
+
+@dataclass(frozen=True)
+class Perturbation:
+    """A making or placing error the simulation applies to a design (lengths in the
+    instance's units; the design itself is unchanged).
+
+    Attributes
+    ----------
+    label : str, what it is, in words
+    jaw_dz : (left, right), each jaw machined or mounted this much higher (tip heights off)
+    com_shift : (dx, dz), the part's true centre of mass off the one it was designed for
+    part_dx : float, the part placed this much right of where the design expects it
+    speed_ratio : (left, right), each jaw's closing speed as a multiple of the nominal one
+        (asymmetric closing)
+    """
+
+    label: str = "nominal"
+    jaw_dz: tuple[float, float] = (0.0, 0.0)
+    com_shift: tuple[float, float] = (0.0, 0.0)
+    part_dx: float = 0.0
+    speed_ratio: tuple[float, float] = (1.0, 1.0)
+
+
+NOMINAL = Perturbation()
 
 
 @dataclass(frozen=True)
@@ -55,6 +86,7 @@ class SimulationOptions:
     squeeze : float or None, final closing past the design's separation, as a fraction of
         the part's size (the jaws must press to hold; default: the schedule's, 0.002)
     trajectory : bool, keep (t, θ, x_P, z_P, x_L, x_R) every 10 steps
+    perturbation : Perturbation, a making or placing error to apply (none by default)
 
     The phases and their other parameters are the design's closing schedule's
     (``Design.motion.schedule``, :data:`jawopt.design.schedule.DEFAULT_SCHEDULE`).
@@ -67,6 +99,7 @@ class SimulationOptions:
     tolerance_deg: float = 2.0
     squeeze: float | None = None
     trajectory: bool = False
+    perturbation: Perturbation = NOMINAL
 
 
 @dataclass(frozen=True)
@@ -134,10 +167,12 @@ def simulate_design(
     table.friction = mu_s
     space.add(table)
 
-    verts = [tuple(v - part.com) for v in part.vertices]
+    err = options.perturbation
+    com = part.com + np.asarray(err.com_shift, dtype=float)  # where the mass really is
+    verts = [tuple(v - com) for v in part.vertices]
     mass = 1.0
     body = pymunk.Body(mass, pymunk.moment_for_poly(mass, verts))
-    body.position = tuple(part.com)
+    body.position = (float(com[0]) + err.part_dx, float(com[1]))
     shape = pymunk.Poly(body, verts, radius=0.0)
     shape.friction = 1.0
     space.add(body, shape)
@@ -147,9 +182,10 @@ def simulate_design(
     # phase — the right one further out)
     jaws = {}
     thick = plate_thickness(size)
-    for key, start in zip(("left", "right"), schedule.phases[0].sim_start(view), strict=True):
+    starts = schedule.phases[0].sim_start(view)
+    for n, (key, start) in enumerate(zip(("left", "right"), starts, strict=True)):
         jb = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        jb.position = (start, 0.0)
+        jb.position = (start, err.jaw_dz[n])
         jaw = scene.left if key == "left" else scene.right
         polys: list[Sequence[tuple[float, float]]] = [jaw.plate_outline(scene.top, thick)]
         polys += [m.polygon for m in jaw.modules]
@@ -200,8 +236,8 @@ def simulate_design(
             current, stage = current + 1, 0
             phase = phases[current].sim_stages[0][0]
             times[phase] = view.since = t
-        jaws["left"][0].velocity = (closing[0], 0.0)
-        jaws["right"][0].velocity = (-closing[1], 0.0)
+        jaws["left"][0].velocity = (closing[0] * err.speed_ratio[0], 0.0)
+        jaws["right"][0].velocity = (-closing[1] * err.speed_ratio[1], 0.0)
         space.step(options.dt)
         t += options.dt
         step += 1
@@ -222,7 +258,7 @@ def simulate_design(
         if not reason and theta > target + options.tolerance_deg:
             reason = f"the part overshot θ_d: {theta:.2f}° > {target:.2f}° at t = {t:.2f} s"
         if options.trajectory and step % 10 == 0:
-            pivot = body.local_to_world((-part.com[0], -part.com[1]))
+            pivot = body.local_to_world((-com[0], -com[1]))
             traj.append(
                 (
                     t,
@@ -323,4 +359,57 @@ def simulate_corners(
             simulate_design(result, k, mu_s=ms, mu_t=mt, options=options), corner=label
         )
         for label, ms, mt in friction_corners(instance, result.designs[k].table_range)
+    ]
+
+
+def perturbations(
+    result: DesignResult, k: int = 0, *, com_radius: float = 0.005, offset: float = 0.01
+) -> list[Perturbation]:
+    """The making and placing errors a design is checked against: the toppling tip's jaw
+    at either end of the design's tolerance (its stated tip-height tolerance), the centre
+    of mass ``com_radius`` of the part's size off in four directions, the part placed
+    ``offset`` of its size left or right, and one jaw closing 10 % faster than the other
+    (either way)."""
+    d = result.designs[k]
+    size = result.report.part.scale
+    r, dx = com_radius * size, offset * size
+    tol = d.tolerance
+    return [
+        Perturbation(f"toppling tip {tol:.3g} higher", jaw_dz=(0.0, tol)),
+        Perturbation(f"toppling tip {tol:.3g} lower", jaw_dz=(0.0, -tol)),
+        *(
+            Perturbation(f"COM off by {r:.3g} ({name})", com_shift=shift)
+            for name, shift in (
+                ("right", (r, 0.0)),
+                ("left", (-r, 0.0)),
+                ("up", (0.0, r)),
+                ("down", (0.0, -r)),
+            )
+        ),
+        Perturbation(f"part {dx:.3g} right of its place", part_dx=dx),
+        Perturbation(f"part {dx:.3g} left of its place", part_dx=-dx),
+        Perturbation("left jaw 10 % faster", speed_ratio=(1.1, 0.9)),
+        Perturbation("right jaw 10 % faster", speed_ratio=(0.9, 1.1)),
+    ]
+
+
+def simulate_perturbed(
+    result: DesignResult,
+    instance: Any,
+    k: int = 0,
+    *,
+    errors: Sequence[Perturbation] | None = None,
+    options: SimulationOptions = SimulationOptions(),
+) -> list[tuple[Perturbation, list[SimulationResult]]]:
+    """The design at the corners of its certified ranges (:func:`simulate_corners`) under
+    each making or placing error (:func:`perturbations` by default)."""
+    errors = perturbations(result, k) if errors is None else errors
+    return [
+        (
+            err,
+            simulate_corners(
+                result, instance, k, options=dataclasses.replace(options, perturbation=err)
+            ),
+        )
+        for err in errors
     ]

@@ -7,6 +7,7 @@ import json
 import math
 import sys
 from pathlib import Path
+from typing import Any
 
 from jawopt.cli._common import (
     EXIT_FOUND_PROBLEM,
@@ -270,6 +271,13 @@ def add_simulate(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-
         metavar="OUT.json",
         help="write every run's trajectory (t, θ°, x_P, z_P, x_L, x_R) as JSON",
     )
+    p.add_argument(
+        "--perturb",
+        action="store_true",
+        help="also run under making and placing errors (the toppling tip at either end of its "
+        "tolerance, the COM off, the part off its place, asymmetric closing) and list the "
+        "ones the design survives",
+    )
     p.set_defaults(run=_cmd_simulate)
 
 
@@ -324,7 +332,28 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             encoding="utf-8",
         )
         print(f"wrote {args.trajectory}")
+    if args.perturb:
+        failed += _print_perturbed(result, inst, args.design - 1)
     return EXIT_FOUND_PROBLEM if failed else EXIT_OK
+
+
+def _print_perturbed(result: Any, inst: Any, k: int) -> list[Any]:
+    """Run design k under the standard making and placing errors; print which it survives
+    and return the failing runs."""
+    from jawopt.simulate import simulate_perturbed
+
+    runs = simulate_perturbed(result, inst, k)
+    survived = [err.label for err, rs in runs if all(r.passed for r in rs)]
+    print(f"\nunder making and placing errors: survives {len(survived)} of {len(runs)}")
+    failing = []
+    for err, rs in runs:
+        bad = [r for r in rs if not r.passed]
+        failing += bad
+        verdict = (
+            "pass" if not bad else "FAIL — " + "; ".join(f"{r.corner}: {r.reason}" for r in bad)
+        )
+        print(f"  {err.label:<36} {verdict}")
+    return failing
 
 
 def add_bench(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -343,7 +372,12 @@ def add_bench(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg
     p.add_argument(
         "--simulate",
         action="store_true",
-        help="also simulate every design found (pymunk, at the friction corners)",
+        help="also simulate every design found (pymunk, at its certified friction corners)",
+    )
+    p.add_argument(
+        "--perturb",
+        action="store_true",
+        help="with --simulate: also under making and placing errors (see 'simulate --perturb')",
     )
     p.set_defaults(run=_cmd_bench)
 
@@ -409,20 +443,28 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             flush=True,
         )
         if args.simulate:
-            from jawopt.simulate import simulate_corners
+            from jawopt.simulate import simulate_corners, simulate_perturbed
 
             for k, d in enumerate(result.designs):
                 runs = simulate_corners(result, inst, k)
-                sims[0] += 1
-                sims[1] += all(r.passed for r in runs)
                 worst = "; ".join(
                     f"{r.corner} (μ_s {r.mu_s:.3g}, μ_t {r.mu_t:.3g}): {r.reason}"
                     for r in runs
                     if not r.passed
                 )
                 corners = " ".join("pass" if r.passed else "FAIL" for r in runs)
+                errors = ""
+                ok = all(r.passed for r in runs)
+                if args.perturb:
+                    perturbed = simulate_perturbed(result, inst, k)
+                    lost = [e.label for e, rs in perturbed if not all(r.passed for r in rs)]
+                    ok = ok and not lost
+                    errors = f"; errors survived {len(perturbed) - len(lost)} of {len(perturbed)}"
+                    errors += f" (not: {', '.join(lost)})" if lost else ""
+                sims[0] += 1
+                sims[1] += ok
                 print(
-                    f"    design {k + 1} ({d.objective:.4g}) simulated: {corners}"
+                    f"    design {k + 1} ({d.objective:.4g}) simulated: {corners}{errors}"
                     + (f" — {worst}" if worst else ""),
                     flush=True,
                 )
@@ -430,7 +472,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     if args.simulate:
         print(
             f"simulation: {sims[1]} of {sims[0]} designs the analysis accepts pass at every "
-            "friction corner"
+            "corner of their certified friction ranges"
+            + (" and under every making and placing error" if args.perturb else "")
         )
     failing = sims[0] - sims[1] if args.simulate else 0
     return EXIT_FOUND_PROBLEM if mismatches or failing else EXIT_OK
