@@ -108,16 +108,19 @@ def test_the_verdicts_do_not_depend_on_the_time_step(hexagon):
 
 
 def test_the_standard_perturbations_are_the_designs_stated_tolerances(hexagon):
-    """The errors a design is checked against: its toppling tip at either end of its stated
-    tolerance, the COM 0.5 % of the part's size off four ways, the part 1 % off its place
-    either way, one jaw 10 % faster either way."""
+    """The errors a design is checked against: its dedicated toppling-tip module at either
+    end of its stated tolerance, the right jaw mounted 0.5 % of the part's size higher or
+    lower, the COM 0.5 % off four ways, one jaw 10 %
+    faster either way."""
     from jawopt.simulate import perturbations
 
     _, result = hexagon
     d, size = result.designs[0], result.report.part.scale
+    assert d.tip_module == "dedicated"
     errors = perturbations(result, 0)
     assert len(errors) == 10 and len({e.label for e in errors}) == 10
-    assert {e.jaw_dz for e in errors} >= {(0.0, d.tolerance), (0.0, -d.tolerance)}
+    assert {e.tip_dz for e in errors} == {0.0, d.tolerance, -d.tolerance}
+    assert {e.jaw_dz for e in errors} == {(0.0, 0.0), (0.0, 0.005 * size), (0.0, -0.005 * size)}
     shifts = [e.com_shift for e in errors if e.com_shift != (0.0, 0.0)]
     assert len(shifts) == 4 and all(abs(math.hypot(*s) - 0.005 * size) < 1e-12 for s in shifts)
     assert {e.speed_ratio for e in errors} >= {(1.1, 0.9), (0.9, 1.1)}

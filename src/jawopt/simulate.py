@@ -54,17 +54,18 @@ class Perturbation:
     Attributes
     ----------
     label : str, what it is, in words
-    jaw_dz : (left, right), each jaw machined or mounted this much higher (tip heights off)
+    jaw_dz : (left, right), each whole jaw mounted this much higher (all its modules)
+    tip_dz : float, the right jaw's dedicated toppling-tip module alone made this much
+        higher (the toppling tip A off its designed height; its other modules in place)
     com_shift : (dx, dz), the part's true centre of mass off the one it was designed for
-    part_dx : float, the part placed this much right of where the design expects it
     speed_ratio : (left, right), each jaw's closing speed as a multiple of the nominal one
         (asymmetric closing)
     """
 
     label: str = "nominal"
     jaw_dz: tuple[float, float] = (0.0, 0.0)
+    tip_dz: float = 0.0
     com_shift: tuple[float, float] = (0.0, 0.0)
-    part_dx: float = 0.0
     speed_ratio: tuple[float, float] = (1.0, 1.0)
 
 
@@ -172,7 +173,7 @@ def simulate_design(
     verts = [tuple(v - com) for v in part.vertices]
     mass = 1.0
     body = pymunk.Body(mass, pymunk.moment_for_poly(mass, verts))
-    body.position = (float(com[0]) + err.part_dx, float(com[1]))
+    body.position = (float(com[0]), float(com[1]))
     shape = pymunk.Poly(body, verts, radius=0.0)
     shape.friction = 1.0
     space.add(body, shape)
@@ -188,7 +189,12 @@ def simulate_design(
         jb.position = (start, err.jaw_dz[n])
         jaw = scene.left if key == "left" else scene.right
         polys: list[Sequence[tuple[float, float]]] = [jaw.plate_outline(scene.top, thick)]
-        polys += [m.polygon for m in jaw.modules]
+        polys += [
+            [(x, z + err.tip_dz) for x, z in m.polygon]
+            if key == "right" and m.kind == "tip" and err.tip_dz
+            else m.polygon
+            for m in jaw.modules
+        ]
         shapes = []
         for poly in polys:
             ps = pymunk.Poly(jb, [tuple(p) for p in poly], radius=0.0)
@@ -363,20 +369,32 @@ def simulate_corners(
 
 
 def perturbations(
-    result: DesignResult, k: int = 0, *, com_radius: float = 0.005, offset: float = 0.01
+    result: DesignResult, k: int = 0, *, com_radius: float = 0.005
 ) -> list[Perturbation]:
-    """The making and placing errors a design is checked against: the toppling tip's jaw
-    at either end of the design's tolerance (its stated tip-height tolerance), the centre
-    of mass ``com_radius`` of the part's size off in four directions, the part placed
-    ``offset`` of its size left or right, and one jaw closing 10 % faster than the other
-    (either way)."""
+    """The making and placing errors a design is checked against: its toppling tip at
+    either end of the design's stated tolerance (the dedicated tip module alone moved; a
+    tip flush on e_j is the top corner of a flush module and is not moved), the right jaw
+    mounted half the tip margin higher or lower (all its modules), the centre of mass
+    ``com_radius`` of the part's size off in four directions, and one jaw closing 10 %
+    faster than the other (either way). (Placing the part off its place is no test here:
+    the jaws close until their separation is the design's, so the push takes it up.)"""
     d = result.designs[k]
     size = result.report.part.scale
-    r, dx = com_radius * size, offset * size
+    r = com_radius * size
     tol = d.tolerance
+    tips = (
+        [
+            Perturbation(f"toppling tip {tol:.3g} higher", tip_dz=tol),
+            Perturbation(f"toppling tip {tol:.3g} lower", tip_dz=-tol),
+        ]
+        if d.tip_module == "dedicated"
+        else []
+    )
+    mount = 0.005 * size
     return [
-        Perturbation(f"toppling tip {tol:.3g} higher", jaw_dz=(0.0, tol)),
-        Perturbation(f"toppling tip {tol:.3g} lower", jaw_dz=(0.0, -tol)),
+        *tips,
+        Perturbation(f"right jaw mounted {mount:.3g} higher", jaw_dz=(0.0, mount)),
+        Perturbation(f"right jaw mounted {mount:.3g} lower", jaw_dz=(0.0, -mount)),
         *(
             Perturbation(f"COM off by {r:.3g} ({name})", com_shift=shift)
             for name, shift in (
@@ -386,8 +404,6 @@ def perturbations(
                 ("down", (0.0, -r)),
             )
         ),
-        Perturbation(f"part {dx:.3g} right of its place", part_dx=dx),
-        Perturbation(f"part {dx:.3g} left of its place", part_dx=-dx),
         Perturbation("left jaw 10 % faster", speed_ratio=(1.1, 0.9)),
         Perturbation("right jaw 10 % faster", speed_ratio=(0.9, 1.1)),
     ]

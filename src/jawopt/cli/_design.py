@@ -91,9 +91,11 @@ def _cmd_solve(args: argparse.Namespace) -> int:
     certified = sum(d.certified for d in result.designs)
     if certified < len(result.designs):
         lows = [d.table_range[0] for d in result.designs if d.table_range and not d.certified]
-        rest = f"; the others from table friction μ_s ≥ {min(lows):.3g}" if lows else ""
+        others = "they are" if certified == 0 else "the others are"
+        rest = f"; {others} from table friction μ_s ≥ {min(lows):.3g}" if lows else ""
+        count = "none" if certified == 0 else f"{certified}"
         print(
-            f"{certified} of {len(result.designs)} designs certified for the instance's whole "
+            f"{count} of the {len(result.designs)} designs certified for the instance's whole "
             f"friction ranges{rest} (see their notes)"
         )
     print(
@@ -303,6 +305,14 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             else f"passes at all {len(runs)} friction corners"
         )
     )
+    d = result.designs[args.design - 1]
+    print(
+        "certified for the instance's whole friction ranges"
+        if d.certified
+        else f"certified for table friction μ_s ∈ [{d.table_range[0]:.3g}, {d.table_range[1]:.3g}]"
+        if d.table_range
+        else "certified for no table friction in the instance's range: run at its corners"
+    )
     print(
         f"{'corner':<20} {'μ_s':>7} {'μ_t':>7} {'verdict':>7} {'final °':>9} {'θ_d °':>7} "
         f"{'penetr.':>9}  phases (s)"
@@ -343,6 +353,8 @@ def _print_perturbed(result: Any, inst: Any, k: int) -> list[Any]:
     from jawopt.simulate import simulate_perturbed
 
     runs = simulate_perturbed(result, inst, k)
+    if result.designs[k].tip_module != "dedicated":
+        print("\n(the toppling tip is the top corner of a flush module: no tip-height errors)")
     survived = [err.label for err, rs in runs if all(r.passed for r in rs)]
     print(f"\nunder making and placing errors: survives {len(survived)} of {len(runs)}")
     failing = []
@@ -400,7 +412,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         f"{'lp':>10} {'hull':>10}  expected"
     )
     mismatches = 0
-    sims = [0, 0]  # designs simulated, passing every corner
+    sims = [0, 0, 0]  # designs simulated, passing every corner, certified for no table range
     bar = sys.stderr.isatty()  # a progress bar on a terminal only
     for k, path in enumerate(files, 1):
         if bar:
@@ -463,6 +475,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                     errors += f" (not: {', '.join(lost)})" if lost else ""
                 sims[0] += 1
                 sims[1] += ok
+                sims[2] += d.table_range is None
                 print(
                     f"    design {k + 1} ({d.objective:.4g}) simulated: {corners}{errors}"
                     + (f" — {worst}" if worst else ""),
@@ -474,6 +487,12 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             f"simulation: {sims[1]} of {sims[0]} designs the analysis accepts pass at every "
             "corner of their certified friction ranges"
             + (" and under every making and placing error" if args.perturb else "")
+            + (
+                f" ({sims[2]} of them are certified for no table friction in their instance's "
+                "range and are run at the instance's corners)"
+                if sims[2]
+                else ""
+            )
         )
     failing = sims[0] - sims[1] if args.simulate else 0
     return EXIT_FOUND_PROBLEM if mismatches or failing else EXIT_OK

@@ -290,21 +290,26 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
     low = f.mu_s_min
     if d.theta_end < theta_d - 1e-12:  # a fall: the part comes to rest leaning on the left jaw
         lean = lean_friction(ctx.part, theta_d, *c.left_faces, mu_t=f.mu_t_min)
-        low = max(f.mu_s_min, ctx.options.lean_safety * lean)
+        # the one cone test that ranked it decides certification; the bisection says how far
+        low = f.mu_s_min if c.certified else max(f.mu_s_min, ctx.options.lean_safety * lean)
         d = dataclasses.replace(d, lean_friction=lean)
         if not c.certified:
             safe = ctx.options.lean_safety
             where = (
-                f"μ_s ∈ [{low:.3g}, {f.mu_s_max:.3g}] only"
+                f"certified for table friction μ_s ∈ [{low:.3g}, {f.mu_s_max:.3g}] only"
                 if low <= f.mu_s_max
-                else "no table friction in the instance's range"
+                else "certified for no table friction in the instance's range"
+            )
+            needs = (
+                f"μ_s ≥ {lean:.3g} ({math.degrees(math.atan(lean)):.2g}°, a ladder condition; "
+                f"×{safe:g} for the impact, lean_safety)"
+                if math.isfinite(lean)
+                else "more table friction than any"
             )
             notes.append(
-                f"certified for table friction {where}: the part rests on the left jaw after "
-                f"the fall only for μ_s ≥ {lean:.3g} ({math.degrees(math.atan(lean)):.2g}°, a "
-                f"ladder condition; ×{safe:g} for the impact, lean_safety), and the "
-                f"instance's table friction starts at {f.mu_s_min:.3g}: below that the part "
-                "can slide on past θ_d while the jaws dwell"
+                f"{where}: the part rests on the left jaw after the fall only for {needs}, "
+                f"and the instance's table friction starts at {f.mu_s_min:.3g}: below that the "
+                "part can slide on past θ_d while the jaws dwell"
             )
     d = dataclasses.replace(
         d, certified=c.certified, table_range=(low, f.mu_s_max) if low <= f.mu_s_max else None
