@@ -213,3 +213,8 @@ def test_simulate_names_the_design_labels_the_corners_and_exits_1_when_one_fails
     assert "table low, jaw" in out and "table max, jaw" in out
     assert ("FAIL" in out) == (status == 1)
     assert status == 1
+
+
+def test_bench_perturb_without_simulate_is_a_usage_error(capsys):
+    assert main(["bench", "--perturb"]) == 2
+    assert "--perturb: expected with --simulate" in capsys.readouterr().err

@@ -330,6 +330,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             json.dumps(
                 [
                     {
+                        "corner": r.corner,
                         "mu_s": r.mu_s,
                         "mu_t": r.mu_t,
                         "passed": r.passed,
@@ -402,6 +403,11 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     from jawopt.design import design_jaws
     from jawopt.errors import InstanceFormatError
 
+    if args.perturb and not args.simulate:
+        raise InstanceFormatError(
+            "--perturb: expected with --simulate (it adds errors to the simulation), got it "
+            "alone; add --simulate"
+        )
     files = sorted(args.dir.glob("*.json")) if args.dir.is_dir() else []
     if not files:
         raise InstanceFormatError(
