@@ -218,3 +218,13 @@ def test_simulate_names_the_design_labels_the_corners_and_exits_1_when_one_fails
 def test_bench_perturb_without_simulate_is_a_usage_error(capsys):
     assert main(["bench", "--perturb"]) == 2
     assert "--perturb: expected with --simulate" in capsys.readouterr().err
+
+
+def test_the_commands_that_design_take_the_same_design_options(tmp_path, capsys):
+    """What `solve --min-clearance 0` designs, `export` and `simulate` can make and check:
+    the square has a design only with the tips allowed on the vertices."""
+    assert main(["export", str(SQUARE), "--json", str(tmp_path / "d.json")]) == 2
+    assert "no design" in capsys.readouterr().err
+    out = tmp_path / "d0.json"
+    assert main(["export", str(SQUARE), "--min-clearance", "0", "--json", str(out)]) == 0
+    assert json.loads(out.read_text())["status"] == "designs"

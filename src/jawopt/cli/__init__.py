@@ -82,7 +82,5 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_OK
 
 
-
-
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())

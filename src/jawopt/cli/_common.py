@@ -10,6 +10,7 @@ import sys
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from jawopt.errors import InstanceFormatError, JawoptError
 from jawopt.instance import Instance
@@ -57,11 +58,39 @@ def _load(path: Path) -> Instance:
     return inst
 
 
-def _solved(path: Path, rank: int, need_design: bool = True):
-    from jawopt.design import design_jaws
+def _add_design_options(p: argparse.ArgumentParser) -> None:
+    """The design options a command that designs takes (solve, render, export, simulate),
+    so that each can design what `solve` designed."""
+    p.add_argument(
+        "--tip-margin",
+        type=_length,
+        default=None,
+        metavar="LENGTH",
+        help="least distance from the toppling tip to the ends of its feasible interval, in "
+        "the instance's units (default 1%% of the part's size)",
+    )
+    p.add_argument(
+        "--min-clearance",
+        type=_length,
+        default=None,
+        metavar="LENGTH",
+        help="least distance of the tips and module faces from the part's vertices, applied "
+        "when the instance's epsilon is smaller (default 1%% of the part's size; 0 allows a "
+        "tip on a vertex)",
+    )
+
+
+def _design_options(args: argparse.Namespace) -> Any:
+    from jawopt.design import DesignOptions
+
+    return DesignOptions(tip_margin=args.tip_margin, min_clearance=args.min_clearance)
+
+
+def _solved(path: Path, rank: int, need_design: bool = True, options: Any = None):
+    from jawopt.design import DesignOptions, design_jaws
 
     inst = _load(path)
-    result = design_jaws(inst, top=max(rank, 5))
+    result = design_jaws(inst, top=max(rank, 5), options=options or DesignOptions())
     if need_design and not result.designs:
         raise InstanceFormatError(f"{path}: no design to draw or export: {result.diagnosis()}")
     if need_design and rank > len(result.designs):
@@ -73,9 +102,7 @@ def _solved(path: Path, rank: int, need_design: bool = True):
 
 def _modules(segments) -> str:
     """One jaw's modules as "edge:z_lo–z_hi" (a dedicated tip module as "tip:…")."""
-    return " ".join(
-        f"{'tip' if m.is_tip else m.edge}:{m.z_lo:.4g}–{m.z_hi:.4g}" for m in segments
-    )
+    return " ".join(f"{'tip' if m.is_tip else m.edge}:{m.z_lo:.4g}–{m.z_hi:.4g}" for m in segments)
 
 
 _EXTRA_OF = {
@@ -130,5 +157,3 @@ def _require_extras(args: argparse.Namespace) -> None:
             missing += absent
     if missing:
         raise _missing_extra(extras, missing)
-
-

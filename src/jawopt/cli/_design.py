@@ -12,6 +12,8 @@ from typing import Any
 from jawopt.cli._common import (
     EXIT_FOUND_PROBLEM,
     EXIT_OK,
+    _add_design_options,
+    _design_options,
     _length,
     _load,
     _modules,
@@ -42,23 +44,7 @@ def add_solve(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg
         default="lp",
         help="form-closure backend (default lp)",
     )
-    p.add_argument(
-        "--tip-margin",
-        type=_length,
-        default=None,
-        metavar="LENGTH",
-        help="least distance from the toppling tip to the ends of its feasible interval, in "
-        "the instance's units (default 1%% of the part's size)",
-    )
-    p.add_argument(
-        "--min-clearance",
-        type=_length,
-        default=None,
-        metavar="LENGTH",
-        help="least distance of the tips and module faces from the part's vertices, applied "
-        "when the instance's epsilon is smaller (default 1%% of the part's size; 0 allows a "
-        "tip on a vertex)",
-    )
+    _add_design_options(p)
     p.set_defaults(run=_cmd_solve)
 
 
@@ -73,9 +59,8 @@ def _cmd_solve(args: argparse.Namespace) -> int:
     else:
         inst = _load(Path(args.file))
         name = inst.name or Path(args.file).stem
-    from jawopt.design import DesignOptions
 
-    options = DesignOptions(tip_margin=args.tip_margin, min_clearance=args.min_clearance)
+    options = _design_options(args)
     result = design_jaws(inst, top=args.top, closure=args.closure, options=options)
     if args.json:
         sys.stdout.write(result_to_json(result, instance_name=name))
@@ -89,15 +74,17 @@ def _cmd_solve(args: argparse.Namespace) -> int:
         print(f"no design: {result.diagnosis()}")
         return EXIT_OK
     certified = sum(d.certified for d in result.designs)
-    if certified < len(result.designs):
+    n = len(result.designs)
+    if certified < n:
         lows = [d.table_range[0] for d in result.designs if d.table_range and not d.certified]
-        others = "they are" if certified == 0 else "the others are"
-        rest = f"; {others} from table friction μ_s ≥ {min(lows):.3g}" if lows else ""
-        count = "none" if certified == 0 else f"{certified}"
-        print(
-            f"{count} of the {len(result.designs)} designs certified for the instance's whole "
-            f"friction ranges{rest} (see their notes)"
-        )
+        if n == 1:
+            head, them = "the design is not", "it is"
+        elif certified == 0:
+            head, them = f"none of the {n} designs is", "they are"
+        else:
+            head, them = f"{certified} of the {n} designs are", "the others are"
+        rest = f"; {them} certified from table friction μ_s ≥ {min(lows):.3g}" if lows else ""
+        print(f"{head} certified for the instance's whole friction ranges{rest} (see the notes)")
     print(
         f"{'rank':>4} {'contact':>9} {'margin':>8} {'tips (e_i/e_j)':>15} {'z_A′':>8} "
         f"{'z_A ± tol':>16}  modules (edge: z_lo–z_hi), L | R"
@@ -134,6 +121,7 @@ def add_render(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-ar
     )
     p.add_argument("--functions", action="store_true", help="plot H and J for the design's tips")
     p.add_argument("--intervals", action="store_true", help="plot the feasible z_A per angle")
+    _add_design_options(p)
     p.set_defaults(run=_cmd_render)
 
 
@@ -146,7 +134,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
         raise InstanceFormatError(
             f"-o: expected a .svg, .png, .pdf or .gif file name, got {str(args.output)!r}"
         )
-    inst, result = _solved(args.file, args.design)
+    inst, result = _solved(args.file, args.design, options=_design_options(args))
     k = args.design - 1
     d = result.designs[k]
     f = inst.friction
@@ -214,6 +202,7 @@ def add_export(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-ar
         "--separate", action="store_true", help="one STL file per jaw (OUT-L.stl, OUT-R.stl)"
     )
     p.add_argument("--made", default=None, help="date of making for the DXF title block")
+    _add_design_options(p)
     p.set_defaults(run=_cmd_export)
 
 
@@ -231,7 +220,7 @@ def _cmd_export(args: argparse.Namespace) -> int:
     ):
         if path is not None and path.suffix.lower() != suffix:
             raise InstanceFormatError(f"{flag}: expected a {suffix} file name, got {str(path)!r}")
-    inst, result = _solved(args.file, args.design)
+    inst, result = _solved(args.file, args.design, options=_design_options(args))
     k = args.design - 1
     name = inst.name or args.file.stem
     if args.dxf:
@@ -280,6 +269,7 @@ def add_simulate(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-
         "tolerance, the COM off, the part off its place, asymmetric closing) and list the "
         "ones the design survives",
     )
+    _add_design_options(p)
     p.set_defaults(run=_cmd_simulate)
 
 
@@ -287,7 +277,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     from jawopt.simulate import SimulationOptions, simulate_corners
 
-    inst, result = _solved(args.file, args.design)
+    inst, result = _solved(args.file, args.design, options=_design_options(args))
     runs = simulate_corners(
         result,
         inst,

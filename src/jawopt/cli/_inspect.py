@@ -379,5 +379,3 @@ def _cmd_serve(args: argparse.Namespace) -> int:
 
     serve(args.host, args.port, open_browser=args.open, cache_bytes=int(args.cache_mib * 2**20))
     return EXIT_OK
-
-
