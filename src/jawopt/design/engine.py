@@ -111,6 +111,12 @@ class Design:
         end of its feasible span."""
         return min(self.z_a - self.z_a_tolerance[0], self.z_a_tolerance[1] - self.z_a)
 
+    @property
+    def falls(self) -> bool:
+        """Whether the part falls from θ_end onto the left jaw (θ_end < θ_d) and so has to
+        rest there leaning while the jaws dwell."""
+        return self.theta_end < self.motion.thetas[-1] - 1e-12
+
 
 @dataclass(frozen=True)
 class DesignResult:
@@ -283,16 +289,15 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
     """A returned design with its tip setback, plates and lean friction, and notes when
     its toppling-tip tolerance is below the tip margin or when its lean after the fall
     needs more table friction than the instance's range starts at."""
+    d = c.design
     tip_setback, plates = c.finish()
-    d = dataclasses.replace(c.design, tip_setback=tip_setback, plates=plates)
     notes = list(d.notes)
     f, theta_d = ctx.instance.friction, ctx.theta_d
-    low = f.mu_s_min
-    if d.theta_end < theta_d - 1e-12:  # a fall: the part comes to rest leaning on the left jaw
+    low, lean = f.mu_s_min, 0.0
+    if d.falls:  # the part comes to rest leaning on the left jaw
         lean = lean_friction(ctx.part, theta_d, *c.left_faces, mu_t=f.mu_t_min)
         # the one cone test that ranked it decides certification; the bisection says how far
         low = f.mu_s_min if c.certified else max(f.mu_s_min, ctx.options.lean_safety * lean)
-        d = dataclasses.replace(d, lean_friction=lean)
         if not c.certified:
             safe = ctx.options.lean_safety
             where = (
@@ -311,13 +316,18 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
                 f"and the instance's table friction starts at {f.mu_s_min:.3g}: below that the "
                 "part can slide on past θ_d while the jaws dwell"
             )
-    d = dataclasses.replace(
-        d, certified=c.certified, table_range=(low, f.mu_s_max) if low <= f.mu_s_max else None
-    )
     margin = ctx.options.tip_margin
     if d.tolerance < margin * (1 - 1e-9):
         notes.append(
             f"marginal: the toppling tip's tolerance ({d.tolerance:.3g}) is below the tip "
             f"margin ({margin:.3g}); no feasible span of this pair is twice as wide"
         )
-    return dataclasses.replace(d, notes=tuple(notes))
+    return dataclasses.replace(
+        d,
+        tip_setback=tip_setback,
+        plates=plates,
+        lean_friction=lean,
+        certified=c.certified,
+        table_range=(low, f.mu_s_max) if low <= f.mu_s_max else None,
+        notes=tuple(notes),
+    )

@@ -16,7 +16,7 @@ import functools
 import heapq
 import math
 from collections.abc import Callable
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, NamedTuple, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -120,10 +120,11 @@ class GraspCache:
 
     def faces(self, profile: Profile) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """The contacts of one jaw's flush faces (:func:`grasp_contacts` of that jaw alone)."""
-        key = profile.segments
-        if key not in self._faces:
-            self._faces[key] = grasp_contacts(self.part, self.theta_d, profile, Profile((), 0.0))
-        return self._faces[key]
+        return _kept(
+            self._faces,
+            profile,
+            lambda: grasp_contacts(self.part, self.theta_d, profile, Profile((), 0.0)),
+        )
 
     def contacts(
         self, left: Profile, right: Profile
@@ -150,47 +151,58 @@ class GraspCache:
         return result
 
     def _wrenches(self, profile: Profile) -> NDArray[np.float64]:
-        key = profile.segments
-        if key not in self._columns:
+        def columns() -> NDArray[np.float64]:
             points, normals = self.faces(profile)
-            self._columns[key] = (
-                wrench_matrix(points, normals, center=(0.0, 0.0), length=self.part.scale)
-                if len(points)
-                else np.zeros((3, 0))
-            )
-        return self._columns[key]
+            if not len(points):
+                return np.zeros((3, 0))
+            return wrench_matrix(points, normals, center=(0.0, 0.0), length=self.part.scale)
+
+        return _kept(self._columns, profile, columns)
 
     def lean_certified(self, left: Profile) -> bool:
         """Whether the part rests at θ_d leaning on the left jaw's flush faces (the jaws at
         rest, jaw friction μ_t,min) with the table friction μ_s,min / lean_safety: the
         lean holds down to the instance's μ_s,min with the safety factor. One cone test,
         kept per profile."""
-        key = left.segments
-        if key not in self._leans:
-            f = self.friction
-            self._leans[key] = lean_holds(
+        f = self.friction
+        return _kept(
+            self._leans,
+            left,
+            lambda: lean_holds(
                 self.part,
                 self.theta_d,
                 *self.faces(left),
                 mu_s=f.mu_s_min / self.lean_safety,
                 mu_t=f.mu_t_min,
-            )
-        return self._leans[key]
+            ),
+        )
 
     def final_push(self, left: Profile) -> Reason | None:
         """Why the left jaw's flush faces cannot make the final push (None when they can)."""
-        key = left.segments
-        if key not in self._pushes:
-            fr = self.friction
-            self._pushes[key] = final_push(
+        fr = self.friction
+        return _kept(
+            self._pushes,
+            left,
+            lambda: final_push(
                 self.part,
                 self.theta_d,
                 *self.faces(left),
                 mu_s_max=fr.mu_s_max,
                 mu_t_min=fr.mu_t_min,
                 mu_t_max=fr.mu_t_max,
-            )
-        return self._pushes[key]
+            ),
+        )
+
+
+_T = TypeVar("_T")
+
+
+def _kept(store: dict[tuple[Module, ...], _T], profile: Profile, make: Callable[[], _T]) -> _T:
+    """``store``'s answer for ``profile`` (keyed by its segments exactly), made once."""
+    key = profile.segments
+    if key not in store:
+        store[key] = make()
+    return store[key]
 
 
 class Candidate(NamedTuple):
@@ -315,8 +327,7 @@ def pair_profiles(
                     design,
                     functools.partial(finish, lp, rp),
                     grasps.faces(lp),
-                    st.sample.theta_end >= st.report.theta_d - 1e-12  # no fall: no lean
-                    or grasps.lean_certified(lp),
+                    not design.falls or grasps.lean_certified(lp),  # no fall: no lean
                 )
             )
         for na, nb in ((a + 1, b), (a, b + 1)):
