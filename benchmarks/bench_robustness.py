@@ -7,7 +7,7 @@ at every friction corner (`jawopt.simulate.friction_corners`), reporting the sha
 pass everywhere and the failures by kind.  Run it for two engines (PYTHONPATH) in the same
 period to compare them.
 
-    python benchmarks/bench_robustness.py --parts 40 --workers 2
+    python benchmarks/bench_robustness.py --parts 40 --workers 2 [--perturb] [--json ROWS.json]
 """
 
 from __future__ import annotations
@@ -21,8 +21,8 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 
 
-def _one(job: tuple[int, int, float, bool]) -> dict[str, object]:
-    n, seed, fraction, simulate = job
+def _one(job: tuple[int, int, float, bool, bool]) -> dict[str, object]:
+    n, seed, fraction, simulate, perturb = job
     from jawopt.design import design_jaws
     from jawopt.generate import random_instance
 
@@ -36,24 +36,31 @@ def _one(job: tuple[int, int, float, bool]) -> dict[str, object]:
         "found": result.found,
         "cpu": time.process_time() - t0,
     }
-    if result.found:
-        d = result.designs[0]
-        out["vertex_push"] = d.z_ap <= 1e-9 * result.report.part.scale
-        out["certified"] = d.certified
-        out["ranged"] = d.table_range is not None
-        out["notes"] = list(d.notes)
-    if result.found and simulate:
-        from jawopt.simulate import simulate_corners
+    if not result.found:
+        return out
+    d = result.designs[0]
+    # accepted: certified for some part of the instance's table range (the best design is
+    # a certified one when any is: they rank first)
+    out["accepted"] = d.table_range is not None
+    out["vertex_push"] = d.z_ap <= 1e-9 * result.report.part.scale
+    out["certified"] = d.certified
+    out["ranged"] = d.table_range is not None
+    out["notes"] = list(d.notes)
+    out["lean"] = d.lean_friction
+    if simulate and out["accepted"]:
+        from jawopt.simulate import simulate_corners, simulate_perturbed
 
-        runs = simulate_corners(result, inst, 0)
-        out["passed"] = all(r.passed for r in runs)
-        low = [r for r in runs if r.corner.startswith("table low")]
+        runs = [("", r) for r in simulate_corners(result, inst, 0)]
+        out["corners_passed"] = all(r.passed for _, r in runs)
+        low = [r for _, r in runs if r.corner.startswith("table low")]
         out["low_mu"] = low[0].mu_s
         out["low_passed"] = all(r.passed for r in low)
-        out["lean"] = result.designs[0].lean_friction
+        if perturb:
+            runs += [(err.label, r) for err, rs in simulate_perturbed(result, inst, 0) for r in rs]
+        out["passed"] = all(r.passed for _, r in runs)
         out["failures"] = [
-            f"{getattr(r, 'corner', '') or f'μ_s {r.mu_s:.3g}'}: {r.reason}"
-            for r in runs
+            f"{(label + ', ') if label else ''}{r.corner}: {r.reason}"
+            for label, r in runs
             if not r.passed
         ]
     return out
@@ -68,71 +75,68 @@ def _kind(reason: str) -> str:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--parts", type=int, default=40)
+    ap.add_argument("--first", type=int, default=0, help="the first part's index (seed 1000 + it)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--no-simulate", action="store_true")
+    ap.add_argument(
+        "--perturb", action="store_true", help="also simulate under the making and placing errors"
+    )
     ap.add_argument("--json", help="write the rows to this file")
     args = ap.parse_args(argv)
     import jawopt
 
     jobs = [
-        (3 + k % 8, 1000 + k, f, not args.no_simulate)
-        for k in range(args.parts)
+        (3 + k % 8, 1000 + k, f, not args.no_simulate, args.perturb)
+        for k in range(args.first, args.first + args.parts)
         for f in (0.25, 0.5, 0.75)
     ]
     with ProcessPoolExecutor(args.workers) as pool:
         rows = list(pool.map(_one, jobs))
-    found = [r for r in rows if r["found"]]
-    parts = {(r["n"], r["seed"]) for r in found}
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as fh:
+            json.dump(rows, fh, indent=1)
+    report(rows, args.parts)
     print(f"engine: {jawopt.__file__}")
+    return 0
+
+
+def report(rows: list[dict[str, object]], parts_count: int) -> None:
+    """Print the figures of a run's rows (also for rows read back from --json)."""
+    found = [r for r in rows if r["found"]]
+    accepted = [r for r in found if r.get("accepted")]
+    parts = {(r["n"], r["seed"]) for r in found}
     print(
         f"coverage: {len(found)} of {len(rows)} (part, θ_d) get a design "
-        f"({100 * len(found) / len(rows):.0f} %); {len(parts)} of {args.parts} parts at some θ_d"
+        f"({100 * len(found) / len(rows):.0f} %); {len(parts)} of {parts_count} parts at some "
+        f"θ_d; certified for some of the table range: {len(accepted)} "
+        f"({100 * len(accepted) / len(rows):.0f} %), for all of it: "
+        f"{sum(bool(r['certified']) for r in found)}"
     )
     vertex = sum(bool(r.get("vertex_push")) for r in found)
     print(f"best designs pushing on the pivot vertex (z_A′ = 0): {vertex} of {len(found)}")
     cpu = sorted(float(r["cpu"]) for r in rows)  # type: ignore[arg-type]
     print(f"CPU per design_jaws call: median {1e3 * cpu[len(cpu) // 2]:.0f} ms")
-    if not args.no_simulate and found:
-        passed = sum(bool(r["passed"]) for r in found)
+    simulated = [r for r in accepted if "passed" in r]
+    if simulated:
+        corners = sum(bool(r["corners_passed"]) for r in simulated)
+        passed = sum(bool(r["passed"]) for r in simulated)
         print(
-            f"simulation: {passed} of {len(found)} best designs pass at every friction corner "
-            f"({100 * passed / len(found):.0f} %)"
+            f"simulation of the accepted designs: {corners} of {len(simulated)} pass at every "
+            f"corner of their certified ranges ({100 * corners / len(simulated):.0f} %); "
+            f"{passed} ({100 * passed / len(simulated):.0f} %) with the errors too, if run"
         )
         kinds = collections.Counter(
             _kind(f)
-            for r in found
+            for r in simulated
             for f in r["failures"]  # type: ignore[attr-defined]
         )
-        for kind, count in kinds.most_common(8):
+        for kind, count in kinds.most_common(10):
             print(f"  {count:4d}  {kind}")
-        for label, group in (
-            (
-                "certified for the instance's whole friction ranges",
-                [r for r in found if r["certified"]],
-            ),
-            (
-                "certified for a narrower table range (simulated at its corners)",
-                [r for r in found if not r["certified"] and r["ranged"]],
-            ),
-            (
-                "certified for no table friction in the range (simulated at the instance's)",
-                [r for r in found if not r["ranged"]],
-            ),
-        ):
-            ok = sum(bool(r["passed"]) for r in group)
-            print(f"  {label}: {len(group)} designs, {ok} pass at every corner")
-        held = [r for r in found if float(r["lean"]) <= float(r["low_mu"])]  # type: ignore[arg-type]
-        slips = [r for r in found if float(r["lean"]) > float(r["low_mu"])]  # type: ignore[arg-type]
-        print(
-            "the lean after the fall (static ladder condition) at the table's low corner: "
-            f"holds for {len(held)} designs, {sum(bool(r['low_passed']) for r in held)} of "
-            f"which pass there in simulation; fails for {len(slips)}, "
-            f"{sum(not r['low_passed'] for r in slips)} of which fail there in simulation"
-        )
-    if args.json:
-        with open(args.json, "w", encoding="utf-8") as fh:
-            json.dump(rows, fh, indent=1)
-    return 0
+        for r in simulated:
+            if not r["passed"]:
+                print(f"  n={r['n']} seed={r['seed']} fraction={r['fraction']}:")
+                for f in r["failures"]:  # type: ignore[attr-defined]
+                    print(f"      {f}")
 
 
 if __name__ == "__main__":

@@ -49,6 +49,22 @@ def _length(text: str) -> float:
     return value
 
 
+def _share(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a share of the weight (a number from 0 up to, not including, 1), got "
+            f"{text!r}"
+        ) from None
+    if not (math.isfinite(value) and 0 <= value < 1):
+        raise argparse.ArgumentTypeError(
+            f"expected a share of the weight (a number from 0 up to, not including, 1), got "
+            f"{value}"
+        )
+    return value
+
+
 def _load(path: Path) -> Instance:
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -78,12 +94,41 @@ def _add_design_options(p: argparse.ArgumentParser) -> None:
         "when the instance's epsilon is smaller (default 1%% of the part's size; 0 allows a "
         "tip on a vertex)",
     )
+    p.add_argument(
+        "--module-clearance",
+        type=_length,
+        default=None,
+        metavar="LENGTH",
+        help="least distance between the modules and the part over the motion, apart from "
+        "the intended contacts (default 0.5%% of the part's size; 0 cuts the modules at "
+        "the part's swept outline)",
+    )
+    p.add_argument(
+        "--push-margin",
+        type=_share,
+        default=None,
+        metavar="SHARE",
+        help="share of the part's weight the rear support must keep while the part is "
+        "pushed along the table, away from premature rolling (default 0.1; 0 is the "
+        "paper's condition)",
+    )
 
 
 def _design_options(args: argparse.Namespace) -> Any:
-    from jawopt.design import DesignOptions
+    import dataclasses
 
-    return DesignOptions(tip_margin=args.tip_margin, min_clearance=args.min_clearance)
+    from jawopt.design import DesignOptions
+    from jawopt.mechanics.feasible import DEFAULT_OPTIONS
+
+    feasibility = DEFAULT_OPTIONS
+    if args.push_margin is not None:
+        feasibility = dataclasses.replace(DEFAULT_OPTIONS, push_rear_share=args.push_margin)
+    return DesignOptions(
+        tip_margin=args.tip_margin,
+        min_clearance=args.min_clearance,
+        module_clearance=args.module_clearance,
+        feasibility=feasibility,
+    )
 
 
 def _solved(path: Path, rank: int, need_design: bool = True, options: Any = None):

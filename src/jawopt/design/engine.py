@@ -39,7 +39,9 @@ from jawopt.errors import InvalidArgumentError, UnknownMethodError
 from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport, analyse_toppling
 from jawopt.mechanics.memo import AnalysisMemo
-from jawopt.mechanics.phases import lean_friction
+from jawopt.mechanics.feasible import mu_t_values
+from jawopt.mechanics.functions import TipPair
+from jawopt.mechanics.phases import lean_friction, rear_share
 from jawopt.mechanics.reasons import Reason
 
 __all__ = ["Design", "DesignOptions", "DesignResult", "design_jaws"]
@@ -79,6 +81,11 @@ class Design:
     table_range : (float, float) or None, the table friction range μ_s the design is
         certified for: the instance's, or from ``lean_safety`` × ``lean_friction`` up when
         that is higher; None when no table friction in the instance's range
+    push_rear_share : float, the pushing margin the design has: the least, over the jaw
+        friction samples at μ_s,max, of the largest share of the part's weight the rear
+        support v_1 can carry while the part is pushed along the table at z_A′
+        (:func:`jawopt.mechanics.phases.rear_share`); at least the analysis option
+        ``push_rear_share``
     tip_setback : float, for a dedicated tip module: how far right of A its face's lower
         corner sits (the face runs from A down to (A_x + setback, A_z − height)), chosen so
         that the module clears the part over the whole motion and in the final grasp
@@ -104,6 +111,7 @@ class Design:
     lean_friction: float = 0.0
     certified: bool = True
     table_range: tuple[float, float] | None = None
+    push_rear_share: float = 0.0
 
     @property
     def tolerance(self) -> float:
@@ -132,6 +140,8 @@ class DesignResult:
     closure_method : str
     vertex_clearance : float, how far the tips and module faces stay from the part's
         vertices: the instance's ε, or ``min_clearance`` when that is larger
+    module_clearance : float, the least distance kept between every module and the part
+        over the motion, apart from the intended contacts (the option resolved)
     """
 
     designs: tuple[Design, ...]
@@ -139,6 +149,7 @@ class DesignResult:
     reasons: dict[tuple[int, int], Reason]
     closure_method: str
     vertex_clearance: float = 0.0
+    module_clearance: float = 0.0
 
     @property
     def found(self) -> bool:
@@ -226,7 +237,9 @@ def design_jaws(
             f"{given.epsilon:g})"
         )
         designs = [dataclasses.replace(d, notes=(note, *d.notes)) for d in designs]
-    return DesignResult(tuple(designs), report, reasons, closure, instance.epsilon)
+    return DesignResult(
+        tuple(designs), report, reasons, closure, instance.epsilon, resolved.module_clearance
+    )
 
 
 def _given(reason: Reason | None) -> Reason:
@@ -316,6 +329,14 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
                 f"and the instance's table friction starts at {f.mu_s_min:.3g}: below that the "
                 "part can slide on past θ_d while the jaws dwell"
             )
+    canonical = {ctx.report.label(k): k for k in range(ctx.part.n)}
+    mus = mu_t_values(f.mu_t_min, f.mu_t_max, ctx.options.feasibility.mu_t_step)
+    push_share = min(
+        rear_share(
+            TipPair(ctx.part, canonical[d.pair[0]], canonical[d.pair[1]], f.mu_s_max, m), d.z_ap
+        )
+        for m in mus
+    )
     margin = ctx.options.tip_margin
     if d.tolerance < margin * (1 - 1e-9):
         notes.append(
@@ -329,5 +350,6 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
         lean_friction=lean,
         certified=c.certified,
         table_range=(low, f.mu_s_max) if low <= f.mu_s_max else None,
+        push_rear_share=push_share,
         notes=tuple(notes),
     )

@@ -1,9 +1,12 @@
-"""Design results as JSON-ready dictionaries (format ``jawopt-design-result``, version 2).
+"""Design results as JSON-ready dictionaries (format ``jawopt-design-result``, version 3).
 
 Version 2 adds ``vertex_clearance`` (how far the tips and module faces keep from the part's
 vertices: the instance's ε, or the design option ``min_clearance`` when larger) and each
 design's ``lean_friction`` (the least table friction that holds the part leaning on the
-left jaw after the fall; null when no table friction can).
+left jaw after the fall; null when no table friction can).  Version 3 adds
+``module_clearance`` (the least distance kept between the modules and the part over the
+motion) and each design's ``push_rear_share`` (the pushing margin: the share of the weight
+the rear support keeps while the part is pushed).
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ from jawopt.design.segments import Module
 __all__ = ["RESULT_FORMAT", "RESULT_VERSION", "result_to_dict", "result_to_json"]
 
 RESULT_FORMAT = "jawopt-design-result"
-RESULT_VERSION = 2
+RESULT_VERSION = 3
 
 
 def _num(x: float) -> float | None:
@@ -67,6 +70,7 @@ def _design(rank: int, d: Design) -> dict[str, Any]:
         "lean_friction": _num(d.lean_friction),
         "certified": d.certified,
         "table_range": None if d.table_range is None else [_num(x) for x in d.table_range],
+        "push_rear_share": _num(d.push_rear_share),
     }
 
 
@@ -79,6 +83,7 @@ def result_to_dict(result: DesignResult, *, instance_name: str = "") -> dict[str
         "status": "designs" if result.found else "no design",
         "closure_method": result.closure_method,
         "vertex_clearance": _num(result.vertex_clearance),
+        "module_clearance": _num(result.module_clearance),
         "theta_t_deg": _num(math.degrees(result.report.theta_t)),
         "theta_d_deg": _num(math.degrees(result.report.theta_d)),
         "mirrored": result.report.mirrored,

@@ -227,6 +227,7 @@ class _Finisher:
         self.part, self.motion = st.report.part, st.motion
         self.theta_d, self.x_final = st.report.theta_d, st.x_final
         self.z_a, self.tip_z_lo, self.gap = st.z_a, st.tip_z_lo, st.plate_gap
+        self.clearance = st.module_clearance
         self.dedicated = st.tip_kind == "dedicated"
         self.vertices: NDArray[np.float64] | None = None
         self._setback: float | None = None
@@ -240,7 +241,13 @@ class _Finisher:
         if self._setback is None:
             self._setback = (
                 tip_setback(
-                    self.part, self.motion, self.x_final[1], self.theta_d, self.tip_z_lo, self.z_a
+                    self.part,
+                    self.motion,
+                    self.x_final[1],
+                    self.theta_d,
+                    self.tip_z_lo,
+                    self.z_a,
+                    clearance=self.clearance,
                 )
                 if self.dedicated
                 else 0.0
@@ -361,10 +368,13 @@ def tip_setback(
     z_lo: float,
     z_a: float,
     vertices: NDArray[np.float64] | None = None,
+    clearance: float = 0.0,
 ) -> float:
     """The least setback s >= 0 of a dedicated tip module's lower face corner that keeps the
     module (face from A down to (s, z_lo) in the jaw frame) outside the part over the motion
-    and in the final grasp.
+    and in the final grasp, plus ``clearance`` (the face then clears the part by at least
+    clearance·(z_A − z)/(z_A − z_lo) horizontally at height z: nothing at the tip A, which
+    is a contact, the full clearance at the module's foot).
 
     The requirement x <= X(θ) + s (z_A − z)/(z_A − z_lo) is checked for the part's slices on
     a height grid at every sampled angle and for every vertex followed on a 16× finer grid
@@ -391,7 +401,8 @@ def tip_setback(
         )
     flat = np.concatenate(need)
     flat = flat[np.isfinite(flat)]
-    return float(max(0.0, flat.max() if flat.size else 0.0) * (1 + 1e-6) + 1e-9 * part.scale)
+    least = max(0.0, flat.max() if flat.size else 0.0) * (1 + 1e-6) + 1e-9 * part.scale
+    return float(least + clearance) if clearance > 0 else float(least)
 
 
 def plates(

@@ -25,9 +25,11 @@ PART_SHARES: dict[str, float] = {
     "plate_clearance": 0.02,
     "tip_margin": 0.01,
     "min_clearance": 0.01,
+    "module_clearance": 0.005,
 }
 _LENGTHS = (
     "min_clearance",
+    "module_clearance",
     "min_module_height",
     "min_gap",
     "clearance",
@@ -78,6 +80,13 @@ class DesignOptions:
         ε is smaller: a tip on (or within a hair of) a vertex — above all the pushing tip
         on the pivot vertex — is a contact the rigid-body simulation finds fragile, and a
         machined jaw cannot place it. 0 keeps the instance's ε as it is
+    module_clearance : float or None, the least distance between every module (the
+        dedicated tip module's set-back face included) and the part over the whole motion
+        (default 0.5 % of the part's size), apart from the contacts the design intends:
+        a module's own edge, which closes onto its face at the end (and carries the pushing
+        tip all along), and the toppling tip itself. A module cut exactly at the part's
+        swept outline is grazed by the part's corner and, on a jaw mounted a hair off, hit
+        by it. 0 cuts the segments at the swept outline itself
     feasibility : FeasibilityOptions, the toppling analysis' sampling
     """
 
@@ -94,6 +103,7 @@ class DesignOptions:
     feasibility: FeasibilityOptions = DEFAULT_OPTIONS
     min_clearance: float | None = None
     lean_safety: float = 2.0
+    module_clearance: float | None = None
 
     def __post_init__(self) -> None:
         for name in _LENGTHS:
@@ -150,3 +160,4 @@ class ResolvedOptions:
     feasibility: FeasibilityOptions
     min_clearance: float
     lean_safety: float
+    module_clearance: float

@@ -117,12 +117,22 @@ class JawCache:
         their angles (on 16 generated 10-gons 199 jaws had 35 distinct grids)."""
         return self._vertices.get(motion.thetas.tobytes())
 
-    def left_jaw(self, motion: JawMotion, epsilon: float, min_h: float) -> JawCandidates:
+    def left_jaw(
+        self, motion: JawMotion, epsilon: float, min_h: float, clearance: float = 0.0
+    ) -> JawCandidates:
         """The left :class:`JawCandidates` of a motion (in its final position, the motion's
         last), on the vertex tracks kept for its angles."""
         x_left = float(motion.x_left[-1])
         jaw = JawCandidates(
-            self.part, motion, self.theta_d, epsilon, -1, x_left, min_h, self.vertices(motion)
+            self.part,
+            motion,
+            self.theta_d,
+            epsilon,
+            -1,
+            x_left,
+            min_h,
+            self.vertices(motion),
+            clearance,
         )
         self._vertices.setdefault(motion.thetas.tobytes(), jaw.vertices)
         return jaw
@@ -234,6 +244,7 @@ class TipSetup:
     right_profiles: list[Profile]
     plate_gap: float
     vertices: NDArray[np.float64]  # the part's vertices over the motion's refined angles
+    module_clearance: float = 0.0  # the dedicated tip module's set-back face clears by it
 
     @property
     def bound(self) -> float:
@@ -356,7 +367,9 @@ class PairSearch:
         total length of the left candidate segments clear at the motion's samples."""
         ctx = self.ctx
         motion = ctx.jaws.motion(self.pair, sample, z_a)
-        left_jaw = ctx.jaws.left_jaw(motion, ctx.instance.epsilon, ctx.options.min_module_height)
+        left_jaw = ctx.jaws.left_jaw(
+            motion, ctx.instance.epsilon, ctx.options.min_module_height, ctx.options.module_clearance
+        )
         return _segments_bound(left_jaw, ctx.part, self.pair.i, ctx.theta_d), (motion, left_jaw)
 
     def set_left(
@@ -383,7 +396,9 @@ class PairSearch:
         ctx, pair, opts = self.ctx, self.pair, self.ctx.options
         part, theta_d, scale = ctx.part, ctx.theta_d, ctx.part.scale
         if left_jaw is None:
-            left_jaw = ctx.jaws.left_jaw(motion, ctx.instance.epsilon, opts.min_module_height)
+            left_jaw = ctx.jaws.left_jaw(
+                motion, ctx.instance.epsilon, opts.min_module_height, opts.module_clearance
+            )
         vertices = left_jaw.vertices
 
         def pushing_module(segments: list[CandidateSegment]) -> CandidateSegment | None:
@@ -530,6 +545,7 @@ class PairSearch:
             right_profiles,
             opts.plate_clearance,
             left.vertices,
+            opts.module_clearance,
         )
         return setup, None
 
@@ -548,6 +564,7 @@ class PairSearch:
             x_right,
             ctx.options.min_module_height,
             vertices,
+            ctx.options.module_clearance,
         )
 
     def _toppling_module(

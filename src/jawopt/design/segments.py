@@ -121,6 +121,7 @@ def usable_heights(
     epsilon: float,
     refine: int = REFINE,
     tracks: Tracks | None = None,
+    clearance: float = 0.0,
 ) -> Intervals:
     """Heights of ``edge`` (at θ_d) where a flush module on the ``side`` jaw never penetrates.
 
@@ -135,9 +136,17 @@ def usable_heights(
     Angles: the motion's samples refined ``refine`` times (the jaw position interpolated
     linearly between samples), so that a vertex cannot poke into a module between samples;
     ``tracks`` passes :func:`vertex_tracks` (same ``refine``) when many edges share them.
+
+    ``clearance`` > 0 keeps the module that distance (Euclidean) from every part edge but
+    its own and the two next to it, at every angle tested: such an edge's gap to the face
+    line must be at least clearance·√(1 + c1²) (c1 the face's slope dx/dz), and the heights
+    it blocks are widened by the clearance at both ends (the module's horizontal sides).
+    The module's own edge closes onto its face at the end (its flush contact; for the
+    pushing tip's module, all along), and its neighbours meet it at the vertices the face
+    ends ε short of: these three are held to non-penetration only.
     """
     return usable_heights_many(
-        part, [edge], side, motion, x_final, theta_d, epsilon, refine, tracks
+        part, [edge], side, motion, x_final, theta_d, epsilon, refine, tracks, clearance
     )[0]
 
 
@@ -151,11 +160,12 @@ def usable_heights_many(
     epsilon: float,
     refine: int = REFINE,
     tracks: Tracks | None = None,
+    clearance: float = 0.0,
 ) -> list[Intervals]:
     """:func:`usable_heights` of several edges for one jaw, all faces in one array pass
     over the shared vertex tracks (see :class:`UsableHeights`)."""
     return UsableHeights(
-        part, edges, side, motion, x_final, theta_d, epsilon, refine, tracks
+        part, edges, side, motion, x_final, theta_d, epsilon, refine, tracks, clearance
     ).refined()
 
 
@@ -185,6 +195,7 @@ class UsableHeights:
         epsilon: float,
         refine: int = REFINE,
         tracks: Tracks | None = None,
+        clearance: float = 0.0,
     ) -> None:
         if tracks is None:
             tracks = vertex_tracks(part, motion, side, refine)
@@ -212,14 +223,29 @@ class UsableHeights:
         self._lo_f, self._hi_f, self._c0, self._c1 = lo_f, hi_f, c0, c1
         gap = side * (c0[:, None, None] + c1[:, None, None] * cv[..., 1] + cj[:, None] - cv[..., 0])
         self._gap = gap = gap + tol
+        # the clearance: per face and part edge, the least gap to the face line (0 on the
+        # face's own edge) and the widening of the heights it blocks (see usable_heights)
+        self._clr = clr = float(clearance)
+        self._thr = self._pad = None
+        if clr > 0:
+            own = np.array([edges[q] % n for q in qs])
+            thr = np.repeat((clr * np.hypot(1.0, c1))[:, None], n, axis=1)  # (F, n)
+            rows = np.arange(len(faces))
+            for k in (own, (own + 1) % n, (own - 1) % n):  # the face's edge and its neighbours
+                thr[rows, k] = 0.0
+            self._thr, self._pad = thr, np.where(thr > 0, clr, 0.0)
         # the motion's samples: each face's heights clear at every sample, U0
         sg0, sg1 = gap.reshape(len(faces), -1), gap[:, :, nxt].reshape(len(faces), -1)
-        reach_face = (ez_hi.ravel()[None] >= (lo_f - slack)[:, None]) & (
-            ez_lo.ravel()[None] <= (hi_f + slack)[:, None]
+        if self._thr is not None:
+            thr_e = np.broadcast_to(self._thr[:, None, :], gap.shape).reshape(len(faces), -1)
+            sg0, sg1 = sg0 - thr_e, sg1 - thr_e
+        reach_face = (ez_hi.ravel()[None] >= (lo_f - slack - clr)[:, None]) & (
+            ez_lo.ravel()[None] <= (hi_f + slack + clr)[:, None]
         )
         sf, si = np.nonzero(((sg0 < 0) | (sg1 < 0)) & reach_face)
+        s_pad = None if self._pad is None else self._pad[sf, si % n]
         s_face, s_lo, s_hi = _edge_spans(
-            sf, zc.ravel()[si], zn.ravel()[si], sg0[sf, si], sg1[sf, si], lo_f, hi_f
+            sf, zc.ravel()[si], zn.ravel()[si], sg0[sf, si], sg1[sf, si], lo_f, hi_f, s_pad
         )
         self._runs0 = runs0 = _runs_all(len(faces), s_face, s_lo, s_hi)
         self._clear0 = [_clear(float(lo_f[f]), float(hi_f[f]), runs0[f]) for f in range(len(faces))]
@@ -253,8 +279,15 @@ class UsableHeights:
         az, bz = vz[ia], vz[ib]
         g0 = side * (c0[rface] + c1[rface] * az + jw - vx[ia]) + tol
         g1 = side * (c0[rface] + c1[rface] * bz + jw - vx[ib]) + tol
+        r_pad = None
+        if self._thr is not None and self._pad is not None:
+            g0, g1 = g0 - self._thr[rface, redges], g1 - self._thr[rface, redges]
         bad = (g0 < 0) | (g1 < 0)
-        r_face, r_lo, r_hi = _edge_spans(rface[bad], az[bad], bz[bad], g0[bad], g1[bad], lo_f, hi_f)
+        if self._pad is not None:
+            r_pad = self._pad[rface[bad], redges[bad]]
+        r_face, r_lo, r_hi = _edge_spans(
+            rface[bad], az[bad], bz[bad], g0[bad], g1[bad], lo_f, hi_f, r_pad
+        )
         # the union of all spans is that of the samples' runs and the refined spans
         counts = [run[0].size for run in runs0]
         runs = _runs_all(
@@ -295,15 +328,18 @@ class UsableHeights:
         reach = (r.max() * dth)[:, None] + slack  # (T − 1, 1)
         iz_lo = np.minimum(ez_lo[:-1], ez_lo[1:]) - reach  # (T − 1, n): interval, edge
         iz_hi = np.maximum(ez_hi[:-1], ez_hi[1:]) + reach
-        near = (
-            np.minimum(gap[:, :-1], gap[:, 1:])
-            < 2.0 * np.hypot(1.0, c1)[:, None, None] * sag + slack
-        )
+        # (with a clearance: a vertex's least gap is the largest of its edges' thresholds,
+        # and the heights an edge blocks reach the clearance further)
+        clr = self._clr
+        bound = 2.0 * np.hypot(1.0, c1)[:, None, None] * sag
+        if clr > 0:
+            bound = bound + clr * np.hypot(1.0, c1)[:, None, None]
+        near = np.minimum(gap[:, :-1], gap[:, 1:]) < bound + slack
         # inside an interval only the edges with a near end that reach the face's heights
         near_edge = (
             (near | near[:, :, nxt])
-            & (iz_hi[None] >= lo_f[:, None, None])
-            & (iz_lo[None] <= hi_f[:, None, None])
+            & (iz_hi[None] >= (lo_f - clr)[:, None, None])
+            & (iz_lo[None] <= (hi_f + clr)[:, None, None])
         )
         # a refined angle can only remove heights of U0 that its edge's heights reach; an
         # interval and edge whose reach misses U0 adds nothing (U0 less its spans is U0)
@@ -315,7 +351,7 @@ class UsableHeights:
             mine = np.flatnonzero(fi == f)
             u_lo = np.array([a for a, _ in u0.spans])
             u_hi = np.array([b for _, b in u0.spans])
-            lo_e, hi_e = iz_lo[iq[mine], k[mine]], iz_hi[iq[mine], k[mine]]
+            lo_e, hi_e = iz_lo[iq[mine], k[mine]] - clr, iz_hi[iq[mine], k[mine]] + clr
             first = np.searchsorted(u_hi, lo_e)  # the first of U0's spans ending at or above
             hit[mine] = (first < u_lo.size) & (u_lo[np.minimum(first, u_lo.size - 1)] <= hi_e)
         return fi[hit], iq[hit], k[hit]
@@ -353,14 +389,18 @@ def _edge_spans(
     g1: NDArray[np.float64],
     lo_f: NDArray[np.float64],
     hi_f: NDArray[np.float64],
+    pad: NDArray[np.float64] | None = None,
 ) -> _Spans:
     """The heights along part edges (from height za to zb) where the gap, linear from g0
-    to g1, is negative; only the spans that meet their face's heights (lo_f, hi_f)."""
+    to g1, is negative, each widened by ``pad`` at both ends when given; only the spans
+    that meet their face's heights (lo_f, hi_f)."""
     with np.errstate(divide="ignore", invalid="ignore"):
         t_cross = np.clip(g0 / (g0 - g1), 0.0, 1.0)
     z1 = za + np.where(g0 < 0, 0.0, t_cross) * (zb - za)
     z2 = za + np.where(g1 < 0, 1.0, t_cross) * (zb - za)
     starts, ends = np.minimum(z1, z2), np.maximum(z1, z2)
+    if pad is not None:
+        starts, ends = starts - pad, ends + pad
     keep = (ends > lo_f[face]) & (starts < hi_f[face])
     return face[keep], starts[keep], ends[keep]
 
@@ -432,14 +472,16 @@ def candidate_segments(
     x_final_right: float | None,
     min_height: float = 0.0,
     vertices: NDArray[np.float64] | None = None,
+    clearance: float = 0.0,
 ) -> list[CandidateSegment]:
     """Every candidate segment of both jaws (of one, when the other's final position is
-    None), ordered by jaw and height.  ``vertices``: see :func:`vertex_tracks`."""
+    None), ordered by jaw and height.  ``vertices``: see :func:`vertex_tracks`;
+    ``clearance``: see :func:`usable_heights`."""
     out = []
     for side, x_final in ((-1, x_final_left), (1, x_final_right)):
         if x_final is not None:
             out += JawCandidates(
-                part, motion, theta_d, epsilon, side, x_final, min_height, vertices
+                part, motion, theta_d, epsilon, side, x_final, min_height, vertices, clearance
             ).refined()
     return sorted(out, key=lambda s: (s.jaw, s.z_lo, s.edge))
 
@@ -460,6 +502,7 @@ class JawCandidates:
         x_final: float,
         min_height: float = 0.0,
         vertices: NDArray[np.float64] | None = None,
+        clearance: float = 0.0,
     ) -> None:
         self._part, self._theta_d, self._side = part, theta_d, side
         self._min_height = min_height
@@ -467,7 +510,15 @@ class JawCandidates:
         self.vertices = tracks[2]  # the part's vertices over the refined angles
         self._edges = facing_edges(part, theta_d, side)
         self._heights = UsableHeights(
-            part, self._edges, side, motion, x_final, theta_d, epsilon, tracks=tracks
+            part,
+            self._edges,
+            side,
+            motion,
+            x_final,
+            theta_d,
+            epsilon,
+            tracks=tracks,
+            clearance=clearance,
         )
         self._samples = self._segments(self._heights.at_samples())
         self._refined: list[CandidateSegment] | None = None

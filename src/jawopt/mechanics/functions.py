@@ -72,6 +72,9 @@ class TipPair:
     j : int, right-chain edge carrying the toppling tip A
     mu_s, mu_t : float, table and jaw friction coefficients (one value each)
     v_l, v_r : float, closing speeds of the left and right jaws (symmetric: 1, 1)
+    rear_share : float in [0, 1), the pushing margin: the share of the part's weight the
+        rear support v_1 must carry while the part is pushed along the table (0: sliding
+        with any v_1 force, the paper's condition; see docs/model.md §3.1)
     """
 
     part: Part
@@ -81,6 +84,7 @@ class TipPair:
     mu_t: float
     v_l: float = 1.0
     v_r: float = 1.0
+    rear_share: float = 0.0
 
     def __post_init__(self) -> None:
         if not isinstance(self.part, Part):
@@ -97,6 +101,11 @@ class TipPair:
             )
         friction(self.mu_s, "TipPair.mu_s")
         friction(self.mu_t, "TipPair.mu_t")
+        if not 0 <= non_negative(self.rear_share, "TipPair.rear_share") < 1:
+            raise InvalidArgumentError(
+                f"TipPair.rear_share: expected a share of the weight in [0, 1), got "
+                f"{self.rear_share!r}"
+            )
         if non_negative(self.v_l, "TipPair.v_l") + non_negative(self.v_r, "TipPair.v_r") <= 0:
             raise InvalidArgumentError(
                 "TipPair.v_l, TipPair.v_r: at least one jaw must close (a speed > 0), got 0 and 0"

@@ -36,6 +36,10 @@ class FeasibilityOptions:
         How each height set is computed: the closed forms of
         :mod:`jawopt.mechanics.functions` or the contact-mode LPs
         (:mod:`jawopt.mechanics.lp_sets`, the slow reference).
+    push_rear_share : float in [0, 1), the pushing margin: while the part is pushed along
+        the table the rear support v_1 must carry at least this share of its weight
+        (default 0.1), so that the push stays away from premature rolling (at 0 the part
+        may slide with v_1 about to lift: the paper's condition, without margin)
     """
 
     theta_step: float = math.radians(2.0)
@@ -44,6 +48,7 @@ class FeasibilityOptions:
     rest_step: float = math.radians(0.25)
     refine: bool = True
     backend: str = "closed-form"
+    push_rear_share: float = 0.1
 
     def __post_init__(self) -> None:
         if not isinstance(self.backend, str) or self.backend not in BACKENDS:
@@ -59,6 +64,12 @@ class FeasibilityOptions:
         if not self.mu_t_step > 0:
             raise InvalidArgumentError(
                 f"mu_t_step: expected a step > 0, got {self.mu_t_step}", field="mu_t_step"
+            )
+        share = self.push_rear_share
+        if isinstance(share, bool) or not isinstance(share, (int, float)) or not 0 <= share < 1:
+            raise InvalidArgumentError(
+                f"push_rear_share: expected a share of the weight in [0, 1), got {share!r}",
+                field="push_rear_share",
             )
         if self.z_ap_samples < 1:
             raise InvalidArgumentError(

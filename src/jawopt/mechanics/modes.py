@@ -292,8 +292,10 @@ def mode_possible(
     scale: float = 1.0,
     exclude: Sequence[tuple[str, ...]] = (),
     tol: Tolerances = DEFAULT_TOLERANCES,
+    normal_at_least: dict[str, float] | None = None,
 ) -> ModeResult:
-    """Try every assignment of states (one option list per contact); possible if any is."""
+    """Try every assignment of states (one option list per contact); possible if any is.
+    ``normal_at_least``: see :func:`forces_lp`."""
     last = ModeResult(name, False)
     for states in itertools.product(*state_options):
         if tuple(states) in exclude:
@@ -302,7 +304,9 @@ def mode_possible(
         if tau <= tol.mode_slack:
             last = ModeResult(name, False, tuple(states), tau, twist)
             continue
-        forces = forces_lp(contacts, states, com=com, scale=scale)
+        forces = forces_lp(
+            contacts, states, com=com, scale=scale, normal_at_least=normal_at_least
+        )
         if forces is not None:
             return ModeResult(name, True, tuple(states), tau, twist, forces)
         last = ModeResult(name, False, tuple(states), tau, twist)
@@ -391,7 +395,8 @@ def rest_possible(pair: TipPair, theta: float, z_ap: float) -> ModeResult:
 def pushing_modes(pair: TipPair, z_ap: float) -> dict[str, ModeResult]:
     """Pushing phase at θ = 0 with contacts v_1 = P, v_2 (table) and A′ on e_i.
 
-    ``"sliding"``: twist (v_L, 0, 0), v_1 and v_2 slide right, A′ sticks (intended).
+    ``"sliding"``: twist (v_L, 0, 0), v_1 and v_2 slide right, A′ sticks (intended), v_1
+    carrying at least ``pair.rear_share`` of the weight (the pushing margin).
     ``"premature rolling"``: v_1 separating, v_2 and A′ each stick or slide.
     ``"jamming"``: full cones, no gravity, N_A′ >= 1.
     """
@@ -409,7 +414,12 @@ def pushing_modes(pair: TipPair, z_ap: float) -> dict[str, ModeResult]:
     scale = pair.scale
     # sliding right along the table: t = (-1, 0), so the part moves along -t: "sliding-"
     slide = mode_possible(
-        "sliding", contacts, [("sliding-",), ("sliding-",), ("sticking",)], com=com, scale=scale
+        "sliding",
+        contacts,
+        [("sliding-",), ("sliding-",), ("sticking",)],
+        com=com,
+        scale=scale,
+        normal_at_least={"v1": pair.rear_share} if pair.rear_share > 0 else None,
     )
     rolling = mode_possible(
         "premature rolling", contacts, [("separating",), _STATES, _STATES], com=com, scale=scale

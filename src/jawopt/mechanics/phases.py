@@ -42,6 +42,7 @@ __all__ = [
     "final_push",
     "lean_friction",
     "pushing_safe_set",
+    "rear_share",
     "rest_possible_fast",
     "rest_possible_many",
     "rest_windows",
@@ -103,6 +104,20 @@ def pushing_safe_set(pair: TipPair) -> tuple[Intervals, dict[str, Intervals]]:
     }
 
 
+def rear_share(pair: TipPair, z_ap: float) -> float:
+    """The pushing margin at one height: the largest share of the part's weight the rear
+    support v_1 can carry while the part slides along the table pushed by A′ at ``z_ap``
+    on e_i (θ = 0; A′ sticking, v_1 and v_2 sliding).  −1 when the part cannot slide
+    there at all (or e_i is horizontal).  ``pair.rear_share`` is not used.
+
+    For a vertical e_i on the part's left (x = 0, support length L, COM at c_x) the
+    closed form is (1 − μ_s μ_t)⁻¹ − (c_x + z μ_s (1 − μ_s μ_t)⁻¹)/L (tested)."""
+    fr = _push_frame(pair)
+    if fr is None:
+        return -1.0
+    return _Push(pair, fr).rear_share(float(z_ap))
+
+
 class _Push:
     """The push at θ = 0 with A′ on e_i, as a function of A′'s height z: the contacts'
     wrench columns, and the three sets of heights :func:`pushing_safe_set` checks."""
@@ -115,6 +130,7 @@ class _Push:
         self.b = np.array([0.0, 1.0, com[0] / scale])
         v2 = np.array([length, 0.0])
         slide_right = cone_generators(_UP, pair.mu_s, -1)[0]  # part moves along −t = +x
+        self.slide_n = float(slide_right[1])  # its normal component (the table's is +z)
         self.w_v1 = wrench(slide_right, (0.0, 0.0), scale)
         self.w_v2 = wrench(slide_right, v2, scale)
         self.full_v1 = [wrench(g, (0.0, 0.0), scale) for g in cone_generators(_UP, pair.mu_s, 0)]
@@ -149,8 +165,11 @@ class _Push:
         return np.sign((self.length - self.pts(z)[:, 0]) / self.t_i[1])
 
     def sliding(self) -> Intervals:
-        """The heights at which v_1, v_2 slide right with A′ sticking (gravity balanced)."""
-        pair, b, lo, hi = self.pair, self.b, self.lo, self.hi
+        """The heights at which v_1, v_2 slide right with A′ sticking (gravity balanced),
+        v_1 carrying at least ``pair.rear_share`` of the weight: a force of that normal
+        component on v_1's sliding cone edge is taken out of the wrench to balance."""
+        pair, lo, hi = self.pair, self.lo, self.hi
+        b = self.with_rear(pair.rear_share)
 
         def sliding_cols(z: NDArray[np.float64]) -> NDArray[np.float64]:
             return self.cols([self.w_v1, self.w_v2], self.ap_full, z)
@@ -159,6 +178,31 @@ class _Push:
         return cells_where(
             lambda z: in_cone(np.broadcast_to(b, (len(z), 3)), sliding_cols(z)), lo, hi, cuts
         )
+
+    def with_rear(self, share: float) -> NDArray[np.float64]:
+        """The wrench the other forces must balance when v_1 carries ``share`` of the
+        weight (unit weight: its normal force ``share``, on the sliding cone edge)."""
+        if share <= 0:
+            return self.b
+        return self.b - share / self.slide_n * self.w_v1
+
+    def rear_share(self, z: float) -> float:
+        """The largest share of the weight v_1 can carry while the part slides with A′ at
+        height ``z`` (-1 when it cannot slide): a bisection on the sliding cone test."""
+        zs = np.array([z])
+
+        def slides(share: float) -> bool:
+            b = self.with_rear(share)
+            cols = self.cols([self.w_v1, self.w_v2], self.ap_full, zs)
+            return bool(in_cone(b[None], cols)[0])
+
+        if not slides(0.0):
+            return -1.0
+        lo, hi = 0.0, 1.0
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if slides(mid) else (lo, mid)
+        return lo
 
     def premature_rolling(self) -> Intervals:
         """The heights at which the part can roll early, v_1 lifting (see the Notes of

@@ -240,6 +240,11 @@ class Pushing:
                 s, fails = _pushing(pb, i, j, mu_t)
                 for name, where in fails.items():
                     cut = safe.intersect(where)
+                    if name == "no sliding" and pb.options.push_rear_share > 0:
+                        name = (
+                            "no sliding with the rear support carrying "
+                            f"{pb.options.push_rear_share:.0%} of the weight"
+                        )
                     if not cut.empty:
                         exclusions.append(
                             Reason.of(
@@ -279,9 +284,11 @@ def _pushing(
     """The pushing-safe set of e_i and its failures (the backend's ``pushing_safe``),
     remembered per e_i: every pair sharing e_i asks the same."""
     part, mu_s, backend, memo = pb.part, pb.mu_s_max, pb.options.backend, pb.memo
-    key = ("push", backend, *memo.part_key(part), i, float(mu_s), float(mu_t))
+    share = pb.options.push_rear_share
+    key = ("push", backend, *memo.part_key(part), i, float(mu_s), float(mu_t), float(share))
     if key not in memo:
-        memo.remember(key, BACKENDS[backend].pushing_safe(TipPair(part, i, j, mu_s, mu_t)))
+        pair = TipPair(part, i, j, mu_s, mu_t, rear_share=share)
+        memo.remember(key, BACKENDS[backend].pushing_safe(pair))
     safe, fails = memo[key]
     return safe, dict(fails)
 
