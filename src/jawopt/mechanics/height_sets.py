@@ -73,6 +73,7 @@ def feasible_sets(
     which: ArrayLike,
     groups: Sequence[int] | NDArray[np.intp] | None = None,
     setups: TipSetups | None = None,
+    until: NDArray[np.float64] | None = None,
 ) -> list[SetAndReason]:
     """The feasible z_A set at each (θ, z_A′) of tip pair ``tips[which[k]]``, and the
     reason when it is empty.
@@ -81,7 +82,11 @@ def feasible_sets(
     entries after the first where its running intersection is empty are left out of
     the wedge and pinch sets, the costly part (their result is that of the edge and
     rolling checks alone, which the caller never reads past the empty one).  ``setups``
-    passes :func:`tip_setups`, built once by the caller.
+    passes :func:`tip_setups`, built once by the caller.  ``until`` (entries × sampled
+    jaw frictions), when given: the angle from which each jaw friction's rolling set no
+    longer binds an entry — its own driven phase has ended (its θ_f: the part leaves the
+    toppling tip and falls there at that friction), although the jaws drive on to the
+    largest θ_f; an entry past every sample's end keeps them all.
 
     Two stages: the edge and rolling checks of every entry (:func:`_edge_and_rolling`),
     then the wedge and pinch sets of those still alive (:func:`_wedge_and_pinch`).
@@ -92,7 +97,9 @@ def feasible_sets(
     which = np.asarray(which, dtype=np.intp)
     worst, rolls = tip_setups(part, tips, mu_s_max, mus) if setups is None else setups
     j_of = np.asarray([j for _, j in tips], dtype=np.intp)[which]
-    stage, todo = _edge_and_rolling(part, epsilon, backend, rolls, thetas, zs, which, j_of, groups)
+    stage, todo = _edge_and_rolling(
+        part, epsilon, backend, rolls, thetas, zs, which, j_of, groups, until
+    )
     return _wedge_and_pinch(backend, worst, thetas, zs, which, j_of, stage, todo)
 
 
@@ -106,6 +113,7 @@ def _edge_and_rolling(
     which: NDArray[np.intp],
     j_of: NDArray[np.intp],
     groups: Sequence[int] | NDArray[np.intp] | None,
+    until: NDArray[np.float64] | None = None,
 ) -> tuple[list[SetAndReason], list[int]]:
     """The first stage of :func:`feasible_sets`: each entry's set after the edge and
     rolling checks (and the reason when it is empty), and the entries the wedge and pinch
@@ -134,7 +142,7 @@ def _edge_and_rolling(
                 bool(facing[k]),
                 e_lo[k],
                 e_hi[k],
-                [r[k] for r in rolling],
+                _binding(rolling, k, th, until),
                 zs[k],
             )
         )
@@ -148,6 +156,18 @@ def _edge_and_rolling(
             if running[g].empty:
                 dead.add(g)
     return stage, todo
+
+
+def _binding(
+    rolling: list[list[Intervals]], k: int, th: float, until: NDArray[np.float64] | None
+) -> list[Intervals]:
+    """Entry k's rolling sets of the jaw frictions whose driven phase lasts past ``th``
+    (all of them without ``until``, or when none does)."""
+    sets = [r[k] for r in rolling]
+    if until is None:
+        return sets
+    kept = [s for s, end in zip(sets, until[k], strict=True) if th < end]
+    return kept or sets
 
 
 def _edge_and_rolling_entry(

@@ -136,6 +136,9 @@ class HeightState:
     z_ap: float
     theta_f: float | None = None  # the driven phase's end, once a phase has found it
     theta_end: float | None = None
+    # θ_f at μ_s,max for each sampled jaw friction (pb.mus), where each one's driven
+    # phase ends (Fall finds them; the largest of all corners is theta_f)
+    theta_f_mu: tuple[float, ...] | None = None
     per_theta: list[Intervals] = field(default_factory=list)  # the sets at the grid's angles
     running: Intervals = field(default_factory=lambda: Intervals.of((-math.inf, math.inf)))
     result: HeightSample | None = None
@@ -348,16 +351,23 @@ class Fall:
         corners = sorted(
             {(ms, mt) for ms in (pb.mu_s_min, mu_s_max) for mt in (mus[0], mus[-1])}
         )
+        # and each sampled jaw friction at μ_s,max: where its own driven phase ends
+        # (Toppling's rolling sets bind each one up to there)
+        own = [(mu_s_max, mt) for mt in mus] if len(mus) > 1 else []
+        every = corners + [c for c in own if c not in corners]
         limit = max(theta_d, pb.theta_t) + math.radians(1)
         corner_pairs = {
             (q, ms, mt): TipPair(part, *tips[q], ms, mt)
             for q in {st.q for st in states}
-            for ms, mt in corners
+            for ms, mt in every
         }
-        jobs = [(corner_pairs[st.q, ms, mt], st.z_ap) for st in states for ms, mt in corners]
+        jobs = [(corner_pairs[st.q, ms, mt], st.z_ap) for st in states for ms, mt in every]
         all_windows = _rest_windows(pb, jobs, min(limit, math.pi))
         for n, st in enumerate(states):
-            windows = all_windows[n * len(corners) : (n + 1) * len(corners)]
+            found = dict(zip(every, all_windows[n * len(every) : (n + 1) * len(every)]))
+            windows = [found[c] for c in corners]
+            if own:
+                st.theta_f_mu = tuple(found[c].theta_f for c in own)
             st.theta_f = max(w.theta_f for w in windows)
             st.theta_end = min(st.theta_f, theta_d)
             if theta_d > st.theta_f:
@@ -423,6 +433,7 @@ class Toppling:
 
     def narrow(self, pb: AnalysisProblem, states: list[HeightState]) -> None:
         grids = {n: self._grid(pb, st) for n, st in enumerate(states)}
+        feasible_many = self._per_friction_ends(pb, states)
         alive = {n: st for n, st in enumerate(states)}
         # θ = 0, always the first sample, is ToppleStart's when it ran before
         done = {len(st.per_theta) for st in states}
@@ -440,7 +451,7 @@ class Toppling:
             )
             groups = np.concatenate([np.full(len(t), n) for n, t in zip(order, parts, strict=True)])
             which = np.asarray([states[n].q for n in groups], dtype=np.intp)
-            flat = pb.feasible_many(thetas, zs, which, groups)
+            flat = feasible_many(thetas, zs, which, groups)
             pos = 0
             for n, part_thetas in zip(order, parts, strict=True):
                 st = alive[n]
@@ -457,7 +468,7 @@ class Toppling:
             start += size
         zoom = {n: (grids[n], st.per_theta, st.running) for n, st in alive.items()}
         refined = (
-            refine(zoom, [st.z_ap for st in states], [st.q for st in states], pb.feasible_many)
+            refine(zoom, [st.z_ap for st in states], [st.q for st in states], feasible_many)
             if pb.options.refine
             else {n: r for n, (_, _, r) in zoom.items()}
         )
@@ -474,6 +485,33 @@ class Toppling:
                 )
             )
             st.decide(running, reason)
+
+    @staticmethod
+    def _per_friction_ends(
+        pb: AnalysisProblem, states: list[HeightState]
+    ) -> Callable[..., list[tuple[Intervals, Reason | None]]]:
+        """``pb.feasible_many`` in which each sampled jaw friction's rolling set binds up
+        to that friction's own θ_f (``HeightState.theta_f_mu``): past it the part leaves
+        the toppling tip and falls at that friction, while the jaws drive on to the
+        largest θ_f (docs/model.md §3.2).  Unchanged with one jaw friction."""
+        ends = {
+            (st.q, st.z_ap): np.asarray(st.theta_f_mu) - 0.5 * _THETA_F_GAP
+            for st in states
+            if st.theta_f_mu is not None
+        }
+        if not ends:
+            return pb.feasible_many
+        free = np.full(len(pb.mus), math.inf)
+
+        def many(
+            thetas: Any, zs: Any, which: Any, groups: Any = None
+        ) -> list[tuple[Intervals, Reason | None]]:
+            until = np.array(
+                [ends.get((int(q), float(z)), free) for q, z in zip(which, zs, strict=True)]
+            ).reshape(len(zs), len(pb.mus))
+            return pb.feasible_many(thetas, zs, which, groups, until=until)
+
+        return many
 
     @staticmethod
     def _grid(pb: AnalysisProblem, st: HeightState) -> NDArray[np.float64]:
