@@ -89,9 +89,10 @@ def test_the_friction_corners_are_the_ends_of_the_instances_ranges():
         ("table max, jaw min", round(tan[2], 9), round(tan[1], 9)),
         ("table max, jaw max", round(tan[2], 9), round(tan[3], 9)),
     ]
-    fixed = friction_corners(inst)
+    paper = inst.replace(friction=Friction.from_degrees(10, 10, 10))  # [0, 10°], 10°
+    fixed = friction_corners(paper)
     assert [label for label, _, _ in fixed] == ["table low, jaw", "table max, jaw"]
-    assert fixed[0][1] == 0.05 * inst.friction.mu_s_max
+    assert fixed[0][1] == 0.05 * paper.friction.mu_s_max
 
 
 @pytest.mark.slow

@@ -269,11 +269,16 @@ def _check_arguments(instance: Any, top: Any, closure: Any, options: Any) -> Non
         )
 
 
+TIE = 0.03  # contact lengths within this share of each other count as a tie (ranking)
+
+
 def _ranked(candidates: list[Candidate], ctx: SearchContext) -> list[Candidate]:
     """One candidate per distinct arrangement (tips and modules; the most tolerant kept),
     ranked: designs certified for the instance's friction ranges first (their lean after
     the fall holds down to μ_s,min with the safety factor), then those within the tip
-    margin, then by contact length, closure margin and tolerance."""
+    margin; within each class by contact length, except that designs within ``TIE`` (3 %)
+    of the best length left are ranked by their margins (:func:`_margin_score`), then
+    by length."""
     best: dict[tuple[Any, ...], Candidate] = {}
     for c in candidates:
         d = c.design
@@ -285,17 +290,35 @@ def _ranked(candidates: list[Candidate], ctx: SearchContext) -> list[Candidate]:
         )
         if key not in best or d.tolerance > best[key].design.tolerance:
             best[key] = c
-    margin = ctx.options.tip_margin
-    return sorted(
-        best.values(),
-        key=lambda c: (
-            not c.certified,  # designs certified for the instance's friction ranges first
-            c.design.tolerance < margin * (1 - 1e-9),  # then those within the tip margin
-            -round(c.design.objective, 9),
-            -c.design.closure.margin,
-            -c.design.tolerance,
-        ),
-    )
+    margin, scale = ctx.options.tip_margin, ctx.part.scale
+
+    def cls(c: Candidate) -> tuple[bool, bool]:
+        return (not c.certified, c.design.tolerance < margin * (1 - 1e-9))
+
+    def length_order(c: Candidate) -> tuple[Any, ...]:
+        d = c.design
+        return (-round(d.objective, 9), -d.closure.margin, -d.tolerance)
+
+    out: list[Candidate] = []
+    for group in sorted({cls(c) for c in best.values()}):
+        left = sorted((c for c in best.values() if cls(c) == group), key=length_order)
+        while left:
+            top = left[0].design.objective
+            tied = [c for c in left if c.design.objective >= (1 - TIE) * top - 1e-12]
+            out += sorted(tied, key=lambda c: (-_margin_score(c, scale), length_order(c)))
+            left = left[len(tied) :]
+    return out
+
+
+def _margin_score(c: Candidate, scale: float) -> float:
+    """How much margin a design has, for ranking designs of tied contact length: its
+    toppling tip's tolerance as a share of 5 % of the part's size plus its form-closure
+    margin, each capped at 1, in steps of 0.1 (a smaller difference is no reason to give
+    up contact length)."""
+    d = c.design
+    tol = min(d.tolerance / (0.05 * scale), 1.0)
+    closure = min(max(d.closure.margin, 0.0), 1.0)
+    return math.floor(10 * (tol + closure) + 1e-9) / 10
 
 
 def _finished(c: Candidate, ctx: SearchContext) -> Design:
