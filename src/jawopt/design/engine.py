@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from jawopt.closure import METHODS, ClosureResult
-from jawopt.design.grasp import Candidate
+from jawopt.design.grasp import Candidate, may_lean
 from jawopt.design.motion import JawMotion
 from jawopt.design.options import DesignOptions, _whole
 from jawopt.design.schedule import DEFAULT_SCHEDULE, ClosingSchedule
@@ -330,7 +330,7 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
     notes = list(d.notes)
     f, theta_d = ctx.instance.friction, ctx.theta_d
     low, lean = f.mu_s_min, 0.0
-    if d.falls:  # the part comes to rest leaning on the left jaw
+    if may_lean(d, ctx.report.theta_t, theta_d):  # it may rest leaning on the left jaw
         lean = lean_friction(ctx.part, theta_d, *c.left_faces, mu_t=f.mu_t_min)
         # the one cone test that ranked it decides certification; the bisection says how far
         low = f.mu_s_min if c.certified else max(f.mu_s_min, ctx.options.lean_safety * lean)
@@ -348,7 +348,9 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
                 else "more table friction than any"
             )
             notes.append(
-                f"{where}: the part rests on the left jaw after the fall only for {needs}, "
+                f"{where}: the part rests leaning on the left jaw at θ_d "
+                f"({'after the fall' if d.falls else 'where it falls on a slippery table'}) "
+                f"only for {needs}, "
                 f"and the instance's table friction starts at {f.mu_s_min:.3g}: below that the "
                 "part can slide on past θ_d while the jaws dwell"
             )

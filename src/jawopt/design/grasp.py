@@ -47,6 +47,7 @@ __all__ = [
     "Candidate",
     "GraspCache",
     "grasp_contacts",
+    "may_lean",
     "pair_profiles",
     "plates",
     "tip_setback",
@@ -280,6 +281,13 @@ def _notes(st: TipSetup) -> tuple[str, ...]:
     return ()
 
 
+def may_lean(design: Design, theta_t: float, theta_d: float) -> bool:
+    """Whether the part may come to rest at θ_d leaning on the left jaw's faces: it falls
+    there at μ_s,max (θ_d > θ_f), or θ_d lies past θ_t, where at a low enough table
+    friction θ_f(μ_s) < θ_d (θ_f = θ_t at μ_s = 0) and the part falls too."""
+    return design.falls or theta_d > theta_t + 1e-12
+
+
 def _design(
     st: TipSetup, lp: Profile, rp: Profile, closure: ClosureResult, grasps: GraspCache
 ) -> Design:
@@ -334,7 +342,11 @@ def pair_profiles(
                     design,
                     functools.partial(finish, lp, rp),
                     grasps.faces(lp),
-                    not design.falls or grasps.lean_certified(lp),  # no fall: no lean
+                    # the part leans on the left jaw at θ_d when it falls there at some
+                    # table friction of the range: past θ_t it does on a slippery table
+                    # (θ_f → θ_t as μ_s → 0), whether or not it falls at μ_s,max
+                    not may_lean(design, st.report.theta_t, st.report.theta_d)
+                    or grasps.lean_certified(lp),
                 )
             )
         for na, nb in ((a + 1, b), (a, b + 1)):
