@@ -7,6 +7,7 @@ import math
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 import shapely
 
@@ -17,6 +18,7 @@ from jawopt.design.graph import best_profiles
 from jawopt.design.motion import jaw_motion
 from jawopt.design.segments import CandidateSegment
 from jawopt.design.slices import rotated_vertices
+from jawopt.errors import InvalidArgumentError
 from jawopt.mechanics.contacts import edge_at
 
 from ..conftest import ROOT
@@ -288,3 +290,43 @@ def test_lean_safety_is_validated():
         with pytest.raises(InvalidArgumentError, match="lean_safety") as info:
             DesignOptions(lean_safety=bad)
         assert info.value.field == "lean_safety"
+
+
+def test_a_design_past_theta_t_leans_on_a_slippery_table_though_it_does_not_fall():
+    """θ_d ≤ θ_f at μ_s,max (no fall there), but θ_d > θ_t: on a slippery table θ_f drops
+    to θ_t and the part falls onto the left jaw after all, so its lean is checked too (a
+    generated 7-gon: certified from 2 × its lean friction, 0.114, not for the whole range;
+    the simulation overshoots θ_d at 5 % of μ_s,max and passes at 0.114)."""
+    from jawopt.generate import random_instance
+
+    inst = random_instance(7, seed=1004, rotation_fraction=0.75)
+    result = design_jaws(inst, top=1)
+    d, report = result.designs[0], result.report
+    assert not d.falls and report.theta_d > report.theta_t
+    assert d.lean_friction == pytest.approx(0.0569, abs=1e-3)
+    assert not d.certified
+    assert d.table_range[0] == pytest.approx(2 * d.lean_friction)
+
+
+def test_the_landing_needs_table_friction_in_proportion_to_the_fall():
+    """A falling part whose lean holds without table friction still lands past θ_d on a
+    slippery table when it falls far: the design is certified from landing_friction ×
+    the COM's drop from θ_t to θ_d (a share of the part's size), and says so."""
+    from jawopt.design import DesignOptions
+    from jawopt.generate import random_instance
+    from jawopt.geometry.transforms import rotate_many
+
+    inst = random_instance(9, seed=1038, rotation_fraction=0.75)
+    off = design_jaws(inst, top=1, options=DesignOptions(landing_friction=0)).designs[0]
+    assert off.falls and off.lean_friction == 0 and off.certified
+    result = design_jaws(inst, top=1)
+    d, report = result.designs[0], result.report
+    com = rotate_many(np.asarray(report.part.com)[None], [report.theta_t, report.theta_d])[:, 0]
+    drop = (com[0, 1] - com[1, 1]) / report.part.scale
+    assert drop == pytest.approx(0.104, abs=1e-3)
+    assert not d.certified
+    assert d.table_range == pytest.approx((0.2 * drop, inst.friction.mu_s_max))
+    assert any(n.startswith("the landing needs table friction") for n in d.notes)
+    for bad in (-0.1, math.nan, True):
+        with pytest.raises(InvalidArgumentError, match="landing_friction"):
+            DesignOptions(landing_friction=bad)

@@ -4,6 +4,7 @@ and a hand-checked rectangle."""
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -56,8 +57,10 @@ def test_rear_share_at_a_height_in_closed_form(z):
 def test_rear_share_grows_no_safe_height():
     """A larger margin only removes heights."""
     part = tri(0.3, 1.5)
-    sets = [pushing_safe_set(TipPair(part, 2, 1, MU, MU, rear_share=s))[0] for s in (0, 0.1, 0.2, 0.4)]
-    for a, b in zip(sets, sets[1:]):
+    sets = [
+        pushing_safe_set(TipPair(part, 2, 1, MU, MU, rear_share=s))[0] for s in (0, 0.1, 0.2, 0.4)
+    ]
+    for a, b in itertools.pairwise(sets):
         assert b.subtract(a).length <= 1e-9
 
 

@@ -59,8 +59,7 @@ def _share(text: str) -> float:
         ) from None
     if not (math.isfinite(value) and 0 <= value < 1):
         raise argparse.ArgumentTypeError(
-            f"expected a share of the weight (a number from 0 up to, not including, 1), got "
-            f"{value}"
+            f"expected a share of the weight (a number from 0 up to, not including, 1), got {value}"
         )
     return value
 

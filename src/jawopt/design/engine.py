@@ -36,11 +36,12 @@ from jawopt.design.schedule import DEFAULT_SCHEDULE, ClosingSchedule
 from jawopt.design.search import PairSearch, SearchContext
 from jawopt.design.segments import Module
 from jawopt.errors import InvalidArgumentError, UnknownMethodError
+from jawopt.geometry.transforms import rotate_many
 from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport, analyse_toppling
-from jawopt.mechanics.memo import AnalysisMemo
 from jawopt.mechanics.feasible import mu_t_values
 from jawopt.mechanics.functions import TipPair
+from jawopt.mechanics.memo import AnalysisMemo
 from jawopt.mechanics.phases import lean_friction, rear_share
 from jawopt.mechanics.reasons import Reason
 
@@ -321,6 +322,21 @@ def _margin_score(c: Candidate, scale: float) -> float:
     return math.floor(10 * (tol + closure) + 1e-9) / 10
 
 
+def landing_friction(ctx: SearchContext, d: Design) -> float:
+    """The least table friction at which the part lands at θ_d without overshooting it
+    when it falls onto the left jaw (0 when it cannot lean there, θ_d ≤ θ_t):
+    ``landing_friction`` × the drop of its centre of mass from θ_t (its highest, where a
+    slippery table lets the fall begin) to θ_d, as a share of the part's size
+    (docs/model.md §3.3; empirical: the rigid-body simulation separates the designs that
+    land from those that overshoot at a factor between 0.15 and 0.26)."""
+    theta_t, theta_d = ctx.report.theta_t, ctx.theta_d
+    if not may_lean(d, theta_t, theta_d) or ctx.options.landing_friction == 0:
+        return 0.0
+    com = rotate_many(np.asarray(ctx.part.com, dtype=float)[None], [theta_t, theta_d])[:, 0]
+    drop = max(0.0, float(com[0, 1] - com[1, 1])) / ctx.part.scale
+    return ctx.options.landing_friction * drop
+
+
 def _finished(c: Candidate, ctx: SearchContext) -> Design:
     """A returned design with its tip setback, plates and lean friction, and notes when
     its toppling-tip tolerance is below the tip margin or when its lean after the fall
@@ -362,6 +378,19 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
         )
         for m in mus
     )
+    certified = c.certified
+    land = landing_friction(ctx, d)
+    if land > low:  # the landing needs more table friction than the lean does
+        certified = certified and f.mu_s_min >= land
+        if land > f.mu_s_min:
+            drop = land / ctx.options.landing_friction
+            notes.append(
+                f"the landing needs table friction μ_s ≥ {land:.3g}: the centre of mass drops "
+                f"by {drop:.1%} of the part's size from θ_t to θ_d, and on a more slippery "
+                "table the part lands past θ_d (landing_friction, an empirical factor "
+                "from the simulation)"
+            )
+        low = max(low, land)
     margin = ctx.options.tip_margin
     if d.tolerance < margin * (1 - 1e-9):
         notes.append(
@@ -373,7 +402,7 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
         tip_setback=tip_setback,
         plates=plates,
         lean_friction=lean,
-        certified=c.certified,
+        certified=certified,
         table_range=(low, f.mu_s_max) if low <= f.mu_s_max else None,
         push_rear_share=push_share,
         notes=tuple(notes),

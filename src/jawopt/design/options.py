@@ -80,6 +80,11 @@ class DesignOptions:
         ε is smaller: a tip on (or within a hair of) a vertex — above all the pushing tip
         on the pivot vertex — is a contact the rigid-body simulation finds fragile, and a
         machined jaw cannot place it. 0 keeps the instance's ε as it is
+    landing_friction : float, the table friction a falling part needs to land at θ_d
+        without overshooting it, per unit of its centre of mass's drop from θ_t to θ_d
+        (as a share of the part's size): a design is certified from that friction up
+        (default 0.2, an empirical factor: the simulation separates landing from
+        overshooting designs between 0.15 and 0.26; 0 turns the check off)
     module_clearance : float or None, the least distance between every module (the
         dedicated tip module's set-back face included) and the part over the whole motion
         (default 0.5 % of the part's size), apart from the contacts the design intends:
@@ -104,6 +109,7 @@ class DesignOptions:
     min_clearance: float | None = None
     lean_safety: float = 2.0
     module_clearance: float | None = None
+    landing_friction: float = 0.2
 
     def __post_init__(self) -> None:
         for name in _LENGTHS:
@@ -111,9 +117,7 @@ class DesignOptions:
             if v is None:
                 continue
             if not (_real(v) and math.isfinite(v) and v >= 0):
-                raise InvalidArgumentError(
-                    f"{name}: expected a length >= 0, got {v!r}", field=name
-                )
+                raise InvalidArgumentError(f"{name}: expected a length >= 0, got {v!r}", field=name)
         for name, least in _COUNTS.items():
             v = getattr(self, name)
             if not _whole(v) or v < least:
@@ -125,6 +129,12 @@ class DesignOptions:
             raise InvalidArgumentError(
                 f"lean_safety: expected a factor >= 1, got {self.lean_safety!r}",
                 field="lean_safety",
+            )
+        land = self.landing_friction
+        if not (_real(land) and math.isfinite(land)) or land < 0:
+            raise InvalidArgumentError(
+                f"landing_friction: expected a factor >= 0, got {self.landing_friction!r}",
+                field="landing_friction",
             )
         if not isinstance(self.feasibility, FeasibilityOptions):
             raise InvalidArgumentError(
@@ -161,3 +171,4 @@ class ResolvedOptions:
     min_clearance: float
     lean_safety: float
     module_clearance: float
+    landing_friction: float

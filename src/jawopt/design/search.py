@@ -368,7 +368,10 @@ class PairSearch:
         ctx = self.ctx
         motion = ctx.jaws.motion(self.pair, sample, z_a)
         left_jaw = ctx.jaws.left_jaw(
-            motion, ctx.instance.epsilon, ctx.options.min_module_height, ctx.options.module_clearance
+            motion,
+            ctx.instance.epsilon,
+            ctx.options.min_module_height,
+            ctx.options.module_clearance,
         )
         return _segments_bound(left_jaw, ctx.part, self.pair.i, ctx.theta_d), (motion, left_jaw)
 

@@ -304,9 +304,7 @@ def mode_possible(
         if tau <= tol.mode_slack:
             last = ModeResult(name, False, tuple(states), tau, twist)
             continue
-        forces = forces_lp(
-            contacts, states, com=com, scale=scale, normal_at_least=normal_at_least
-        )
+        forces = forces_lp(contacts, states, com=com, scale=scale, normal_at_least=normal_at_least)
         if forces is not None:
             return ModeResult(name, True, tuple(states), tau, twist, forces)
         last = ModeResult(name, False, tuple(states), tau, twist)

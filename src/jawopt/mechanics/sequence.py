@@ -348,9 +348,7 @@ class Fall:
 
     def narrow(self, pb: AnalysisProblem, states: list[HeightState]) -> None:
         part, tips, theta_d, mu_s_max, mus = pb.part, pb.tips, pb.theta_d, pb.mu_s_max, pb.mus
-        corners = sorted(
-            {(ms, mt) for ms in (pb.mu_s_min, mu_s_max) for mt in (mus[0], mus[-1])}
-        )
+        corners = sorted({(ms, mt) for ms in (pb.mu_s_min, mu_s_max) for mt in (mus[0], mus[-1])})
         # and each sampled jaw friction at μ_s,max: where its own driven phase ends
         # (Toppling's rolling sets bind each one up to there)
         own = [(mu_s_max, mt) for mt in mus] if len(mus) > 1 else []
@@ -364,7 +362,8 @@ class Fall:
         jobs = [(corner_pairs[st.q, ms, mt], st.z_ap) for st in states for ms, mt in every]
         all_windows = _rest_windows(pb, jobs, min(limit, math.pi))
         for n, st in enumerate(states):
-            found = dict(zip(every, all_windows[n * len(every) : (n + 1) * len(every)]))
+            mine = all_windows[n * len(every) : (n + 1) * len(every)]
+            found = dict(zip(every, mine, strict=True))
             windows = [found[c] for c in corners]
             if own:
                 st.theta_f_mu = tuple(found[c].theta_f for c in own)
