@@ -149,3 +149,20 @@ def test_a_nominal_perturbation_changes_nothing_and_an_error_is_applied(hexagon)
         options=SimulationOptions(perturbation=Perturbation(speed_ratio=(1.1, 0.9))),
     )
     assert shifted.phase_times != plain.phase_times  # the jaws met the part at other times
+
+
+@pytest.mark.slow
+def test_the_lean_passes_at_its_certified_table_friction_and_fails_below_it(hexagon):
+    """The regular hexagon's best design falls onto the left jaw and rests there leaning:
+    a ladder condition, μ_s* = 0.0615 at the jaw's 5° (docs/model.md §3.3; the closed form
+    is tested in tests/mechanics/test_hand_checks.py). At its certified low end, 2 μ_s*,
+    the simulation passes; at half μ_s*, where the lean has no static hold, the part slides
+    on past θ_d while the jaws dwell."""
+    inst, result = hexagon
+    d, mu_t = result.designs[0], inst.friction.mu_t_min
+    assert d.lean_friction == pytest.approx(0.0615, abs=5e-4)
+    assert d.table_range[0] == pytest.approx(2 * d.lean_friction)
+    ok = simulate_design(result, mu_s=d.table_range[0], mu_t=mu_t)
+    assert ok.passed, ok.reason
+    slips = simulate_design(result, mu_s=0.5 * d.lean_friction, mu_t=mu_t)
+    assert not slips.passed and "overshot θ_d" in slips.reason

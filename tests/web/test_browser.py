@@ -120,6 +120,10 @@ def test_design_step_and_animate(page):
     assert page.locator("[data-role=tip-arrow]").count() == 2
     assert "design 1 of" in page.inner_text("#design-index")
     first = page.inner_text("#design-table")
+    # each design states the friction it is certified for, and its margins
+    assert "certified for" in first and "table friction μ_s" in first
+    assert "rear support keeps" in first
+    assert "designs from table friction μ_s ≥" in page.inner_text("#design-index")
     page.click("#next")
     assert "design 2 of" in page.inner_text("#design-index")
     assert page.inner_text("#design-table") != first

@@ -75,6 +75,7 @@ def _cmd_solve(args: argparse.Namespace) -> int:
         return EXIT_OK
     certified = sum(d.certified for d in result.designs)
     n = len(result.designs)
+    f = inst.friction
     if certified < n:
         lows = [d.table_range[0] for d in result.designs if d.table_range and not d.certified]
         if n == 1:
@@ -84,6 +85,11 @@ def _cmd_solve(args: argparse.Namespace) -> int:
         else:
             head, them = f"{certified} of the {n} designs are", "the others are"
         rest = f"; {them} certified from table friction μ_s ≥ {min(lows):.3g}" if lows else ""
+        if not lows and not certified and result.least_table_friction is not None:
+            rest = (
+                f"; designs exist for μ_s ≥ {result.least_table_friction:.3g}, none in the "
+                f"instance's table range up to {f.mu_s_max:.3g}"
+            )
         print(f"{head} certified for the instance's whole friction ranges{rest} (see the notes)")
     print(
         f"{'rank':>4} {'contact':>9} {'margin':>8} {'tips (e_i/e_j)':>15} {'z_A′':>8} "

@@ -82,6 +82,10 @@ class Design:
     table_range : (float, float) or None, the table friction range μ_s the design is
         certified for: the instance's, or from ``lean_safety`` × ``lean_friction`` up when
         that is higher; None when no table friction in the instance's range
+    table_friction_needed : float, the least table friction the design is certified
+        from (its lean and landing with their safety factors, or the instance's μ_s,min):
+        the low end of ``table_range``, and stated also when it lies above μ_s,max
+        (``table_range`` None), so that a caller can say which table it would need
     push_rear_share : float, the pushing margin the design has: the least, over the jaw
         friction samples at μ_s,max, of the largest share of the part's weight the rear
         support v_1 can carry while the part is pushed along the table at z_A′
@@ -113,6 +117,7 @@ class Design:
     certified: bool = True
     table_range: tuple[float, float] | None = None
     push_rear_share: float = 0.0
+    table_friction_needed: float = 0.0
 
     @property
     def tolerance(self) -> float:
@@ -155,6 +160,13 @@ class DesignResult:
     @property
     def found(self) -> bool:
         return bool(self.designs)
+
+    @property
+    def least_table_friction(self) -> float | None:
+        """The least table friction any of the designs is certified from (None without
+        designs): "designs exist for μ_s ≥ this"; above the instance's μ_s,max no design
+        is certified in its range."""
+        return min((d.table_friction_needed for d in self.designs), default=None)
 
     def why_not(self) -> list[tuple[int, int, str]]:
         """(e_i, e_j, why) for each tip pair without a design: the edges in the user's
@@ -405,5 +417,6 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
         certified=certified,
         table_range=(low, f.mu_s_max) if low <= f.mu_s_max else None,
         push_rear_share=push_share,
+        table_friction_needed=low,
         notes=tuple(notes),
     )

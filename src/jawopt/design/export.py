@@ -5,8 +5,9 @@ vertices: the instance's ε, or the design option ``min_clearance`` when larger)
 design's ``lean_friction`` (the least table friction that holds the part leaning on the
 left jaw after the fall; null when no table friction can).  Version 3 adds
 ``module_clearance`` (the least distance kept between the modules and the part over the
-motion) and each design's ``push_rear_share`` (the pushing margin: the share of the weight
-the rear support keeps while the part is pushed).
+motion), ``least_table_friction`` (the least table friction any design is certified from)
+and each design's ``push_rear_share`` (the pushing margin: the share of the weight the
+rear support keeps while the part is pushed) and ``table_friction_needed``.
 """
 
 from __future__ import annotations
@@ -71,6 +72,7 @@ def _design(rank: int, d: Design) -> dict[str, Any]:
         "certified": d.certified,
         "table_range": None if d.table_range is None else [_num(x) for x in d.table_range],
         "push_rear_share": _num(d.push_rear_share),
+        "table_friction_needed": _num(d.table_friction_needed),
     }
 
 
@@ -84,6 +86,9 @@ def result_to_dict(result: DesignResult, *, instance_name: str = "") -> dict[str
         "closure_method": result.closure_method,
         "vertex_clearance": _num(result.vertex_clearance),
         "module_clearance": _num(result.module_clearance),
+        "least_table_friction": (
+            None if result.least_table_friction is None else _num(result.least_table_friction)
+        ),
         "theta_t_deg": _num(math.degrees(result.report.theta_t)),
         "theta_d_deg": _num(math.degrees(result.report.theta_d)),
         "mirrored": result.report.mirrored,

@@ -497,6 +497,11 @@ async function design() {
     $("busy").hidden = true; $("design").disabled = false;
   }
 }
+function certifiedText(d) {
+  if (d.certified) return "the instance's whole friction ranges";
+  if (d.table_range) return `table friction μ_s ${fmt(d.table_range[0], 3)} – ${fmt(d.table_range[1], 3)} only (see the notes)`;
+  return `no table friction in the instance's range: it needs μ_s ≥ ${fmt(d.table_friction_needed, 3)}`;
+}
 function showResult() {
   const r = state.result;
   const n = r.scenes.length;
@@ -510,7 +515,11 @@ function showResult() {
     return;
   }
   const d = r.result.designs[state.designIndex], sc = r.scenes[state.designIndex];
-  $("design-index").textContent = `design ${state.designIndex + 1} of ${n}`;
+  const certified = r.result.designs.filter((x) => x.certified).length;
+  const least = r.result.least_table_friction;
+  $("design-index").textContent = `design ${state.designIndex + 1} of ${n}` +
+    (certified === n ? "" : certified > 0 ? ` (${certified} certified for the whole friction ranges)` :
+      ` (none certified for the whole friction ranges; designs from table friction μ_s ≥ ${fmt(least, 3)})`);
   $("prev").disabled = state.designIndex === 0; $("next").disabled = state.designIndex === n - 1;
   const rows = [
     ["contact length", fmt(d.objective, 5)],
@@ -521,6 +530,8 @@ function showResult() {
     ["left jaw", d.left_jaw.map((m) => (m.kind === "tip" ? "tip" : `e_${m.edge} ${fmt(m.z_lo, 4)}–${fmt(m.z_hi, 4)}`)).join(", ")],
     ["right jaw", d.right_jaw.map((m) => (m.kind === "tip" ? `tip ${fmt(m.z_lo, 4)}–${fmt(m.z_hi, 4)}` : `e_${m.edge} ${fmt(m.z_lo, 4)}–${fmt(m.z_hi, 4)}`)).join(", ")],
     ["θ_f / θ_d", `${fmt(d.theta_f_deg, 4)}° / ${fmt(r.result.theta_d_deg, 4)}°`],
+    ["certified for", certifiedText(d)],
+    ["margins", `rear support keeps ${fmt(100 * d.push_rear_share, 3)} % of the weight in the push; modules ${fmt(r.result.module_clearance, 3)} clear of the part`],
     ...(d.notes || []).map((n) => ["note", n]),
   ];
   const body = $("design-table").tBodies[0];
