@@ -1,7 +1,8 @@
 """The closing schedule (design/schedule.py), the scene's types and rotate_many.
 
 A new schedule is one phase class and one ClosingSchedule value: here the right jaw keeps
-closing during the fall, and the jaw motion, the animation and the simulation follow it.
+closing during the fall (schedule.ClosingFall, the one alternative kept), and the jaw
+motion, the animation and the simulation follow it.
 """
 
 from __future__ import annotations
@@ -9,7 +10,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -27,13 +27,13 @@ from jawopt.design.scene import (
     plate_thickness,
 )
 from jawopt.design.schedule import (
+    CLOSING_FALL,
     DEFAULT_SCHEDULE,
     Close,
     ClosingSchedule,
     Drive,
     Dwell,
     Hold,
-    Track,
 )
 from jawopt.geometry.transforms import rotate, rotate_many
 from jawopt.simulate import SimulationOptions, simulate_design
@@ -84,23 +84,7 @@ def test_motion_spans_follow_the_schedule():
     assert np.array_equal(same.x_right, m.x_right) and np.array_equal(same.thetas, m.thetas)
 
 
-@dataclass(frozen=True)
-class ClosingFall(Dwell):
-    """The fall with the right jaw closing on: ``rate`` instance units per radian of the
-    part's turn in the motion, the closing speed in the simulation."""
 
-    rate: float = 0.2
-
-    def track(self, view):
-        rest = super().track(view)
-        closed = self.rate * (view.thetas - view.start.theta)
-        return Track(rest.x_left, rest.x_right - closed, rest.slide)
-
-    def control(self, view):
-        return (0.0, view.speed) if view.t < view.since + self.dwell else None
-
-
-CLOSING_FALL = ClosingSchedule((Drive(), ClosingFall(), Close(), Hold()))
 
 
 @pytest.fixture(scope="module")

@@ -111,6 +111,20 @@ def _add_design_options(p: argparse.ArgumentParser) -> None:
         "pushed along the table, away from premature rolling (default 0.1; 0 is the "
         "paper's condition)",
     )
+    p.add_argument(
+        "--schedule",
+        choices=["dwell", "closing-fall"],
+        default="dwell",
+        help="how the gripper closes: the jaws dwell while the part falls (default), or the "
+        "right jaw keeps closing during the fall (investigated, not better: "
+        "docs/simulation.md)",
+    )
+
+
+def _schedule(args: argparse.Namespace) -> Any:
+    from jawopt.design.schedule import SCHEDULES
+
+    return SCHEDULES[getattr(args, "schedule", "dwell")]
 
 
 def _design_options(args: argparse.Namespace) -> Any:
@@ -130,11 +144,19 @@ def _design_options(args: argparse.Namespace) -> Any:
     )
 
 
-def _solved(path: Path, rank: int, need_design: bool = True, options: Any = None):
+def _solved(
+    path: Path, rank: int, need_design: bool = True, options: Any = None, schedule: Any = None
+):
     from jawopt.design import DesignOptions, design_jaws
+    from jawopt.design.schedule import DEFAULT_SCHEDULE
 
     inst = _load(path)
-    result = design_jaws(inst, top=max(rank, 5), options=options or DesignOptions())
+    result = design_jaws(
+        inst,
+        top=max(rank, 5),
+        options=options or DesignOptions(),
+        schedule=schedule or DEFAULT_SCHEDULE,
+    )
     if need_design and not result.designs:
         raise InstanceFormatError(f"{path}: no design to draw or export: {result.diagnosis()}")
     if need_design and rank > len(result.designs):

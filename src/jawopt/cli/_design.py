@@ -18,6 +18,7 @@ from jawopt.cli._common import (
     _load,
     _modules,
     _positive_int,
+    _schedule,
     _solved,
 )
 from jawopt.errors import InstanceFormatError
@@ -61,7 +62,9 @@ def _cmd_solve(args: argparse.Namespace) -> int:
         name = inst.name or Path(args.file).stem
 
     options = _design_options(args)
-    result = design_jaws(inst, top=args.top, closure=args.closure, options=options)
+    result = design_jaws(
+        inst, top=args.top, closure=args.closure, options=options, schedule=_schedule(args)
+    )
     if args.json:
         sys.stdout.write(result_to_json(result, instance_name=name))
         return EXIT_OK
@@ -140,7 +143,9 @@ def _cmd_render(args: argparse.Namespace) -> int:
         raise InstanceFormatError(
             f"-o: expected a .svg, .png, .pdf or .gif file name, got {str(args.output)!r}"
         )
-    inst, result = _solved(args.file, args.design, options=_design_options(args))
+    inst, result = _solved(
+        args.file, args.design, options=_design_options(args), schedule=_schedule(args)
+    )
     k = args.design - 1
     d = result.designs[k]
     f = inst.friction
@@ -226,7 +231,9 @@ def _cmd_export(args: argparse.Namespace) -> int:
     ):
         if path is not None and path.suffix.lower() != suffix:
             raise InstanceFormatError(f"{flag}: expected a {suffix} file name, got {str(path)!r}")
-    inst, result = _solved(args.file, args.design, options=_design_options(args))
+    inst, result = _solved(
+        args.file, args.design, options=_design_options(args), schedule=_schedule(args)
+    )
     k = args.design - 1
     name = inst.name or args.file.stem
     if args.dxf:
@@ -283,7 +290,9 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     from jawopt.simulate import SimulationOptions, simulate_corners
 
-    inst, result = _solved(args.file, args.design, options=_design_options(args))
+    inst, result = _solved(
+        args.file, args.design, options=_design_options(args), schedule=_schedule(args)
+    )
     runs = simulate_corners(
         result,
         inst,

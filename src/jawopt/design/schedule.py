@@ -50,7 +50,9 @@ if TYPE_CHECKING:
     from jawopt.design.motion import JawMotion
 
 __all__ = [
+    "CLOSING_FALL",
     "Close",
+    "ClosingFall",
     "ClosingSchedule",
     "DEFAULT_SCHEDULE",
     "Drive",
@@ -58,6 +60,7 @@ __all__ = [
     "FrameSpec",
     "Hold",
     "MotionState",
+    "SCHEDULES",
     "SceneView",
     "SchedulePhase",
     "SimView",
@@ -306,6 +309,36 @@ class Dwell(SchedulePhase):
 
 
 @dataclass(frozen=True)
+class ClosingFall(Dwell):
+    """The fall with the right jaw closing on (an alternative to :class:`Dwell`): in the
+    motion R closes ``rate`` (the instance's units) per radian of the part's turn beyond
+    θ_end (so the modules must clear a jaw that comes on), in the simulation at the
+    closing speed for ``dwell`` seconds; L rests as in :class:`Dwell`.
+
+    Investigated as a schedule that needs less table friction (the part would land
+    between both jaws instead of leaning on the left one): it did not (docs/simulation.md,
+    "Schedules"), so it is not the default.
+
+    Attributes
+    ----------
+    rate : float, R's closing per radian of the fall, in the instance's units
+    """
+
+    rate: float = 0.2
+
+    def track(self, view: TrackView) -> Track:
+        rest = super().track(view)
+        start = view.start
+        if start is None:
+            raise ValueError("the fall follows a phase that turned the part")
+        closed = self.rate * (view.thetas - start.theta)
+        return Track(rest.x_left, rest.x_right - closed, rest.slide)
+
+    def control(self, view: SimView) -> Closing | None:
+        return (0.0, view.speed) if view.t < view.since + self.dwell else None
+
+
+@dataclass(frozen=True)
 class Close(SchedulePhase):
     """The final closing at θ_d: R closes from where the motion left it onto its flush
     position (L is there already).
@@ -410,4 +443,8 @@ class ClosingSchedule:
 
 
 DEFAULT_SCHEDULE = ClosingSchedule()
+CLOSING_FALL = ClosingSchedule((Drive(), ClosingFall(), Close(), Hold()))
+SCHEDULES: dict[str, ClosingSchedule] = {"dwell": DEFAULT_SCHEDULE, "closing-fall": CLOSING_FALL}
+"""The named schedules (``jawopt solve --schedule``): the default dwell, and the fall with
+the right jaw closing on (investigated, not better: docs/simulation.md, "Schedules")."""
 """Close to θ_end, dwell while the part falls, close onto the final grasp, hold."""
