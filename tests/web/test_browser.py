@@ -123,7 +123,7 @@ def test_design_step_and_animate(page):
     # each design states the friction it is certified for, and its margins
     assert "certified for" in first and "table friction μ_s" in first
     assert "rear support keeps" in first
-    assert "designs from table friction μ_s ≥" in page.inner_text("#design-index")
+    assert "certified from table friction μ_s ≥" in page.inner_text("#design-index")
     page.click("#next")
     assert "design 2 of" in page.inner_text("#design-index")
     assert page.inner_text("#design-table") != first

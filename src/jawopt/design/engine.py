@@ -339,8 +339,7 @@ def landing_friction(ctx: SearchContext, d: Design) -> float:
     when it falls onto the left jaw (0 when it cannot lean there, θ_d ≤ θ_t):
     ``landing_friction`` × the drop of its centre of mass from θ_t (its highest, where a
     slippery table lets the fall begin) to θ_d, as a share of the part's size
-    (docs/model.md §3.3; empirical: the rigid-body simulation separates the designs that
-    land from those that overshoot at a factor between 0.15 and 0.26)."""
+    (docs/model.md §3.3; an empirical factor from the rigid-body simulation)."""
     theta_t, theta_d = ctx.report.theta_t, ctx.theta_d
     if not may_lean(d, theta_t, theta_d) or ctx.options.landing_friction == 0:
         return 0.0
@@ -378,9 +377,9 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
             notes.append(
                 f"{where}: the part rests leaning on the left jaw at θ_d "
                 f"({'after the fall' if d.falls else 'where it falls on a slippery table'}) "
-                f"only for {needs}, "
-                f"and the instance's table friction starts at {f.mu_s_min:.3g}: below that the "
-                "part can slide on past θ_d while the jaws dwell"
+                f"only for {needs}; on a table more slippery than μ_s = {low:.3g} it can "
+                "slide on past θ_d while the jaws dwell (the instance's table friction starts "
+                f"at {f.mu_s_min:.3g})"
             )
     canonical = {ctx.report.label(k): k for k in range(ctx.part.n)}
     mus = mu_t_values(f.mu_t_min, f.mu_t_max, ctx.options.feasibility.mu_t_step)

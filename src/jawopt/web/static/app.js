@@ -519,7 +519,9 @@ function showResult() {
   const least = r.result.least_table_friction;
   $("design-index").textContent = `design ${state.designIndex + 1} of ${n}` +
     (certified === n ? "" : certified > 0 ? ` (${certified} certified for the whole friction ranges)` :
-      ` (none certified for the whole friction ranges; designs from table friction μ_s ≥ ${fmt(least, 3)})`);
+      (r.result.designs.some((x) => x.table_range)
+        ? ` (none certified for the whole friction ranges; certified from table friction μ_s ≥ ${fmt(least, 3)})`
+        : ` (none certified in the instance's friction ranges: they need table friction μ_s ≥ ${fmt(least, 3)})`));
   $("prev").disabled = state.designIndex === 0; $("next").disabled = state.designIndex === n - 1;
   const rows = [
     ["contact length", fmt(d.objective, 5)],
