@@ -337,7 +337,9 @@ def friction_corners(
     f = instance.friction
     lo = f.mu_s_min if table_range is None else table_range[0]
     low = lo if lo > 0 else 0.05 * f.mu_s_max
-    tables = (("table low", low), ("table max", f.mu_s_max))
+    tables: tuple[tuple[str, float], ...] = (("table low", low), ("table max", f.mu_s_max))
+    if lo > f.mu_s_max:  # a design certified only above the instance's range: its need
+        tables = (("table needed", lo),)
     jaws = (
         (("jaw min", f.mu_t_min), ("jaw max", f.mu_t_max))
         if f.mu_t_min < f.mu_t_max
@@ -358,13 +360,19 @@ def simulate_corners(
     options: SimulationOptions = SimulationOptions(),
 ) -> list[SimulationResult]:
     """The design at the corners of its certified friction ranges (:func:`friction_corners`
-    of ``Design.table_range``; the instance's when the design is certified for none of
-    its table range), each run labelled with its corner."""
+    of ``Design.table_range``), each run labelled with its corner; a design certified for
+    none of the instance's table range at the table friction it needs
+    (``Design.table_friction_needed``, above μ_s,max: "designs exist for μ_s ≥ …" is a
+    promise too)."""
+    d = result.designs[k]
+    table = d.table_range
+    if table is None and d.table_friction_needed > 0:
+        table = (d.table_friction_needed, d.table_friction_needed)
     return [
         dataclasses.replace(
             simulate_design(result, k, mu_s=ms, mu_t=mt, options=options), corner=label
         )
-        for label, ms, mt in friction_corners(instance, result.designs[k].table_range)
+        for label, ms, mt in friction_corners(instance, table)
     ]
 
 

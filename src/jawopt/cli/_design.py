@@ -500,7 +500,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             + (" and under every making and placing error" if args.perturb else "")
             + (
                 f" ({sims[2]} of them are certified for no table friction in their instance's "
-                "range and are run at the instance's corners)"
+                "range and are run at the table friction they need)"
                 if sims[2]
                 else ""
             )
