@@ -326,7 +326,7 @@ def test_the_landing_needs_table_friction_in_proportion_to_the_fall():
     assert drop == pytest.approx(0.104, abs=1e-3)
     assert not d.certified
     assert d.table_range == pytest.approx((0.75 * drop, inst.friction.mu_s_max))
-    assert any(n.startswith("the landing needs table friction") for n in d.notes)
+    assert any("the landing needs μ_s ≥ 0.75 × that" in n for n in d.notes)
     for bad in (-0.1, math.nan, True):
         with pytest.raises(InvalidArgumentError, match="landing_friction"):
             DesignOptions(landing_friction=bad)

@@ -80,6 +80,7 @@ def test_optimiser_matches_brute_force_over_segment_subsets(base):
         x_final_left=best.x_final[0],
         x_final_right=best.x_final[1],
         min_height=0.01 * part.scale,
+        clearance=result.module_clearance,  # the module clearance, as the engine ran
     )
     lefts = [s for s in segs if s.jaw == "L"]
     rights = [s for s in segs if s.jaw == "R"]
@@ -102,7 +103,14 @@ def test_optimiser_matches_brute_force_over_segment_subsets(base):
         ),
         default=None,
     )
-    assert brute == pytest.approx(best.objective, rel=1e-9)
+    # the longest design at these tip heights (ranking may put a shorter one with more
+    # margin first when the lengths tie within 3 %)
+    same = [
+        d.objective
+        for d in result.designs
+        if (d.pair, d.z_ap, d.z_a) == (best.pair, best.z_ap, best.z_a)
+    ]
+    assert brute == pytest.approx(max(same), rel=1e-9)
     # the DP lists the same heaviest profiles as the enumeration
     dp = best_profiles(lefts, required=[a_mod], k=50)
     enum = sorted((p.length for p in subsets(lefts, a_mod)), reverse=True)

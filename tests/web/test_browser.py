@@ -122,7 +122,7 @@ def test_design_step_and_animate(page):
     first = page.inner_text("#design-table")
     # each design states the friction it is certified for, and its margins
     assert "certified for" in first and "table friction μ_s" in first
-    assert "rear support keeps" in first
+    assert "rear support can keep up to" in first
     assert "certified from table friction μ_s ≥" in page.inner_text("#design-index")
     page.click("#next")
     assert "design 2 of" in page.inner_text("#design-index")

@@ -87,7 +87,10 @@ def _cmd_solve(args: argparse.Namespace) -> int:
             head, them = f"none of the {n} designs is", "they are"
         else:
             head, them = f"{certified} of the {n} designs are", "the others are"
+        outside = sum(d.table_range is None for d in result.designs)
         rest = f"; {them} certified from table friction μ_s ≥ {min(lows):.3g}" if lows else ""
+        if lows and outside:
+            rest += f" ({outside} only above the instance's range)"
         if not lows and not certified and result.least_table_friction is not None:
             rest = (
                 f"; designs exist for μ_s ≥ {result.least_table_friction:.3g}, none in the "

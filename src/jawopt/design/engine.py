@@ -22,6 +22,7 @@ toppling-tip tolerance (docs/model.md §7).
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -316,8 +317,12 @@ def _ranked(candidates: list[Candidate], ctx: SearchContext) -> list[Candidate]:
     for group in sorted({cls(c) for c in best.values()}):
         left = sorted((c for c in best.values() if cls(c) == group), key=length_order)
         while left:
-            top = left[0].design.objective
-            tied = [c for c in left if c.design.objective >= (1 - TIE) * top - 1e-12]
+            top = round(left[0].design.objective, 9)
+
+            def within(c: Candidate, top: float = top) -> bool:
+                return round(c.design.objective, 9) >= (1 - TIE) * top
+
+            tied = list(itertools.takewhile(within, left))
             out += sorted(tied, key=lambda c: (-_margin_score(c, scale), length_order(c)))
             left = left[len(tied) :]
     return out
@@ -356,52 +361,58 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
     tip_setback, plates = c.finish()
     notes = list(d.notes)
     f, theta_d = ctx.instance.friction, ctx.theta_d
-    low, lean = f.mu_s_min, 0.0
+    lean, certified = 0.0, c.certified
+    needs: list[tuple[float, str]] = []  # (least table friction, why), the certified range's
     if may_lean(d, ctx.report.theta_t, theta_d):  # it may rest leaning on the left jaw
         lean = lean_friction(ctx.part, theta_d, *c.left_faces, mu_t=f.mu_t_min)
+        safe = ctx.options.lean_safety
         # the one cone test that ranked it decides certification; the bisection says how far
-        low = f.mu_s_min if c.certified else max(f.mu_s_min, ctx.options.lean_safety * lean)
         if not c.certified:
-            safe = ctx.options.lean_safety
-            where = (
-                f"certified for table friction μ_s ∈ [{low:.3g}, {f.mu_s_max:.3g}] only"
-                if low <= f.mu_s_max
-                else "certified for no table friction in the instance's range"
+            needs.append(
+                (
+                    safe * lean,
+                    f"the part rests leaning on the left jaw at θ_d "
+                    f"({'after the fall' if d.falls else 'where it falls on a slippery table'}) "
+                    f"only for μ_s ≥ {lean:.3g} ({math.degrees(math.atan(lean)):.2g}°, a ladder "
+                    f"condition), ×{safe:g} for the impact (lean_safety)"
+                    if math.isfinite(lean)
+                    else "the part cannot rest leaning on the left jaw at θ_d at any table "
+                    "friction",
+                )
             )
-            needs = (
-                f"μ_s ≥ {lean:.3g} ({math.degrees(math.atan(lean)):.2g}°, a ladder condition; "
-                f"×{safe:g} for the impact, lean_safety)"
-                if math.isfinite(lean)
-                else "more table friction than any"
+        land = landing_friction(ctx, d)
+        if land > f.mu_s_min:
+            certified = False
+            needs.append(
+                (
+                    land,
+                    f"the centre of mass drops by {land / ctx.options.landing_friction:.1%} of "
+                    "the part's size from θ_t to θ_d, and the landing needs μ_s ≥ "
+                    f"{ctx.options.landing_friction:g} × that (landing_friction, an empirical "
+                    "factor from the simulation)",
+                )
             )
-            notes.append(
-                f"{where}: the part rests leaning on the left jaw at θ_d "
-                f"({'after the fall' if d.falls else 'where it falls on a slippery table'}) "
-                f"only for {needs}; on a table more slippery than μ_s = {low:.3g} it can "
-                "slide on past θ_d while the jaws dwell (the instance's table friction starts "
-                f"at {f.mu_s_min:.3g})"
-            )
+    low = max([f.mu_s_min, *(m for m, _ in needs)])
+    if needs:
+        where = (
+            f"certified for table friction μ_s ∈ [{low:.3g}, {f.mu_s_max:.3g}] only"
+            if low <= f.mu_s_max
+            else f"certified for no table friction in the instance's range (it needs μ_s ≥ "
+            f"{low:.3g})"
+        )
+        notes.append(
+            f"{where}: "
+            + "; ".join(why for _, why in needs)
+            + f". On a more slippery table the part can slide on past θ_d (the instance's "
+            f"table friction starts at {f.mu_s_min:.3g})"
+        )
     canonical = {ctx.report.label(k): k for k in range(ctx.part.n)}
     mus = mu_t_values(f.mu_t_min, f.mu_t_max, ctx.options.feasibility.mu_t_step)
     push_share = min(
-        rear_share(
-            TipPair(ctx.part, canonical[d.pair[0]], canonical[d.pair[1]], f.mu_s_max, m), d.z_ap
-        )
+        rear_share(TipPair(ctx.part, canonical[d.pair[0]], canonical[d.pair[1]], ms, m), d.z_ap)
+        for ms in sorted({f.mu_s_min, f.mu_s_max})
         for m in mus
     )
-    certified = c.certified
-    land = landing_friction(ctx, d)
-    if land > low:  # the landing needs more table friction than the lean does
-        certified = certified and f.mu_s_min >= land
-        if land > f.mu_s_min:
-            drop = land / ctx.options.landing_friction
-            notes.append(
-                f"the landing needs table friction μ_s ≥ {land:.3g}: the centre of mass drops "
-                f"by {drop:.1%} of the part's size from θ_t to θ_d, and on a more slippery "
-                "table the part lands past θ_d (landing_friction, an empirical factor "
-                "from the simulation)"
-            )
-        low = max(low, land)
     margin = ctx.options.tip_margin
     if d.tolerance < margin * (1 - 1e-9):
         notes.append(

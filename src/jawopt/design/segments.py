@@ -142,8 +142,9 @@ def usable_heights(
     line must be at least clearance·√(1 + c1²) (c1 the face's slope dx/dz), and the heights
     it blocks are widened by the clearance at both ends (the module's horizontal sides).
     The module's own edge closes onto its face at the end (its flush contact; for the
-    pushing tip's module, all along), and its neighbours meet it at the vertices the face
-    ends ε short of: these three are held to non-penetration only.
+    pushing tip's module, all along) and is held to non-penetration only; its neighbours
+    meet it at the vertices the face ends ε short of, so their least gap to the face line
+    rises linearly from 0 at that vertex to the full one at their far end (no widening).
     """
     return usable_heights_many(
         part, [edge], side, motion, x_final, theta_d, epsilon, refine, tracks, clearance
@@ -226,19 +227,28 @@ class UsableHeights:
         # the clearance: per face and part edge, the least gap to the face line (0 on the
         # face's own edge) and the widening of the heights it blocks (see usable_heights)
         self._clr = clr = float(clearance)
-        self._thr = self._pad = None
+        self._thr: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+        self._pad: NDArray[np.float64] | None = None
         if clr > 0:
+            # the least gap at each part edge's start and end vertex, (F, n) each: full on
+            # every edge but the face's own (none) and its neighbours (none at the vertex
+            # they share with it, rising linearly to full at their far end)
             own = np.array([edges[q] % n for q in qs])
-            thr = np.repeat((clr * np.hypot(1.0, c1))[:, None], n, axis=1)  # (F, n)
+            full = np.repeat((clr * np.hypot(1.0, c1))[:, None], n, axis=1)
             rows = np.arange(len(faces))
-            for k in (own, (own + 1) % n, (own - 1) % n):  # the face's edge and its neighbours
-                thr[rows, k] = 0.0
-            self._thr, self._pad = thr, np.where(thr > 0, clr, 0.0)
+            thr_a, thr_b, pad = full.copy(), full.copy(), np.full(full.shape, clr)
+            thr_a[rows, own] = thr_b[rows, own] = 0.0
+            thr_a[rows, (own + 1) % n] = 0.0  # starts where the face's edge ends
+            thr_b[rows, (own - 1) % n] = 0.0  # ends where the face's edge starts
+            for k in (own, (own + 1) % n, (own - 1) % n):
+                pad[rows, k] = 0.0
+            self._thr, self._pad = (thr_a, thr_b), pad
         # the motion's samples: each face's heights clear at every sample, U0
         sg0, sg1 = gap.reshape(len(faces), -1), gap[:, :, nxt].reshape(len(faces), -1)
         if self._thr is not None:
-            thr_e = np.broadcast_to(self._thr[:, None, :], gap.shape).reshape(len(faces), -1)
-            sg0, sg1 = sg0 - thr_e, sg1 - thr_e
+            shape = gap.shape
+            sg0 = sg0 - np.broadcast_to(self._thr[0][:, None, :], shape).reshape(len(faces), -1)
+            sg1 = sg1 - np.broadcast_to(self._thr[1][:, None, :], shape).reshape(len(faces), -1)
         reach_face = (ez_hi.ravel()[None] >= (lo_f - slack - clr)[:, None]) & (
             ez_lo.ravel()[None] <= (hi_f + slack + clr)[:, None]
         )
@@ -280,8 +290,8 @@ class UsableHeights:
         g0 = side * (c0[rface] + c1[rface] * az + jw - vx[ia]) + tol
         g1 = side * (c0[rface] + c1[rface] * bz + jw - vx[ib]) + tol
         r_pad = None
-        if self._thr is not None and self._pad is not None:
-            g0, g1 = g0 - self._thr[rface, redges], g1 - self._thr[rface, redges]
+        if self._thr is not None:
+            g0, g1 = g0 - self._thr[0][rface, redges], g1 - self._thr[1][rface, redges]
         bad = (g0 < 0) | (g1 < 0)
         if self._pad is not None:
             r_pad = self._pad[rface[bad], redges[bad]]

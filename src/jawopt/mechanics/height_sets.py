@@ -162,12 +162,15 @@ def _binding(
     rolling: list[list[Intervals]], k: int, th: float, until: NDArray[np.float64] | None
 ) -> list[Intervals]:
     """Entry k's rolling sets of the jaw frictions whose driven phase lasts past ``th``
-    (all of them without ``until``, or when none does)."""
+    (all of them without ``until``; when none does, those whose phase lasts longest)."""
     sets = [r[k] for r in rolling]
     if until is None:
         return sets
     kept = [s for s, end in zip(sets, until[k], strict=True) if th < end]
-    return kept or sets
+    if kept:
+        return kept
+    last = max(until[k])
+    return [s for s, end in zip(sets, until[k], strict=True) if end == last]
 
 
 def _edge_and_rolling_entry(

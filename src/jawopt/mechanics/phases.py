@@ -198,8 +198,11 @@ class _Push:
 
         if not slides(0.0):
             return -1.0
-        lo, hi = 0.0, 1.0
-        for _ in range(40):
+        # v_1 can carry more than the weight when A′'s friction pulls the part down: at
+        # most the total table normal force, 1/(1 − μ_s μ_t) for a sticking A′
+        mu = self.pair.mu_s * self.pair.mu_t
+        lo, hi = 0.0, 1.0 / (1.0 - mu) if mu < 1 else 1e6
+        for _ in range(60):
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if slides(mid) else (lo, mid)
         return lo

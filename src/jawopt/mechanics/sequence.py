@@ -228,9 +228,10 @@ class Setup:
 
 @dataclass(frozen=True)
 class Pushing:
-    """Condition 3: pushing at θ = 0 is safe — the part slides, neither rolls early nor
-    jams — for every sampled jaw friction at μ_s,max; then the z_A′ samples are spread over
-    what is left (:func:`spread`)."""
+    """Condition 3: pushing at θ = 0 is safe — the part slides with the pushing margin,
+    neither rolls early nor jams — for every sampled jaw friction at both ends of the
+    table's range (the margin is smallest at μ_s,min for a low A′, the push limit at
+    μ_s,max); then the z_A′ samples are spread over what is left (:func:`spread`)."""
 
     phase: ClassVar[Phase] = Phase.PUSHING
 
@@ -239,21 +240,24 @@ class Pushing:
             i, j, on_edge = st.i, st.j, st.candidates
             safe = on_edge
             exclusions = []
-            for mu_t in pb.mus:
-                s, fails = _pushing(pb, i, j, mu_t)
+            tables = sorted({pb.mu_s_min, pb.mu_s_max})
+            for mu_s, mu_t in ((ms, mt) for ms in tables for mt in pb.mus):
+                s, fails = _pushing(pb, i, j, mu_s, mu_t)
                 for name, where in fails.items():
                     cut = safe.intersect(where)
+                    words = name
                     if name == "no sliding" and pb.options.push_rear_share > 0:
-                        name = (
+                        words = (
                             "no sliding with the rear support carrying "
-                            f"{pb.options.push_rear_share:.0%} of the weight"
+                            f"{pb.options.push_rear_share:.3g} of the weight"
                         )
                     if not cut.empty:
                         exclusions.append(
                             Reason.of(
                                 Phase.PUSHING,
                                 name,
-                                f"pushing: {name} at μ_t = {mu_t:.4g} for z_A′ in {cut}",
+                                f"pushing: {words} at μ_s = {mu_s:.4g}, μ_t = {mu_t:.4g} "
+                                f"for z_A′ in {cut}",
                                 edges=(i,),
                                 theta=0.0,
                                 heights=(cut.lo, cut.hi),
@@ -282,11 +286,11 @@ class Pushing:
 
 
 def _pushing(
-    pb: AnalysisProblem, i: int, j: int, mu_t: float
+    pb: AnalysisProblem, i: int, j: int, mu_s: float, mu_t: float
 ) -> tuple[Intervals, dict[str, Intervals]]:
-    """The pushing-safe set of e_i and its failures (the backend's ``pushing_safe``),
-    remembered per e_i: every pair sharing e_i asks the same."""
-    part, mu_s, backend, memo = pb.part, pb.mu_s_max, pb.options.backend, pb.memo
+    """The pushing-safe set of e_i and its failures (the backend's ``pushing_safe``) at
+    one table and jaw friction, remembered per e_i: every pair sharing e_i asks the same."""
+    part, backend, memo = pb.part, pb.options.backend, pb.memo
     share = pb.options.push_rear_share
     key = ("push", backend, *memo.part_key(part), i, float(mu_s), float(mu_t), float(share))
     if key not in memo:
@@ -341,8 +345,9 @@ class ToppleStart:
 @dataclass(frozen=True)
 class Fall:
     """Condition 4: θ_f, where the driven phase ends (N_A reaches 0; the largest over the
-    friction corners), and — when θ_d lies beyond it — that the fall from θ_f does not
-    stop early: no rest on {P, A′} in (θ_f, θ_d) at any friction corner (the smallest)."""
+    friction corners and the sampled jaw frictions), and that the fall does not stop
+    early: at every friction sampled whose own θ_f lies short of θ_d, no rest on {P, A′}
+    between its θ_f and θ_d."""
 
     phase: ClassVar[Phase] = Phase.FALL
 
@@ -364,18 +369,22 @@ class Fall:
         for n, st in enumerate(states):
             mine = all_windows[n * len(every) : (n + 1) * len(every)]
             found = dict(zip(every, mine, strict=True))
-            windows = [found[c] for c in corners]
             if own:
                 st.theta_f_mu = tuple(found[c].theta_f for c in own)
-            st.theta_f = max(w.theta_f for w in windows)
+            st.theta_f = max(w.theta_f for w in found.values())
             st.theta_end = min(st.theta_f, theta_d)
-            if theta_d > st.theta_f:
-                early = min(w.next_rest for w in windows)
+            # at every friction sampled whose θ_f lies short of θ_d the part falls from
+            # there (while the jaws still drive, where θ_f < θ_end): the fall must not stop
+            # at a rest window before θ_d
+            falling = [w for w in found.values() if w.theta_f < theta_d]
+            if falling:
+                early = min(w.next_rest for w in falling)
+                start = min(w.theta_f for w in falling)
                 if early < theta_d:
                     why = Reason.of(
                         Phase.FALL,
                         "fall-stops",
-                        f"the fall from θ_f = {math.degrees(st.theta_f):.2f}° stops early: "
+                        f"the fall from θ_f = {math.degrees(start):.2f}° stops early: "
                         f"the part can rest on P and A′ at θ = {math.degrees(early):.2f}° < θ_d",
                         edges=tips[st.q],
                         theta=early,

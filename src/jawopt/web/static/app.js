@@ -533,7 +533,7 @@ function showResult() {
     ["right jaw", d.right_jaw.map((m) => (m.kind === "tip" ? `tip ${fmt(m.z_lo, 4)}–${fmt(m.z_hi, 4)}` : `e_${m.edge} ${fmt(m.z_lo, 4)}–${fmt(m.z_hi, 4)}`)).join(", ")],
     ["θ_f / θ_d", `${fmt(d.theta_f_deg, 4)}° / ${fmt(r.result.theta_d_deg, 4)}°`],
     ["certified for", certifiedText(d)],
-    ["margins", `rear support keeps ${fmt(100 * d.push_rear_share, 3)} % of the weight in the push; modules ${fmt(r.result.module_clearance, 3)} clear of the part`],
+    ["margins", `the rear support can keep up to ${fmt(100 * d.push_rear_share, 3)} % of the weight in the push; modules ${fmt(r.result.module_clearance, 3)} clear of the part`],
     ...(d.notes || []).map((n) => ["note", n]),
   ];
   const body = $("design-table").tBodies[0];
