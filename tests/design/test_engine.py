@@ -325,8 +325,8 @@ def test_the_landing_needs_table_friction_in_proportion_to_the_fall():
     drop = (com[0, 1] - com[1, 1]) / report.part.scale
     assert drop == pytest.approx(0.104, abs=1e-3)
     assert not d.certified
-    assert d.table_range == pytest.approx((0.75 * drop, inst.friction.mu_s_max))
-    assert any("the landing needs μ_s ≥ 0.75 × that" in n for n in d.notes)
+    assert d.table_range is None and d.table_friction_needed == pytest.approx(3 * drop)
+    assert any("the landing needs μ_s ≥ 3 × that" in n for n in d.notes)
     for bad in (-0.1, math.nan, True):
         with pytest.raises(InvalidArgumentError, match="landing_friction"):
             DesignOptions(landing_friction=bad)

@@ -15,8 +15,11 @@ For every tip-edge pair with feasible tip heights (:mod:`jawopt.mechanics.feasib
    two ends of every flush face) are in form closure (:mod:`jawopt.design.grasp`).
 
 Steps 1–4 and the order in which tip choices are tried are :mod:`jawopt.design.search`.
-Designs from all pairs are ranked by contact length, then closure margin, then the
-toppling-tip tolerance (docs/model.md §7).
+Designs from all pairs are ranked: certified for the instance's friction ranges first,
+then within the tip margin, then by contact length — ranking designs within 3 % of the
+best length left by their margins (tolerance and closure margin) — then closure margin,
+then the toppling-tip tolerance (docs/model.md §7). Each returned design is finished with
+its certified table range (the lean and the landing, docs/model.md §3.3) and pushing margin.
 """
 
 from __future__ import annotations
@@ -75,14 +78,16 @@ class Design:
         ``plate_clearance`` clear of the part over the whole motion and in the final grasp
     lean_friction : float, the least table friction μ_s at which the part, after the fall,
         rests at θ_d leaning on the left jaw's faces while the jaws dwell (a ladder
-        condition, :func:`jawopt.mechanics.phases.lean_friction`, at μ_t,min); 0 when
-        there is no fall (θ_d ≤ θ_f) or the lean holds without table friction
+        condition, :func:`jawopt.mechanics.phases.lean_friction`, at μ_t,min); computed
+        whenever θ_d > θ_t (a slippery table can let the part fall there even when it does
+        not fall at μ_s,max); 0 when θ_d ≤ θ_t or the lean holds without table friction
     certified : bool, whether the design is certified for the instance's whole friction
-        ranges (every condition is checked where it binds in them; the lean after the fall
-        with the safety factor ``lean_safety``)
+        ranges (every condition is checked where it binds in them; the lean with the
+        safety factor ``lean_safety`` and the landing with ``landing_friction``)
     table_range : (float, float) or None, the table friction range μ_s the design is
-        certified for: the instance's, or from ``lean_safety`` × ``lean_friction`` up when
-        that is higher; None when no table friction in the instance's range
+        certified for: the instance's, or from the larger of ``lean_safety`` ×
+        ``lean_friction`` and the landing's need up when that is higher; None when no
+        table friction in the instance's range
     table_friction_needed : float, the least table friction the design is certified
         from (its lean and landing with their safety factors, or the instance's μ_s,min):
         the low end of ``table_range``, and stated also when it lies above μ_s,max

@@ -284,7 +284,8 @@ def _notes(st: TipSetup) -> tuple[str, ...]:
 def may_lean(design: Design, theta_t: float, theta_d: float) -> bool:
     """Whether the part may come to rest at θ_d leaning on the left jaw's faces: it falls
     there at μ_s,max (θ_d > θ_f), or θ_d lies past θ_t, where at a low enough table
-    friction θ_f(μ_s) < θ_d (θ_f = θ_t at μ_s = 0) and the part falls too."""
+    friction θ_f(μ_s) < θ_d (θ_f falls to θ_t at μ_s = 0 unless A′'s friction cone holds
+    the vertical) and the part may fall too; conservative in that last case."""
     return design.falls or theta_d > theta_t + 1e-12
 
 
@@ -342,9 +343,9 @@ def pair_profiles(
                     design,
                     functools.partial(finish, lp, rp),
                     grasps.faces(lp),
-                    # the part leans on the left jaw at θ_d when it falls there at some
-                    # table friction of the range: past θ_t it does on a slippery table
-                    # (θ_f → θ_t as μ_s → 0), whether or not it falls at μ_s,max
+                    # the part may lean on the left jaw at θ_d when it falls there at some
+                    # table friction of the range: past θ_t it can on a slippery table
+                    # (see may_lean), whether or not it falls at μ_s,max
                     not may_lean(design, st.report.theta_t, st.report.theta_d)
                     or grasps.lean_certified(lp),
                 )

@@ -83,9 +83,9 @@ class DesignOptions:
     landing_friction : float, the table friction a falling part needs to land at θ_d
         without overshooting it, per unit of its centre of mass's drop from θ_t to θ_d
         (as a share of the part's size): a design is certified from that friction up
-        (default 0.75, an empirical factor: on 120 generated parts every design that
-        overshot at the table's low corner had μ_s below 0.63 × its drop; 0 turns the
-        check off)
+        (default 3, an empirical factor: on 120 generated parts every design simulated at
+        the table's low corner with μ_s ≥ 3 × its drop landed, and designs at 0.75 × their
+        drop still overshot; 0 turns the check off)
     module_clearance : float or None, the least distance between every module (the
         dedicated tip module's set-back face included) and the part over the whole motion
         (default 0.5 % of the part's size), apart from the contacts the design intends:
@@ -110,7 +110,7 @@ class DesignOptions:
     min_clearance: float | None = None
     lean_safety: float = 2.0
     module_clearance: float | None = None
-    landing_friction: float = 0.75
+    landing_friction: float = 3.0
 
     def __post_init__(self) -> None:
         for name in _LENGTHS:

@@ -443,8 +443,10 @@ class ClosingSchedule:
 
 
 DEFAULT_SCHEDULE = ClosingSchedule()
+"""Close to θ_end, dwell while the part falls, close onto the final grasp, hold."""
 CLOSING_FALL = ClosingSchedule((Drive(), ClosingFall(), Close(), Hold()))
+"""As the default, with the right jaw closing on during the fall (:class:`ClosingFall`).
+The designs' certification notes assume the default's dwell."""
 SCHEDULES: dict[str, ClosingSchedule] = {"dwell": DEFAULT_SCHEDULE, "closing-fall": CLOSING_FALL}
 """The named schedules (``jawopt solve --schedule``): the default dwell, and the fall with
 the right jaw closing on (investigated, not better: docs/simulation.md, "Schedules")."""
-"""Close to θ_end, dwell while the part falls, close onto the final grasp, hold."""
