@@ -204,14 +204,18 @@ def test_the_closure_choices_are_the_closure_backends():
 @pytest.mark.slow
 def test_simulate_names_the_design_labels_the_corners_and_exits_1_when_one_fails(capsys):
     """The simulation is the gate: `jawopt simulate` says which instance and design it ran,
-    labels each friction corner, and exits 1 when any corner fails (the 1×2 rectangle's
-    best design is certified for no table friction in its range — its lean after the fall
-    needs more than half of μ_s,max — and overshoots θ_d at the table's low end)."""
+    labels each friction corner, and exits 1 when any corner fails. The 1×2 rectangle's
+    best design is certified only above its table range and passes at the friction it
+    needs; the square's design with the pushing tip on the pivot vertex (min_clearance 0)
+    turns back during the toppling."""
     status = main(["simulate", str(ROOT / "instances" / "rectangle-1x2.json")])
     out = capsys.readouterr().out
     assert out.startswith("rectangle-1x2, design 1 of 4")
-    assert "table low, jaw" in out and "table max, jaw" in out
-    assert ("FAIL" in out) == (status == 1)
+    assert "run at the table friction it needs" in out and "table needed, jaw" in out
+    assert status == 0 and "FAIL" not in out
+    status = main(["simulate", str(SQUARE), "--min-clearance", "0"])
+    out = capsys.readouterr().out
+    assert out.startswith("square, design 1 of 1") and "FAIL" in out
     assert status == 1
 
 

@@ -59,8 +59,9 @@ def test_corners_cover_the_certified_friction_ranges(hexagon):
     f, d = inst.friction, result.designs[0]
     assert d.table_range is not None and d.table_range[0] > 0.05 * f.mu_s_max
     assert {(round(r.mu_s, 9), round(r.mu_t, 9)) for r in runs} == {
-        (round(d.table_range[0], 9), round(f.mu_t_min, 9)),
-        (round(f.mu_s_max, 9), round(f.mu_t_max, 9)),
+        (round(ms, 9), round(mt, 9))
+        for ms in (d.table_range[0], f.mu_s_max)
+        for mt in (f.mu_t_min, f.mu_t_max)
     }
     assert all(r.passed for r in runs), [r.reason for r in runs]
 

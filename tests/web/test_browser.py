@@ -281,7 +281,7 @@ def test_the_table_friction_range_is_set_on_the_page(page):
     is reported by the friction inputs; a range that starts high enough certifies the
     hexagon's designs, which then carry no 'certified for' note."""
     load_example(page, "hexagon-regular")
-    assert page.input_value("#mu-s-min") == "0"
+    assert page.input_value("#mu-s-min") == "2"  # the bundled hexagon's table: 2°–10°
     page.fill("#mu-s-min", "12")
     page.dispatch_event("#mu-s-min", "change")
     page.click("#design")
@@ -289,7 +289,7 @@ def test_the_table_friction_range_is_set_on_the_page(page):
     assert "table friction range is empty" in page.inner_text("#friction-msg")
     assert all("status of 422" in e for e in page.errors), page.errors
     page.errors.clear()
-    page.fill("#mu-s-min", "5")
+    page.fill("#mu-s-min", "7.5")  # above twice the lean's 3.5° and the landing's need
     page.dispatch_event("#mu-s-min", "change")
     page.click("#design")
     page.wait_for_selector("[data-role=module]", timeout=60000)

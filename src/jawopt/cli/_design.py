@@ -319,7 +319,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         if d.certified
         else f"certified for table friction μ_s ∈ [{d.table_range[0]:.3g}, {d.table_range[1]:.3g}]"
         if d.table_range
-        else "certified for no table friction in the instance's range: run at its corners"
+        else "certified for no table friction in the instance's range: run at the table "
+        f"friction it needs, μ_s = {d.table_friction_needed:.3g}"
     )
     print(
         f"{'corner':<20} {'μ_s':>7} {'μ_t':>7} {'verdict':>7} {'final °':>9} {'θ_d °':>7} "
