@@ -8,7 +8,7 @@ import importlib.util
 import math
 import sys
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -25,43 +25,30 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
 
 
-def _positive_int(text: str) -> int:
+def _parsed(text: str, convert: Callable[[str], Any], what: str, ok: Callable[[Any], bool]) -> Any:
+    """``text`` converted, or an argparse error saying what was expected and what came."""
     try:
-        value = int(text)
+        value = convert(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected a positive whole number, got {text!r}"
-        ) from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive whole number, got {value}")
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+    if not ok(value):
+        raise argparse.ArgumentTypeError(f"expected {what}, got {value}")
     return value
+
+
+def _positive_int(text: str) -> int:
+    return int(_parsed(text, int, "a positive whole number", lambda v: v >= 1))
 
 
 def _length(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected a length (a number >= 0), got {text!r}"
-        ) from None
-    if not (math.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"expected a length (a number >= 0), got {value}")
-    return value
+    return float(
+        _parsed(text, float, "a length (a number >= 0)", lambda v: math.isfinite(v) and v >= 0)
+    )
 
 
 def _share(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected a share of the weight (a number from 0 up to, not including, 1), got "
-            f"{text!r}"
-        ) from None
-    if not (math.isfinite(value) and 0 <= value < 1):
-        raise argparse.ArgumentTypeError(
-            f"expected a share of the weight (a number from 0 up to, not including, 1), got {value}"
-        )
-    return value
+    what = "a share of the weight (a number from 0 up to, not including, 1)"
+    return float(_parsed(text, float, what, lambda v: math.isfinite(v) and 0 <= v < 1))
 
 
 def _load(path: Path) -> Instance:
