@@ -330,3 +330,27 @@ def test_the_landing_needs_table_friction_in_proportion_to_the_fall():
     for bad in (-0.1, math.nan, True):
         with pytest.raises(InvalidArgumentError, match="landing_friction"):
             DesignOptions(landing_friction=bad)
+
+
+def test_the_stated_tolerance_is_what_the_tip_module_can_be_moved_in_the_grasp():
+    """A dedicated tip module made lower by its whole feasible-span tolerance ran into the
+    part in the final grasp (the simulation: the part overshot θ_d). The stated tolerance
+    is capped by how far the module can move and still clear the part at θ_d; at that
+    tolerance the module clears, a little further it does not."""
+    from jawopt.design.engine import tip_shift_tolerance
+    from jawopt.generate import random_instance
+
+    inst = random_instance(5, seed=1002, rotation_fraction=0.75)
+    result = design_jaws(inst, top=1)
+    d, report = result.designs[0], result.report
+    span = min(d.z_a - d.z_a_tolerance[0], d.z_a_tolerance[1] - d.z_a)
+    assert d.tip_module == "dedicated" and span > 9.0
+    assert d.tolerance == d.tip_shift_tolerance == pytest.approx(0.103, abs=1e-3)
+    assert any("runs into the part in the final grasp" in n for n in d.notes)
+    tip = next(m for m in d.right if m.is_tip)
+    args = (report.part, report.theta_d, d.x_final[1], tip.z_lo, tip.z_hi, d.tip_setback)
+    assert tip_shift_tolerance(*args, (d.z_a - d.tolerance, d.z_a + d.tolerance)) == (
+        pytest.approx(d.tolerance)
+    )
+    wider = (d.z_a - 1.5 * d.tolerance, d.z_a + 1.5 * d.tolerance)
+    assert tip_shift_tolerance(*args, wider) == pytest.approx(d.tolerance, rel=1e-6)

@@ -39,6 +39,7 @@ from jawopt.design.options import DesignOptions, _whole
 from jawopt.design.schedule import DEFAULT_SCHEDULE, ClosingSchedule
 from jawopt.design.search import PairSearch, SearchContext
 from jawopt.design.segments import Module
+from jawopt.design.slices import part_right_extent, rotated_vertices
 from jawopt.errors import InvalidArgumentError, UnknownMethodError
 from jawopt.geometry.transforms import rotate_many
 from jawopt.instance import Instance
@@ -48,6 +49,7 @@ from jawopt.mechanics.functions import TipPair
 from jawopt.mechanics.memo import AnalysisMemo
 from jawopt.mechanics.phases import lean_friction, rear_share
 from jawopt.mechanics.reasons import Reason
+from jawopt.part import Part
 
 __all__ = ["Design", "DesignOptions", "DesignResult", "design_jaws"]
 
@@ -88,6 +90,10 @@ class Design:
         certified for: the instance's, or from the larger of ``lean_safety`` ×
         ``lean_friction`` and the landing's need up when that is higher; None when no
         table friction in the instance's range
+    tip_shift_tolerance : float, for a dedicated tip module: how far it may be made higher
+        or lower and its face still clear the part in the final grasp (inf for a flush
+        tip, and until the design is finished; ``tolerance`` is capped by it, the ranking
+        is not)
     table_friction_needed : float, the least table friction the design is certified
         from (its lean and landing with their safety factors, or the instance's μ_s,min):
         the low end of ``table_range``, and stated also when it lies above μ_s,max
@@ -124,12 +130,15 @@ class Design:
     table_range: tuple[float, float] | None = None
     push_rear_share: float = 0.0
     table_friction_needed: float = 0.0
+    tip_shift_tolerance: float = math.inf
 
     @property
     def tolerance(self) -> float:
-        """How far A may move along the jaw and stay feasible: its distance to the nearer
-        end of its feasible span."""
-        return min(self.z_a - self.z_a_tolerance[0], self.z_a_tolerance[1] - self.z_a)
+        """How far A may be off its height: its distance to the nearer end of its feasible
+        span, and for a dedicated tip module no more than the module can be moved and
+        still clear the part in the final grasp (``tip_shift_tolerance``)."""
+        span = min(self.z_a - self.z_a_tolerance[0], self.z_a_tolerance[1] - self.z_a)
+        return min(span, self.tip_shift_tolerance)
 
     @property
     def falls(self) -> bool:
@@ -358,6 +367,49 @@ def landing_friction(ctx: SearchContext, d: Design) -> float:
     return ctx.options.landing_friction * drop
 
 
+def tip_shift_tolerance(
+    part: Part,
+    theta_d: float,
+    x_tip: float,
+    z_lo: float,
+    z_a: float,
+    setback: float,
+    span: tuple[float, float],
+) -> float:
+    """How far a dedicated tip module (corner A at (x_tip, z_a), face down to (x_tip +
+    setback, z_lo)) may be moved up or down, at most to its feasible span's ends, with its
+    face still clear of the part in the final grasp at θ_d: at every height of the moved
+    module the face must lie right of the part's right extent. Bisection on each side
+    (heights: 41 across the module and the part's vertices within it)."""
+    h = z_a - z_lo
+    if h <= 0:
+        return math.inf
+    verts = rotated_vertices(part, [theta_d])[0]
+
+    def clear(shift: float) -> bool:
+        lo, hi = z_lo + shift, z_a + shift
+        zs = np.concatenate(
+            [np.linspace(lo, hi, 41), verts[:, 1][(verts[:, 1] > lo) & (verts[:, 1] < hi)]]
+        )
+        zs = zs[zs >= 0.0]
+        if zs.size == 0:
+            return True
+        x_part = part_right_extent(part, [theta_d], zs)[0]
+        face = x_tip + setback * (hi - zs) / h
+        return bool(np.all(face >= x_part - 1e-9 * part.scale))
+
+    def side(most: float, sign: float) -> float:
+        if most <= 0 or clear(sign * most):
+            return max(most, 0.0)
+        lo, hi = 0.0, most
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if clear(sign * mid) else (lo, mid)
+        return lo
+
+    return min(side(z_a - span[0], -1.0), side(span[1] - z_a, 1.0))
+
+
 def _finished(c: Candidate, ctx: SearchContext) -> Design:
     """A returned design with its tip setback, plates and lean friction, and notes when
     its toppling-tip tolerance is below the tip margin or when its lean after the fall
@@ -418,6 +470,18 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
         for ms in sorted({f.mu_s_min, f.mu_s_max})
         for m in mus
     )
+    shift = math.inf
+    tip = next((m for m in d.right if m.is_tip), None)
+    if tip is not None:
+        shift = tip_shift_tolerance(
+            ctx.part, theta_d, d.x_final[1], tip.z_lo, tip.z_hi, tip_setback, d.z_a_tolerance
+        )
+        if shift < d.tolerance:
+            notes.append(
+                f"the toppling tip's tolerance is {shift:.3g} (its feasible span allows "
+                f"{d.tolerance:.3g}): a dedicated tip module made further off its height "
+                "runs into the part in the final grasp"
+            )
     margin = ctx.options.tip_margin
     if d.tolerance < margin * (1 - 1e-9):
         notes.append(
@@ -433,5 +497,6 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
         table_range=(low, f.mu_s_max) if low <= f.mu_s_max else None,
         push_rear_share=push_share,
         table_friction_needed=low,
+        tip_shift_tolerance=shift,
         notes=tuple(notes),
     )
