@@ -381,8 +381,9 @@ def perturbations(
 ) -> list[Perturbation]:
     """The making and placing errors a design is checked against: its toppling tip at
     either end of the design's stated tolerance (the dedicated tip module alone moved; a
-    tip flush on e_j is the top corner of a flush module and is not moved), the right jaw
-    mounted half the tip margin higher or lower (all its modules), the centre of mass
+    tip flush on e_j is the top corner of a flush module and is not moved, nor is a tip
+    whose stated tolerance is 0), the right jaw mounted half the tip margin higher or
+    lower (all its modules), the centre of mass
     ``com_radius`` of the part's size off in four directions, and one jaw closing 10 %
     faster than the other (either way). (Placing the part off its place is no test here:
     the jaws close until their separation is the design's, so the push takes it up.)"""
@@ -395,8 +396,8 @@ def perturbations(
             Perturbation(f"toppling tip {tol:.3g} higher", tip_dz=tol),
             Perturbation(f"toppling tip {tol:.3g} lower", tip_dz=-tol),
         ]
-        if d.tip_module == "dedicated"
-        else []
+        if d.tip_module == "dedicated" and tol > 1e-9 * size
+        else []  # a flush tip moves with its module; a tolerance of 0 is no test
     )
     mount = 0.005 * size
     return [
