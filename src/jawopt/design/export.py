@@ -7,7 +7,9 @@ left jaw after the fall; null when no table friction can).  Version 3 adds
 ``module_clearance`` (the least distance kept between the modules and the part over the
 motion), ``least_table_friction`` (the least table friction any design is certified from)
 and each design's ``push_rear_share`` (the pushing margin: the share of the weight the
-rear support keeps while the part is pushed) and ``table_friction_needed``.
+rear support keeps while the part is pushed), ``table_friction_needed`` and
+``tips.toppling_tolerance`` (the stated ± of the toppling tip: its feasible span capped by
+how far a dedicated tip module can move and clear the part in the final grasp).
 """
 
 from __future__ import annotations
@@ -58,6 +60,7 @@ def _design(rank: int, d: Design) -> dict[str, Any]:
             "z_pushing": _num(d.z_ap),
             "z_toppling": _num(d.z_a),
             "z_toppling_tolerance": [_num(d.z_a_tolerance[0]), _num(d.z_a_tolerance[1])],
+            "toppling_tolerance": _num(d.tolerance),
             "toppling_module": d.tip_module,
             "tip_setback": _num(d.tip_setback),
         },
