@@ -1,13 +1,14 @@
 """The ``jawopt`` command line: a thin layer over the library.
 
-User mistakes (bad files, bad arguments) print one clear message and exit with status 2;
-a check that finds a problem (``validate``) exits with status 1.  No traceback is shown
-for a user mistake.
+User mistakes (bad files, bad arguments, an output path that cannot be written) print one
+clear message and exit with status 2; a check that finds a problem (``validate``) and a
+full disk exit with status 1.  No traceback is shown for either.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 
@@ -15,6 +16,8 @@ from jawopt._version import __version__
 from jawopt.cli import _design, _inspect
 from jawopt.cli._common import (
     _EXTRA_OF,
+    _FULL,
+    EXIT_FOUND_PROBLEM,
     EXIT_OK,
     EXIT_USAGE,
     _extras_needed,  # noqa: F401  (re-exported for the tests of the extras)
@@ -68,10 +71,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_USAGE
     try:
         _require_extras(args)
-        return int(args.run(args))
+        status = int(args.run(args))
+        sys.stdout.flush()  # a full disk shows here, not after main returned
+        return status
     except JawoptError as exc:
         print(f"jawopt {args.command}: {exc}", file=sys.stderr)
-        return EXIT_USAGE
+        return getattr(exc, "status", EXIT_USAGE)
     except ModuleNotFoundError as exc:  # an optional library _extras_needed did not foresee
         top = (exc.name or "").split(".")[0]
         if top not in _EXTRA_OF:
@@ -80,6 +85,28 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_USAGE
     except BrokenPipeError:  # pragma: no cover - e.g. piping into head
         return EXIT_OK
+    except OSError as exc:  # the output files report their own; this is standard output
+        if exc.errno not in _FULL:
+            raise
+        _drop_stdout()
+        print(
+            f"jawopt {args.command}: cannot write the output: no space left on the device; "
+            "free some space or send the output elsewhere",
+            file=sys.stderr,
+        )
+        return EXIT_FOUND_PROBLEM
+
+
+def _drop_stdout() -> None:
+    """Point standard output at the null device, so that the interpreter's last flush of
+    what could not be written does not fail again (with a traceback) at exit."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # not a file (a test's capture)
+        return
+    null = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(null, fd)
+    os.close(null)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -4,11 +4,16 @@ loading an instance, and the optional libraries each command needs."""
 from __future__ import annotations
 
 import argparse
+import contextlib
+import errno
 import importlib.util
 import math
+import os
+import shutil
 import sys
+import tempfile
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -49,6 +54,84 @@ def _length(text: str) -> float:
 def _share(text: str) -> float:
     what = "a share of the weight (a number from 0 up to, not including, 1)"
     return float(_parsed(text, float, what, lambda v: math.isfinite(v) and 0 <= v < 1))
+
+
+def _port(text: str) -> int:
+    return int(_parsed(text, int, "a port number from 1 to 65535", lambda v: 1 <= v <= 65535))
+
+
+def _angle_deg(text: str) -> float:
+    what = "an angle in degrees from -180 to 180"
+    return float(_parsed(text, float, what, lambda v: math.isfinite(v) and -180 <= v <= 180))
+
+
+# a full disk is no user mistake: status 1, as for a check that finds a problem
+_FULL = {errno.ENOSPC, getattr(errno, "EDQUOT", errno.ENOSPC), errno.EFBIG}
+
+
+class OutputError(JawoptError):
+    """An output file that cannot be written; :attr:`status` is the exit status."""
+
+    def __init__(self, message: str, status: int = EXIT_USAGE) -> None:
+        super().__init__(message)
+        self.status = status
+
+
+def _output_error(flag: str, path: Path, exc: OSError) -> OutputError:
+    """What went wrong writing ``path`` (given as ``flag``), in words, and what to do."""
+    parent = path.parent
+    head = f"{flag}: cannot write {path}: "
+    if exc.errno in _FULL:
+        return OutputError(
+            head + "no space left on the device; free some space or give a path on another disk",
+            EXIT_FOUND_PROBLEM,
+        )
+    if not parent.exists():
+        why = f"the directory {parent} does not exist; give a path in an existing directory"
+    elif not parent.is_dir():
+        why = f"{parent} is not a directory; give a path in an existing directory"
+    elif exc.errno in (errno.EACCES, errno.EPERM):
+        why = f"no permission to write in {parent}; give a path in a directory you can write to"
+    elif exc.errno == errno.EROFS:
+        why = f"{parent} is on a read-only file system; give a path in a directory you can "
+        why += "write to"
+    else:
+        why = f"{parent} takes no new files ({exc.strerror or exc}); give a path in a "
+        why += "directory you can write to"
+    return OutputError(head + why)
+
+
+def _check_output(flag: str, path: Path | None) -> None:
+    """Stop before any work when ``path`` (given as ``flag``) cannot be written: its
+    directory is missing, is no directory or takes no files, or ``path`` is a directory."""
+    if path is None:
+        return
+    if path.is_dir():
+        raise OutputError(f"{flag}: cannot write {path}: it is a directory; give a file name")
+    try:
+        os.rmdir(tempfile.mkdtemp(dir=path.parent, prefix=".jawopt-"))
+    except OSError as exc:
+        raise _output_error(flag, path, exc) from None
+
+
+@contextlib.contextmanager
+def _writing(flag: str, path: Path) -> Iterator[Path]:
+    """A path to write ``path`` to (given as ``flag``): in a fresh hidden directory beside
+    it, every file written there moved beside ``path`` at the end (the files a writer
+    derives from the name too: OUT-L.stl, the .json beside a map).  On a failure no file
+    is left, an old ``path`` stands, and an OSError becomes one message."""
+    try:
+        work = Path(tempfile.mkdtemp(dir=path.parent, prefix=".jawopt-"))
+    except OSError as exc:
+        raise _output_error(flag, path, exc) from None
+    try:
+        yield work / path.name
+        for f in sorted(work.iterdir()):
+            os.replace(f, path.parent / f.name)
+    except OSError as exc:
+        raise _output_error(flag, path, exc) from None
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
 
 
 def _load(path: Path) -> Instance:

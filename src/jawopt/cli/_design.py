@@ -13,6 +13,7 @@ from jawopt.cli._common import (
     EXIT_FOUND_PROBLEM,
     EXIT_OK,
     _add_design_options,
+    _check_output,
     _design_options,
     _length,
     _load,
@@ -20,10 +21,15 @@ from jawopt.cli._common import (
     _positive_int,
     _schedule,
     _solved,
+    _writing,
 )
 from jawopt.errors import InstanceFormatError
 
 __all__ = ["add_bench", "add_export", "add_render", "add_simulate", "add_solve"]
+
+# render --frames: a strip of more pictures is too large a figure to read; a GIF has at
+# most as many frames as the design's scene samples the motion (a few hundred)
+MAX_STRIP_FRAMES, MAX_GIF_FRAMES = 24, 200
 
 
 def add_solve(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -129,7 +135,13 @@ def add_render(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-ar
     p.add_argument("--design", type=_positive_int, default=1, help="design rank (default 1)")
     p.add_argument("--theta-deg", type=float, default=None, help="draw the pose at this θ")
     p.add_argument(
-        "--frames", type=_positive_int, default=None, help="a strip (or GIF) of N frames"
+        "--frames",
+        type=_positive_int,
+        default=None,
+        metavar="N",
+        help=f"a strip of N pictures (2 to {MAX_STRIP_FRAMES}), or with a .gif OUT an "
+        f"animation of N frames (2 to {MAX_GIF_FRAMES}; when the motion has fewer distinct "
+        "frames, the GIF has those, and the line 'wrote OUT (M frames)' says how many)",
     )
     p.add_argument("--functions", action="store_true", help="plot H and J for the design's tips")
     p.add_argument("--intervals", action="store_true", help="plot the feasible z_A per angle")
@@ -146,6 +158,15 @@ def _cmd_render(args: argparse.Namespace) -> int:
         raise InstanceFormatError(
             f"-o: expected a .svg, .png, .pdf or .gif file name, got {str(args.output)!r}"
         )
+    gif = suffix == ".gif" and not (args.functions or args.intervals)
+    if args.frames is not None and not (args.functions or args.intervals):
+        limit, what = (MAX_GIF_FRAMES, "a GIF") if gif else (MAX_STRIP_FRAMES, "a strip")
+        if not 2 <= args.frames <= limit:
+            raise InstanceFormatError(
+                f"--frames: expected 2 to {limit} frames for {what}, got {args.frames}; "
+                f"give a number from 2 to {limit}"
+            )
+    _check_output("-o", args.output)
     inst, result = _solved(
         args.file, args.design, options=_design_options(args), schedule=_schedule(args)
     )
@@ -157,39 +178,52 @@ def _cmd_render(args: argparse.Namespace) -> int:
         for p in result.report.pairs
         if (result.report.label(p.i), result.report.label(p.j)) == d.pair
     )
-    if args.functions or args.intervals:
-        from jawopt.plots import plot_geometric_functions, plot_tip_intervals
+    wrote = ""
+    with _writing("-o", args.output) as out:
+        if args.functions or args.intervals:
+            from jawopt.plots import plot_geometric_functions, plot_tip_intervals
 
-        friction = {"mu_s_max": f.mu_s_max, "mu_t_min": f.mu_t_min, "mu_t_max": f.mu_t_max}
-        if args.functions:
-            plot_geometric_functions(
-                result.report,
-                pair,
-                args.output,
-                epsilon=inst.epsilon,
-                tips=(d.z_ap, d.z_a, d.tolerance),
-                **friction,
-            )
+            friction = {"mu_s_max": f.mu_s_max, "mu_t_min": f.mu_t_min, "mu_t_max": f.mu_t_max}
+            if args.functions:
+                plot_geometric_functions(
+                    result.report,
+                    pair,
+                    out,
+                    epsilon=inst.epsilon,
+                    tips=(d.z_ap, d.z_a, d.tolerance),
+                    **friction,
+                )
+            else:
+                plot_tip_intervals(
+                    result.report,
+                    pair,
+                    out,
+                    z_ap=d.z_ap,
+                    z_a=d.z_a,
+                    epsilon=inst.epsilon,
+                    **friction,
+                )
+        elif gif:
+            from jawopt.design.scene import design_scene
+
+            asked = args.frames or 40
+            drawing.render_gif(result, out, design=k, frames=asked)
+            # render_gif draws `asked` of the scene's frames, or every one when it has fewer
+            n = min(asked, len(design_scene(result, k).frames))
+            wrote = f" ({n} frames)"
+            if n < asked:
+                wrote = (
+                    f" ({n} frames: the motion has only {n} distinct frames, fewer than the "
+                    f"{asked} asked for)"
+                )
+        elif args.frames:
+            drawing.render_strip(result, out, design=k, frames=args.frames)
         else:
-            plot_tip_intervals(
-                result.report,
-                pair,
-                args.output,
-                z_ap=d.z_ap,
-                z_a=d.z_a,
-                epsilon=inst.epsilon,
-                **friction,
-            )
-    elif suffix == ".gif":
-        drawing.render_gif(result, args.output, design=k, frames=args.frames or 40)
-    elif args.frames:
-        drawing.render_strip(result, args.output, design=k, frames=args.frames)
-    else:
-        try:
-            drawing.render(result, args.output, design=k, theta_deg=args.theta_deg)
-        except ValueError as exc:
-            raise InstanceFormatError(f"--{exc}") from None
-    print(f"wrote {args.output}")
+            try:
+                drawing.render(result, out, design=k, theta_deg=args.theta_deg)
+            except ValueError as exc:
+                raise InstanceFormatError(f"--{exc}") from None
+    print(f"wrote {args.output}{wrote}")
     return EXIT_OK
 
 
@@ -234,26 +268,32 @@ def _cmd_export(args: argparse.Namespace) -> int:
     ):
         if path is not None and path.suffix.lower() != suffix:
             raise InstanceFormatError(f"{flag}: expected a {suffix} file name, got {str(path)!r}")
+        _check_output(flag, path)
     inst, result = _solved(
         args.file, args.design, options=_design_options(args), schedule=_schedule(args)
     )
     k = args.design - 1
     name = inst.name or args.file.stem
     if args.dxf:
-        n = write_dxf(
-            result, args.dxf, design=k, instance_name=name, units=inst.units, made=args.made
-        )
+        with _writing("--dxf", args.dxf) as out:
+            n = write_dxf(
+                result, out, design=k, instance_name=name, units=inst.units, made=args.made
+            )
         print(f"wrote {args.dxf} ({n} entities)")
     if args.stl:
-        for p in write_stl(
-            result, args.stl, design=k, thickness=args.thickness, separate=args.separate
-        ):
-            print(f"wrote {p}")
+        with _writing("--stl", args.stl) as out:
+            stls = write_stl(
+                result, out, design=k, thickness=args.thickness, separate=args.separate
+            )
+        for p in stls:
+            print(f"wrote {args.stl.parent / p.name}")
     if args.svg:
-        drawing.render(result, args.svg, design=k)
+        with _writing("--svg", args.svg) as out:
+            drawing.render(result, out, design=k)
         print(f"wrote {args.svg}")
     if args.json:
-        args.json.write_text(result_to_json(result, instance_name=name), encoding="utf-8")
+        with _writing("--json", args.json) as out:
+            out.write_text(result_to_json(result, instance_name=name), encoding="utf-8")
         print(f"wrote {args.json}")
     return EXIT_OK
 
@@ -293,6 +333,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     from jawopt.simulate import SimulationOptions, simulate_corners
 
+    _check_output("--trajectory", args.trajectory)
     inst, result = _solved(
         args.file, args.design, options=_design_options(args), schedule=_schedule(args)
     )
@@ -335,22 +376,21 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         if r.reason:
             print(f"{'':>21}{r.reason}")
     if args.trajectory is not None:
-        args.trajectory.write_text(
-            json.dumps(
-                [
-                    {
-                        "corner": r.corner,
-                        "mu_s": r.mu_s,
-                        "mu_t": r.mu_t,
-                        "passed": r.passed,
-                        "columns": ["t", "theta_deg", "x_P", "z_P", "x_L", "x_R"],
-                        "rows": [list(row) for row in r.trajectory],
-                    }
-                    for r in runs
-                ]
-            ),
-            encoding="utf-8",
+        runs_json = json.dumps(
+            [
+                {
+                    "corner": r.corner,
+                    "mu_s": r.mu_s,
+                    "mu_t": r.mu_t,
+                    "passed": r.passed,
+                    "columns": ["t", "theta_deg", "x_P", "z_P", "x_L", "x_R"],
+                    "rows": [list(row) for row in r.trajectory],
+                }
+                for r in runs
+            ]
         )
+        with _writing("--trajectory", args.trajectory) as out:
+            out.write_text(runs_json, encoding="utf-8")
         print(f"wrote {args.trajectory}")
     if args.perturb:
         failed += _print_perturbed(result, inst, args.design - 1)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import math
 import sys
@@ -11,9 +12,13 @@ from pathlib import Path
 from jawopt.cli._common import (
     EXIT_FOUND_PROBLEM,
     EXIT_OK,
+    _angle_deg,
+    _check_output,
     _length,
     _load,
+    _port,
     _positive_int,
+    _writing,
 )
 from jawopt.errors import InstanceFormatError, JawoptError
 from jawopt.io.schema import instance_json_schema
@@ -119,10 +124,11 @@ def add_topple(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-ar
     p.add_argument("file", metavar="FILE", type=Path)
     p.add_argument(
         "--theta-deg",
-        type=float,
+        type=_angle_deg,
         nargs="+",
         metavar="DEG",
-        help="also print H_j and J_j at these rotations (at the chosen z_A′)",
+        help="also print H_j and J_j at these rotations, each from -180 to 180 degrees (at "
+        "the chosen z_A′)",
     )
     p.add_argument(
         "--plot",
@@ -156,6 +162,7 @@ def _cmd_topple(args: argparse.Namespace) -> int:
         raise InvalidInstanceError(
             f"--plot: expected a .png, .svg or .pdf file name, got {str(args.plot)!r}"
         )
+    _check_output("--plot", args.plot)
     inst = _load(args.file)
     opts = FeasibilityOptions(
         theta_step=math.radians(args.theta_step_deg), z_ap_samples=args.z_samples
@@ -204,16 +211,17 @@ def _cmd_topple(args: argparse.Namespace) -> int:
         pairs = report.feasible_pairs or list(report.pairs)
         if pairs:
             best_pair = max(pairs, key=lambda p: (p.best() or (0, 0, -1))[2])
-            plot_geometric_functions(
-                report,
-                best_pair,
-                args.plot,
-                mu_s_max=f.mu_s_max,
-                mu_t_min=f.mu_t_min,
-                mu_t_max=f.mu_t_max,
-                epsilon=inst.epsilon,
-                title=inst.name,
-            )
+            with _writing("--plot", args.plot) as out:
+                plot_geometric_functions(
+                    report,
+                    best_pair,
+                    out,
+                    mu_s_max=f.mu_s_max,
+                    mu_t_min=f.mu_t_min,
+                    mu_t_max=f.mu_t_max,
+                    epsilon=inst.epsilon,
+                    title=inst.name,
+                )
             print(f"\nplot written to {args.plot}")
     return EXIT_OK
 
@@ -332,6 +340,7 @@ def _cmd_existence(args: argparse.Namespace) -> int:
         raise InstanceFormatError(
             f"--scheduler: expected a Dask address such as tcp://host:8786, got {args.scheduler!r}"
         )
+    _check_output("-o", args.output)
     try:
         m = existence_map(
             args.grid,
@@ -342,9 +351,12 @@ def _cmd_existence(args: argparse.Namespace) -> int:
         )
     except ValueError as exc:
         raise InstanceFormatError(str(exc)) from None
-    plot_existence(m, args.output)
+    with _writing("-o", args.output) as out:  # the picture and the grid's JSON beside it
+        plot_existence(m, out)
+        out.with_suffix(".json").write_text(
+            json.dumps(m.to_dict(), ensure_ascii=False), encoding="utf-8"
+        )
     data = args.output.with_suffix(".json")
-    data.write_text(json.dumps(m.to_dict(), ensure_ascii=False), encoding="utf-8")
     print(
         f"{int(m.feasible.sum())} of {m.feasible.size} apexes have a design "
         f"(friction {m.friction_deg:g}°); {int((m.feasible & m.inside_thales).sum())} inside "
@@ -363,7 +375,7 @@ def add_serve(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg
         ),
     )
     p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
-    p.add_argument("--port", type=_positive_int, default=8000, help="port (default 8000)")
+    p.add_argument("--port", type=_port, default=8000, help="port, from 1 to 65535 (default 8000)")
     p.add_argument("--open", action="store_true", help="open the page in a browser")
     p.add_argument(
         "--cache-mib",
@@ -374,8 +386,50 @@ def add_serve(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg
     p.set_defaults(run=_cmd_serve)
 
 
+def _check_port(host: str, port: int) -> None:
+    """Stop before serving when ``host``:``port`` cannot be listened on, saying why: bind
+    it as the server will (every address of ``host``, reusing a port left in TIME_WAIT)."""
+    import socket
+
+    try:
+        addresses = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM, flags=socket.AI_PASSIVE)
+    except socket.gaierror as exc:
+        raise InstanceFormatError(
+            f"--host: expected an address of this machine, got {host!r} ({exc.strerror}); "
+            "give an address such as 127.0.0.1"
+        ) from None
+    for family, kind, proto, _, address in dict.fromkeys(addresses):
+        with socket.socket(family, kind, proto) as s:
+            s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            if family == socket.AF_INET6 and hasattr(socket, "IPPROTO_IPV6"):
+                s.setsockopt(socket.IPPROTO_IPV6, socket.IPV6_V6ONLY, 1)
+            try:
+                s.bind(address)
+            except OSError as exc:
+                where = f"port {port} on {address[0]}"
+                if exc.errno == errno.EADDRINUSE:
+                    why = (
+                        f"--port: expected a free port, got {port}, which is already in use on "
+                        f"{address[0]}; stop what listens there or give another port with --port"
+                    )
+                elif exc.errno in (errno.EACCES, errno.EPERM):
+                    why = (
+                        f"--port: no permission to listen on {where} (ports below 1024 need "
+                        "privileges); give a port from 1024 to 65535 with --port"
+                    )
+                elif exc.errno == errno.EADDRNOTAVAIL:
+                    why = (
+                        f"--host: expected an address of this machine, got {host!r}; give an "
+                        "address such as 127.0.0.1"
+                    )
+                else:
+                    why = f"--port: cannot listen on {where} ({exc.strerror}); give another port"
+                raise InstanceFormatError(why) from None
+
+
 def _cmd_serve(args: argparse.Namespace) -> int:
     from jawopt.web.app import serve
 
+    _check_port(args.host, args.port)
     serve(args.host, args.port, open_browser=args.open, cache_bytes=int(args.cache_mib * 2**20))
     return EXIT_OK

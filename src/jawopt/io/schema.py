@@ -156,8 +156,19 @@ class ExpectedModel(_Model):
     notes: str | None = None
 
 
+def _one_rotation_schema(schema: dict[str, Any]) -> None:
+    """What ``_one_rotation`` enforces, in the JSON Schema: exactly one of rotation_deg
+    and target_edge given (not null), the other absent or null."""
+    schema["oneOf"] = [
+        {"required": ["rotation_deg"], "properties": {"rotation_deg": {"type": "number"}}},
+        {"required": ["target_edge"], "properties": {"target_edge": {"type": "integer"}}},
+    ]
+
+
 class InstanceDocument(_Model):
     """One design problem (docs/model.md §1)."""
+
+    model_config = ConfigDict(json_schema_extra=_one_rotation_schema)
 
     format: Literal["jawopt-instance"] = FORMAT_NAME
     version: Literal[1, 2] = SCHEMA_VERSION
