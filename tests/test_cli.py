@@ -195,7 +195,8 @@ def test_the_closure_choices_are_the_closure_backends():
     from jawopt.closure import METHODS
 
     solve = next(
-        a for a in _build_parser()._subparsers._group_actions[0].choices["solve"]._actions
+        a
+        for a in _build_parser()._subparsers._group_actions[0].choices["solve"]._actions
         if "--closure" in a.option_strings
     )
     assert sorted(solve.choices) == sorted(METHODS)
@@ -206,16 +207,18 @@ def test_simulate_names_the_design_labels_the_corners_and_exits_1_when_one_fails
     """The simulation is the gate: `jawopt simulate` says which instance and design it ran,
     labels each friction corner, and exits 1 when any corner fails. The 1×2 rectangle's
     best design is certified only above its table range and passes at the friction it
-    needs; the square's design with the pushing tip on the pivot vertex (min_clearance 0)
-    turns back during the toppling."""
+    needs; the pentagon house's design with the pushing tip on the pivot vertex
+    (min_clearance 0) fails there."""
     status = main(["simulate", str(ROOT / "instances" / "rectangle-1x2.json")])
     out = capsys.readouterr().out
     assert out.startswith("rectangle-1x2, design 1 of 4")
     assert "run at the table friction it needs" in out and "table needed, jaw" in out
     assert status == 0 and "FAIL" not in out
-    status = main(["simulate", str(SQUARE), "--min-clearance", "0"])
+    status = main(
+        ["simulate", str(ROOT / "instances" / "pentagon-house.json"), "--min-clearance", "0"]
+    )
     out = capsys.readouterr().out
-    assert out.startswith("square, design 1 of 1") and "FAIL" in out
+    assert out.startswith("pentagon-house, design 1 of 1") and "FAIL" in out
     assert status == 1
 
 
@@ -225,10 +228,12 @@ def test_bench_perturb_without_simulate_is_a_usage_error(capsys):
 
 
 def test_the_commands_that_design_take_the_same_design_options(tmp_path, capsys):
-    """What `solve --min-clearance 0` designs, `export` and `simulate` can make and check:
-    the square has a design only with the tips allowed on the vertices."""
-    assert main(["export", str(SQUARE), "--json", str(tmp_path / "d.json")]) == 2
+    """What `solve --min-clearance …` designs, `export` and `simulate` can make and check:
+    the regular hexagon has designs, and none with its tips kept 10 mm off the vertices."""
+    hexagon = ROOT / "instances" / "hexagon-regular.json"
+    far = ["--min-clearance", "10"]
+    assert main(["export", str(hexagon), *far, "--json", str(tmp_path / "d.json")]) == 2
     assert "no design" in capsys.readouterr().err
     out = tmp_path / "d0.json"
-    assert main(["export", str(SQUARE), "--min-clearance", "0", "--json", str(out)]) == 0
+    assert main(["export", str(hexagon), "--json", str(out)]) == 0
     assert json.loads(out.read_text())["status"] == "designs"

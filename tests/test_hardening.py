@@ -360,23 +360,19 @@ def test_design_options_name_the_bad_field(kwargs, field):
 @pytest.mark.parametrize("tilt", [1e-9, 1e-14])
 @pytest.mark.parametrize("where", ["sides nearly vertical", "top nearly horizontal"])
 def test_nearly_vertical_or_horizontal_edges_keep_the_verdict(where, tilt):
-    """The square's design survives tilting its sides off vertical (or its top off
-    horizontal) by a relative 1e-9 or 1e-14: same tip pair, objective within 1e-6 (with
-    the tips allowed on the vertices, min_clearance 0: the square's one design pushes on
-    the pivot vertex, and the test is of the numbers, not of the clearance)."""
-    from jawopt.design import DesignOptions
-
-    bare = DesignOptions(min_clearance=0.0)
-    doc = {k: v for k, v in SQUARE.items() if k != "expected"}
+    """The 1×2 rectangle's design survives tilting its sides off vertical (or its top off
+    horizontal) by a relative 1e-9 or 1e-14: same tip pair, objective within 1e-6."""
+    path = ROOT / "instances" / "rectangle-1x2.json"
+    doc = {k: v for k, v in json.loads(path.read_text(encoding="utf-8")).items()}
+    doc.pop("expected", None)
     a = 40.0 * tilt
     doc["vertices"] = (
-        [[0, 0], [40, 0], [40 + a, 40], [-a, 40]]
+        [[0, 0], [20, 0], [20 + a, 40], [-a, 40]]
         if where.startswith("sides")
-        else [[0, 0], [40, 0], [40, 40 + a], [0, 40]]
+        else [[0, 0], [20, 0], [20, 40 + a], [0, 40]]
     )
-    square = load_instance(ROOT / "instances" / "square.json")
-    exact = design_jaws(square, top=1, options=bare).designs[0]
-    got = design_jaws(load_instance_text(json.dumps(doc)), top=1, options=bare)
+    exact = design_jaws(load_instance(path), top=1).designs[0]
+    got = design_jaws(load_instance_text(json.dumps(doc)), top=1)
     assert got.found, got.diagnosis()
     assert got.designs[0].pair == exact.pair
     assert got.designs[0].objective == pytest.approx(exact.objective, rel=1e-6)

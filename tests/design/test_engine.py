@@ -51,15 +51,21 @@ def test_designs_are_ranked_or_explained(solved):
     if not result.found:
         assert result.diagnosis()
         return
-    # designs whose toppling tip keeps the tip margin come first, each group by length
+    # designs whose toppling tip keeps the tip margin (on its span) come first, each group
+    # by length, designs within 3 % of each other ranked by their margins
     margin = 0.01 * result.report.part.scale
-    keys = [(d.tolerance < margin * (1 - 1e-9), -d.objective) for d in result.designs]
-    assert keys == sorted(keys)
+
+    def span(d):
+        return min(d.z_a - d.z_a_tolerance[0], d.z_a_tolerance[1] - d.z_a)
+
+    classes = [span(d) < margin * (1 - 1e-9) for d in result.designs]
+    assert classes == sorted(classes)
+    for a, b in zip(result.designs, result.designs[1:], strict=False):
+        if (span(a) < margin * (1 - 1e-9)) == (span(b) < margin * (1 - 1e-9)):
+            assert b.objective <= a.objective / (1 - 0.03) + 1e-9
     for d in result.designs:
         assert d.z_a_tolerance[0] <= d.z_a <= d.z_a_tolerance[1]
-        assert d.tolerance == pytest.approx(
-            min(d.z_a - d.z_a_tolerance[0], d.z_a_tolerance[1] - d.z_a)
-        )
+        assert d.tolerance == pytest.approx(min(span(d), d.tip_shift_tolerance))
 
 
 def test_final_grasp_is_closed_by_both_backends(solved):

@@ -83,7 +83,22 @@ def test_optimiser_matches_brute_force_over_segment_subsets(base):
         clearance=result.module_clearance,  # the module clearance, as the engine ran
     )
     lefts = [s for s in segs if s.jaw == "L"]
-    rights = [s for s in segs if s.jaw == "R"]
+    # the right jaw's modules clear both falls the engine checks (design/search.py)
+    from jawopt.design.search import _free_fall
+    from jawopt.design.segments import JawCandidates
+
+    rights = JawCandidates(
+        part,
+        best.motion,
+        theta_d,
+        result.vertex_clearance,
+        +1,
+        best.x_final[1],
+        0.01 * part.scale,
+        None,
+        result.module_clearance,
+        also=_free_fall(part, best.motion),
+    ).refined()
     a_mod, t_mod = best.left[0], next(s for s in best.right if s.is_tip or s.z_hi == best.z_a)
 
     def subsets(pool, required):

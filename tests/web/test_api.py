@@ -7,6 +7,8 @@ import json
 import pytest
 from fastapi.testclient import TestClient
 
+from jawopt import load_instance
+from jawopt.design import design_jaws
 from jawopt.web import ServerConfig, create_app
 
 from ..conftest import ROOT
@@ -201,7 +203,8 @@ def test_export_without_design_or_bad_format(client):
     assert client.post("/api/export", json=bad_format).status_code == 422
     rect = json.loads((ROOT / "instances" / "rectangle-1x2.json").read_text(encoding="utf-8"))
     r = client.post("/api/export", json={"instance": rect, "format": "dxf", "design": 9})
-    assert r.status_code == 422 and "rank from 1 to 4" in err(r)["message"]
+    n = len(design_jaws(load_instance(ROOT / "instances" / "rectangle-1x2.json")).designs)
+    assert r.status_code == 422 and f"rank from 1 to {n}" in err(r)["message"]
 
 
 def test_streamed_body_limit_without_a_length():

@@ -15,6 +15,7 @@ its left jaws, which depend on z_A′ alone.
 
 from __future__ import annotations
 
+import dataclasses
 import heapq
 import math
 from collections.abc import Callable, Sequence
@@ -31,6 +32,7 @@ from jawopt.design.options import ResolvedOptions
 from jawopt.design.schedule import DEFAULT_SCHEDULE, ClosingSchedule
 from jawopt.design.segments import CandidateSegment, JawCandidates, Module, TipModule
 from jawopt.design.slices import part_right_extent
+from jawopt.geometry.transforms import rotate_many
 from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport
 from jawopt.mechanics.contacts import edge_at
@@ -136,6 +138,20 @@ class JawCache:
         )
         self._vertices.setdefault(motion.thetas.tobytes(), jaw.vertices)
         return jaw
+
+
+def _free_fall(part: Part, motion: JawMotion) -> JawMotion | None:
+    """The motion with the right jaw where it stands, in the pivot frame, when the part
+    falls from θ_end with its centre of mass keeping its x (P sliding under it: a part that
+    leaves A′ on a slippery table), instead of A′ kept on e_i; None without a fall."""
+    after = motion.thetas > motion.theta_end + 1e-12
+    if not after.any():
+        return None
+    start = int(np.flatnonzero(after)[0]) - 1
+    com_x = rotate_many(np.asarray(part.com, dtype=float), motion.thetas)[:, 0]
+    x_right = motion.x_right.copy()
+    x_right[after] = motion.x_right[start] + (com_x[after] - com_x[start])
+    return dataclasses.replace(motion, x_right=x_right)
 
 
 @dataclass(frozen=True)
@@ -556,7 +572,10 @@ class PairSearch:
         self, motion: JawMotion, x_right: float, vertices: NDArray[np.float64]
     ) -> JawCandidates:
         """The right :class:`JawCandidates` of a tip choice's motion, its final position
-        ``x_right``, on the part's vertices over the motion's refined angles."""
+        ``x_right``, on the part's vertices over the motion's refined angles. Its modules
+        must clear the part both for the fall the motion models (A′ kept on e_i, P sliding
+        by ∫ k_A′ dθ) and for the fall of a part that leaves A′ on a slippery table (the
+        centre of mass keeps its x, P slides under it): :func:`_free_fall`."""
         ctx = self.ctx
         return JawCandidates(
             ctx.part,
@@ -568,6 +587,7 @@ class PairSearch:
             ctx.options.min_module_height,
             vertices,
             ctx.options.module_clearance,
+            also=_free_fall(ctx.part, motion),
         )
 
     def _toppling_module(

@@ -445,6 +445,19 @@ def _clear(lo: float, hi: float, runs: _Runs) -> Intervals:
     return Intervals.of((lo, hi)).subtract(Intervals.from_spans(zip(*runs, strict=True)))
 
 
+def _both(sets: list[list[Intervals]]) -> list[Intervals]:
+    """Per edge, the heights in every one of ``sets`` (one list of Intervals per motion)."""
+    if len(sets) == 1:
+        return sets[0]
+    out = []
+    for per_edge in zip(*sets, strict=True):
+        acc = per_edge[0]
+        for more in per_edge[1:]:
+            acc = acc.intersect(more)
+        out.append(acc)
+    return out
+
+
 def vertex_tracks(
     part: Part,
     motion: JawMotion,
@@ -513,24 +526,30 @@ class JawCandidates:
         min_height: float = 0.0,
         vertices: NDArray[np.float64] | None = None,
         clearance: float = 0.0,
+        also: JawMotion | None = None,
     ) -> None:
         self._part, self._theta_d, self._side = part, theta_d, side
         self._min_height = min_height
         tracks = vertex_tracks(part, motion, side, vertices=vertices)
         self.vertices = tracks[2]  # the part's vertices over the refined angles
         self._edges = facing_edges(part, theta_d, side)
-        self._heights = UsableHeights(
-            part,
-            self._edges,
-            side,
-            motion,
-            x_final,
-            theta_d,
-            epsilon,
-            tracks=tracks,
-            clearance=clearance,
-        )
-        self._samples = self._segments(self._heights.at_samples())
+        # the heights usable over ``motion`` and, when given, over the motion ``also`` (the
+        # same angles, the jaw elsewhere: another way the part may move), both
+        self._heights = [
+            UsableHeights(
+                part,
+                self._edges,
+                side,
+                m,
+                x_final,
+                theta_d,
+                epsilon,
+                tracks=vertex_tracks(part, m, side, vertices=self.vertices) if k else tracks,
+                clearance=clearance,
+            )
+            for k, m in enumerate([motion] if also is None else [motion, also])
+        ]
+        self._samples = self._segments(_both([h.at_samples() for h in self._heights]))
         self._refined: list[CandidateSegment] | None = None
 
     def at_samples(self) -> list[CandidateSegment]:
@@ -538,7 +557,7 @@ class JawCandidates:
 
     def refined(self) -> list[CandidateSegment]:
         if self._refined is None:
-            self._refined = self._segments(self._heights.refined())
+            self._refined = self._segments(_both([h.refined() for h in self._heights]))
         return list(self._refined)
 
     def _segments(self, usable: list[Intervals]) -> list[CandidateSegment]:
