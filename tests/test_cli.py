@@ -202,6 +202,19 @@ def test_the_closure_choices_are_the_closure_backends():
     assert sorted(solve.choices) == sorted(METHODS)
 
 
+def test_the_schedule_choices_are_the_named_schedules():
+    """`--schedule` offers exactly the named schedules (design.schedule.SCHEDULES)."""
+    from jawopt.cli import _build_parser
+    from jawopt.design.schedule import SCHEDULES
+
+    solve = next(
+        a
+        for a in _build_parser()._subparsers._group_actions[0].choices["solve"]._actions
+        if "--schedule" in a.option_strings
+    )
+    assert sorted(solve.choices) == sorted(SCHEDULES)
+
+
 @pytest.mark.slow
 def test_simulate_names_the_design_labels_the_corners_and_exits_1_when_one_fails(capsys):
     """The simulation is the gate: `jawopt simulate` says which instance and design it ran,

@@ -189,12 +189,10 @@ class _Push:
     def rear_share(self, z: float) -> float:
         """The largest share of the weight v_1 can carry while the part slides with A′ at
         height ``z`` (-1 when it cannot slide): a bisection on the sliding cone test."""
-        zs = np.array([z])
+        cols = self.cols([self.w_v1, self.w_v2], self.ap_full, np.array([z]))
 
         def slides(share: float) -> bool:
-            b = self.with_rear(share)
-            cols = self.cols([self.w_v1, self.w_v2], self.ap_full, zs)
-            return bool(in_cone(b[None], cols)[0])
+            return bool(in_cone(self.with_rear(share)[None], cols)[0])
 
         if not slides(0.0):
             return -1.0
@@ -491,8 +489,7 @@ def lean_holds(
     normals = np.asarray(normals, dtype=float).reshape(-1, 2)
     if len(points) == 0:
         return False
-    up = _UP[None]
-    table = np.concatenate([up - mu_s * tangent(up), up + mu_s * tangent(up)])  # P's cone
+    table = np.array(cone_generators(_UP, mu_s, 0))  # P's full cone
     return _faces_hold(part, theta_d, table, points, normals, mu_t)
 
 
