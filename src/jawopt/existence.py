@@ -4,7 +4,10 @@ The support edge runs from (0, 0) to (1, 0); the apex (x₃, z₃) is put on a g
 stable region (x₃ ∈ (−1, 2), z₃ > 0) and the **full engine** is run at several desired
 rotations between θ_t and θ_max (the angle at which the next edge lands); a point is
 feasible when any of them gives a design.  The Thales circle (x₃ − ½)² + z₃² = ¼ bounds
-the necessary condition: no apex strictly inside it can have a design.
+the necessary condition: no apex strictly inside it can have a design.  An apex counts as
+inside only when (x₃ − ½)² + z₃² − ¼ < −``THALES_TOL`` (10⁻⁹, the support edge being 1):
+a point on the circle up to rounding is on it, whatever the side it was computed from —
+(0.8, 0.4) and its mirror (0.2, 0.4) alike (:func:`is_inside_thales`).
 
 The grid runs on a process pool on one machine, or on a Dask cluster when given a
 scheduler address (the same function, mapped by ``distributed.Client``).
@@ -19,10 +22,55 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-__all__ = ["ExistenceMap", "existence_map", "existence_point", "plot_existence"]
+__all__ = [
+    "ExistenceMap",
+    "THALES_TOL",
+    "existence_map",
+    "existence_point",
+    "is_inside_thales",
+    "plot_existence",
+]
 
 FRACTIONS = (0.25, 0.5, 0.75)  # desired rotations tried: θ_t + f (θ_max − θ_t)
+
+# An apex within this of the Thales circle, in (x₃ − ½)² + z₃² − ¼ with the support edge
+# of unit length, is on the circle, not inside: far above the rounding of the expression
+# (a few 1e-17 for apexes of order 1), far below any apex one would draw.
+THALES_TOL = 1e-9
+
+
+def is_inside_thales(x3: ArrayLike, z3: ArrayLike, *, tol: float = THALES_TOL) -> np.ndarray:
+    """Whether the apex (x₃, z₃) lies strictly inside the Thales circle over the support
+    edge (0, 0)–(1, 0): (x₃ − ½)² + z₃² − ¼ < −``tol``.
+
+    Parameters
+    ----------
+    x3, z3 : float or (…) float, the apex, in units of the support edge (broadcast)
+    tol : float, the band around the circle that counts as on it (default
+        ``THALES_TOL`` = 1e-9); a point of the band is not inside
+
+    Returns
+    -------
+    inside : (…) bool
+
+    The test is symmetric about x₃ = ½: it uses |x₃ − ½|, and the tolerance absorbs the
+    rounding of the apex's coordinates, so an apex and its mirror get the same answer.  The
+    4 × 4 map's apexes (0.8, 0.4) and (0.2, 0.4), both on the circle, are the grid's
+    0.7999999999999998 and 0.19999999999999996, whose values round to −5.6e-17 and
+    +5.6e-17: a bare ``< 0`` put the first inside and not its mirror; both are on it.
+
+    >>> bool(is_inside_thales(0.8, 0.4)), bool(is_inside_thales(0.2, 0.4))
+    (False, False)
+    >>> bool(is_inside_thales(0.5, 0.4)), bool(is_inside_thales(0.5, 0.5 - 1e-6))
+    (True, True)
+    """
+    if not (math.isfinite(tol) and tol >= 0):
+        raise ValueError(f"tol: expected a finite tolerance ≥ 0, got {tol}")
+    d = np.abs(np.asarray(x3, dtype=float) - 0.5)
+    z = np.asarray(z3, dtype=float)
+    return np.asarray(d**2 + z**2 - 0.25 < -tol)
 
 
 @dataclass(frozen=True)
@@ -31,7 +79,8 @@ class ExistenceMap:
     ----------
     xs, zs : (X,), (Z,) float, the grid's apex coordinates
     feasible : (Z, X) bool, a design exists at some tried rotation
-    inside_thales : (Z, X) bool, the apex lies strictly inside the Thales circle
+    inside_thales : (Z, X) bool, the apex lies strictly inside the Thales circle, by more
+        than ``THALES_TOL`` (:func:`is_inside_thales`; an apex on it is not inside)
     reasons : (Z, X) object, why not (the engine's diagnosis at the middle rotation)
     friction_deg : float, the table and jaw friction (cone half-angles)
     fractions : tuple of float, the rotations tried
@@ -150,7 +199,7 @@ def existence_map(
     feasible = np.array([ok for ok, _ in out], dtype=bool).reshape(len(zs), len(xs))
     reasons = np.array([why for _, why in out], dtype=object).reshape(len(zs), len(xs))
     X, Z = np.meshgrid(xs, zs)
-    inside = (X - 0.5) ** 2 + Z**2 < 0.25
+    inside = is_inside_thales(X, Z)
     return ExistenceMap(xs, zs, feasible, inside, reasons, float(friction_deg), tuple(fractions))
 
 

@@ -33,7 +33,10 @@ def plot_geometric_functions(
 
     The curves are drawn at the chosen z_A′ (the best sample, or the lowest candidate)
     over [0, θ_end]; the band between the lowest and highest usable heights of e_j is
-    shaded, and θ_t, θ_f and the chosen z_A are marked.
+    shaded, and θ_t, θ_f and the chosen z_A are marked.  H_j is +∞ where no height rolls
+    and J_j −∞ where no wedge exists; neither is drawn there, and when J_j is −∞ over the
+    whole motion the plot says so in words in place of a legend entry for a curve that
+    is not there.
     """
     import matplotlib
 
@@ -73,14 +76,33 @@ def plot_geometric_functions(
         lw=2,
         label="rolling function H_j(θ)",
     )
-    ax.plot(
-        deg,
-        np.where(np.isfinite(j), j, np.nan),
-        color="#2c3e50",
-        lw=2,
-        ls="--",
-        label="jamming function J_j(θ)",
-    )
+    # J_j = −inf where no wedge exists at any height of e_j: nothing to draw there.  A
+    # curve with no finite point would be an empty line with a legend entry, so the plot
+    # says so in words instead (the hexagon's tip pair, e.g., never wedges).
+    j_drawn = np.isfinite(j)
+    if j_drawn.any():
+        ax.plot(
+            deg,
+            np.where(j_drawn, j, np.nan),
+            color="#2c3e50",
+            lw=2,
+            ls="--",
+            label="jamming function J_j(θ)"
+            + ("" if j_drawn.all() else " (−∞ where not drawn: no wedge)"),
+        )
+    else:
+        ax.text(
+            0.01,
+            0.02,
+            f"jamming function J_j(θ) = −∞ over the whole motion: no wedge on "
+            f"e_{report.label(pair.j)} at any height",
+            transform=ax.transAxes,
+            ha="left",
+            va="bottom",
+            fontsize=8,
+            color="#2c3e50",
+            bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "#adb5bd", "alpha": 0.9},
+        )
     if best:
         ax.axhline(best[1], color="#27ae60", lw=1.5, label=f"z_A = {best[1]:.4g} ± {best[2]:.3g}")
     ax.axvline(math.degrees(report.theta_t), color="#7f8c8d", lw=1, ls=":")
@@ -142,26 +164,53 @@ def plot_tip_intervals(
     fig, ax = plt.subplots(figsize=(7.5, 4.6), dpi=120)
     deg = np.degrees(thetas)
     width = (deg[1] - deg[0]) * 0.8 if len(deg) > 1 else 1.0
+    bars = "feasible z_A at this θ"
     for k, f in enumerate(sets):
         for a, b in f:
             ax.add_patch(
                 plt.Rectangle(
-                    (deg[k] - width / 2, a), width, max(b - a, 1e-9), color="#6fa8dc", lw=0
+                    (deg[k] - width / 2, a),
+                    width,
+                    max(b - a, 1e-9),
+                    color="#a9c8ea",
+                    lw=0,
+                    zorder=1,
+                    label=bars,
                 )
             )
+            bars = "_bars"  # one legend entry for them all
     if sample is not None:
-        for a, b in sample.z_a:
-            ax.axhspan(a, b, color="#27ae60", alpha=0.15, lw=0)
+        # the span over the whole motion, over the bars: filled, hatched, edged, labelled
+        for n, (a, b) in enumerate(sample.z_a):
+            words = "feasible over the whole motion: z_A ∈" if n == 0 else "and"
+            ax.add_patch(
+                plt.Rectangle(
+                    (deg[0] - width, a),
+                    deg[-1] - deg[0] + 2 * width,
+                    b - a,
+                    fc=(0.153, 0.682, 0.376, 0.35),  # #27ae60, a third opaque
+                    ec="#1e7b45",
+                    lw=0,
+                    hatch="//",
+                    zorder=2,
+                    gid="band",
+                    label=f"{words} [{a:.4g}, {b:.4g}]",
+                )
+            )
+            for edge in (a, b):
+                ax.axhline(edge, color="#1e7b45", lw=1.2, zorder=3)
     if z_a is not None:
-        ax.axhline(z_a, color="#27ae60", lw=1.5, label=f"z_A = {z_a:.4g}")
-        ax.legend(loc="best", fontsize=8)
+        ax.axhline(
+            z_a, color="#c0392b", lw=1.5, ls="--", zorder=4, label=f"the design's z_A = {z_a:.4g}"
+        )
+    ax.legend(loc="best", fontsize=8, framealpha=0.95)
     ax.set_xlim(deg[0] - width, deg[-1] + width)
     ax.autoscale(axis="y")
     ax.set_xlabel("rotation θ (degrees)")
     ax.set_ylabel("feasible height of the toppling tip z_A")
     ax.set_title(
         f"A′ on e_{report.label(pair.i)} at z_A′ = {z_ap:.4g}, A on e_{report.label(pair.j)}: "
-        "feasible z_A per angle (blue), over the motion (green)",
+        "feasible z_A per angle (blue), over the whole motion (green)",
         fontsize=9,
     )
     ax.grid(alpha=0.3)

@@ -17,7 +17,7 @@ from jawopt.design.engine import DesignResult
 from jawopt.design.scene import DesignScene, Frame, design_scene, part_scene, plate_thickness
 from jawopt.geometry.transforms import rotation_matrix
 
-__all__ = ["draw_frame", "frame_at", "render", "render_gif", "render_strip"]
+__all__ = ["draw_frame", "frame_at", "render", "render_gif", "render_strip", "spread_labels"]
 
 _FLUSH = ("#8fb8ff", "#1c4fa8")
 _TIP = ("#ffd8a8", "#d9480f")
@@ -56,8 +56,14 @@ def draw_frame(
     dims: bool = True,
     title: str | None = None,
     scene: DesignScene | None = None,
-) -> None:
-    """Draw design ``k`` at one frame (default: the final grasp) on a matplotlib axes."""
+) -> list[list]:
+    """Draw design ``k`` at one frame (default: the final grasp) on a matplotlib axes.
+
+    With ``dims``, each module carries a label (its name, heights, face angle and
+    protrusion); the labels of a jaw are spread apart where modules lie close together
+    (:func:`spread_labels`).  Returns those labels, one list per jaw (empty without
+    ``dims``), for a caller that changes the layout afterwards to spread them again.
+    """
     from matplotlib.patches import FancyArrowPatch, Polygon
 
     scene = scene or design_scene(result, k)
@@ -91,6 +97,7 @@ def draw_frame(
     ax.plot(*com, marker="o", color="#1d2733", ms=4, zorder=4)
     thick = plate_thickness(scale)
     all_x = list(turned[:, 0])
+    labels: dict[str, list] = {}  # the module labels of each jaw, bottom to top
     for side, jaw, at in (("L", scene.left, frame.left), ("R", scene.right, frame.right)):
         sign = jaw.back
         x0 = at + jaw.plate
@@ -109,7 +116,7 @@ def draw_frame(
                 angle = round(angle, 1) or 0.0  # no "-0.0°"
                 label = f"{side}{n + 1} z {zlo:.4g}–{zhi:.4g}\n{angle:+.1f}° · {protrusion:.3g}"
                 lx = user(x0 + sign * thick) + (sign if not mirrored else -sign) * 0.05 * scale
-                ax.annotate(
+                ann = ax.annotate(
                     label,
                     xy=(float(np.mean(poly[:, 0])), 0.5 * (zlo + zhi)),
                     xytext=(lx, 0.5 * (zlo + zhi)),
@@ -120,6 +127,7 @@ def draw_frame(
                     arrowprops={"arrowstyle": "-", "color": ec, "lw": 0.5},
                     zorder=6,
                 )
+                labels.setdefault(side, []).append(ann)
         tip = pts([(at + jaw.tip[0], jaw.tip[1])])[0]
         direction = (1.0 if side == "L" else -1.0) * (-1.0 if mirrored else 1.0)
         ax.add_patch(
@@ -143,6 +151,52 @@ def draw_frame(
     ax.set_ylabel("z")
     ax.tick_params(labelsize=7)
     ax.set_title(title or f"design {k + 1}: θ = {th:.4g}° ({frame.phase})", fontsize=9)
+    placed = [column for column in labels.values() if column]
+    spread_labels(ax, placed)
+    return placed
+
+
+def spread_labels(ax, columns: list[list], *, gap_pt: float = 1.5) -> None:
+    """Move each column of labels (annotations of one jaw, one x, bottom to top) apart
+    vertically so that no two overlap, each as near its module's height as it can be.
+
+    The labels' heights are measured in the axes' current layout; call it again after the
+    figure's layout changes (``render`` does, after ``tight_layout``).  Overlapping
+    neighbours are merged into a block centred on the mean of their modules' heights
+    (the usual 1-D label placement), blocks merged until none overlap, none below the
+    table line z = 0; ``gap_pt`` points are kept between two labels.
+    """
+    if not columns:
+        return
+    fig = ax.figure
+    renderer = fig.canvas.get_renderer()
+    ax.apply_aspect()
+    box = ax.get_window_extent(renderer)
+    y0, y1 = ax.get_ylim()
+    per_px = (y1 - y0) / box.height if box.height > 0 else 0.0
+    gap = gap_pt * fig.dpi / 72.0 * per_px
+    for column in columns:
+        want = [float(a.xy[1]) for a in column]
+        size = [a.get_window_extent(renderer).height * per_px + gap for a in column]
+        order = sorted(range(len(column)), key=lambda n: want[n])
+        # blocks of neighbouring labels: [their indices, bottom to top; their centre]
+        blocks: list[list] = []
+        for n in order:
+            blocks.append([[n], want[n]])
+            while len(blocks) > 1:
+                (lo_ns, lo_c), (hi_ns, hi_c) = blocks[-2], blocks[-1]
+                lo_top = lo_c + sum(size[m] for m in lo_ns) / 2
+                hi_bottom = hi_c - sum(size[m] for m in hi_ns) / 2
+                if lo_top <= hi_bottom:
+                    break
+                ns = lo_ns + hi_ns
+                blocks[-2:] = [[ns, sum(want[m] for m in ns) / len(ns)]]
+        y = max(min(y0, y1), 0.0)  # no label below the table (z = 0) or the axes
+        for ns, centre in blocks:
+            y = max(y, centre - sum(size[m] for m in ns) / 2)
+            for m in ns:
+                column[m].set_position((column[m].get_position()[0], y + size[m] / 2))
+                y += size[m]
 
 
 def render(
@@ -164,7 +218,7 @@ def render(
     _check(result, design)
     scene = design_scene(result, design)
     fig, ax = plt.subplots(figsize=(8, 5.5))
-    draw_frame(
+    labels = draw_frame(
         ax,
         result,
         design,
@@ -174,6 +228,7 @@ def render(
         title=_title(result, design, theta_deg),
     )
     fig.tight_layout()
+    spread_labels(ax, labels)  # the axes moved: their heights in data units changed
     _save(fig, path if hasattr(path, "write") else os.fspath(path), dpi=160, fmt=fmt)
     plt.close(fig)
 
@@ -210,10 +265,19 @@ def render_strip(
     rows = math.ceil(frames / cols)
     fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.8 * rows), squeeze=False)
     for ax, th in zip(axes.flat, [*angles, None], strict=False):
-        draw_frame(ax, result, design, frame_at(scene, th), dims=False, scene=scene)
+        frame = frame_at(scene, th)
+        draw_frame(
+            ax,
+            result,
+            design,
+            frame,
+            dims=False,
+            scene=scene,
+            title=f"θ = {frame.theta_deg:.4g}° · {frame.phase}",
+        )
     for ax in list(axes.flat)[frames:]:
         ax.axis("off")
-    fig.suptitle(_title(result, design, None), fontsize=10)
+    fig.suptitle(_title(result, design, None, when=f"the motion in {frames} pictures"), fontsize=10)
     fig.tight_layout()
     _save(fig, os.fspath(path), dpi=130)
     plt.close(fig)
@@ -253,9 +317,12 @@ def _check(result: DesignResult, design: int) -> None:
         )
 
 
-def _title(result: DesignResult, k: int, theta_deg: float | None) -> str:
+def _title(
+    result: DesignResult, k: int, theta_deg: float | None, *, when: str | None = None
+) -> str:
     d = result.designs[k]
-    when = "final grasp" if theta_deg is None else f"θ = {theta_deg:g}°"
+    if when is None:
+        when = "final grasp" if theta_deg is None else f"θ = {theta_deg:g}°"
     return (
         f"design {k + 1}: contact {d.objective:.4g}, closure margin {d.closure.margin:.3g}, "
         f"A′ e_{d.pair[0]} z {d.z_ap:.4g}, A e_{d.pair[1]} z {d.z_a:.4g} ± "
