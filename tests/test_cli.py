@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -216,22 +217,39 @@ def test_the_schedule_choices_are_the_named_schedules():
 
 
 @pytest.mark.slow
-def test_simulate_names_the_design_labels_the_corners_and_exits_1_when_one_fails(capsys):
+def test_simulate_names_the_design_labels_the_corners_and_exits_1_when_one_fails(
+    capsys, monkeypatch
+):
     """The simulation is the gate: `jawopt simulate` says which instance and design it ran,
     labels each friction corner, and exits 1 when any corner fails. The 1×2 rectangle's
     best design is certified only above its table range and passes at the friction it
-    needs; the pentagon house's design with the pushing tip on the pivot vertex
-    (min_clearance 0) fails there."""
+    needs. No bundled design fails any more (the pentagon house's with the pushing tip on
+    the pivot vertex did, until the drive went on past θ_f), so for the exit status the
+    simulation's verdict at one corner is replaced by a failure: the command must say so
+    and exit 1 (what the simulation itself judges is tests/test_simulate.py's business)."""
+    import jawopt.simulate as sim
+
     status = main(["simulate", str(ROOT / "instances" / "rectangle-1x2.json")])
     out = capsys.readouterr().out
     assert out.startswith("rectangle-1x2, design 1 of ")
     assert "run at the table friction it needs" in out and "table needed, jaw" in out
     assert status == 0 and "FAIL" not in out
-    status = main(
-        ["simulate", str(ROOT / "instances" / "pentagon-house.json"), "--min-clearance", "0"]
-    )
+    real = sim.simulate_design
+    top = jawopt.load_instance(ROOT / "instances" / "hexagon-regular.json").friction.mu_t_max
+
+    def failing_at_the_top(result, k=0, *, mu_s, mu_t, options=None):
+        run = real(result, k, mu_s=mu_s, mu_t=mu_t, options=options or sim.SimulationOptions())
+        if mu_t == top:
+            return dataclasses.replace(run, passed=False, reason="made to fail by the test")
+        return run
+
+    monkeypatch.setattr(sim, "simulate_design", failing_at_the_top)
+    status = main(["simulate", str(ROOT / "instances" / "hexagon-regular.json")])
     out = capsys.readouterr().out
-    assert out.startswith("pentagon-house, design 1 of 1") and "FAIL" in out
+    assert out.startswith("hexagon-regular, design 1 of 5")
+    for corner in ("table low, jaw min", "table low, jaw max", "table max, jaw max"):
+        assert corner in out
+    assert "FAIL" in out and "made to fail by the test" in out and "pass" in out
     assert status == 1
 
 

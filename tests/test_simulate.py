@@ -167,3 +167,64 @@ def test_the_lean_passes_at_its_certified_table_friction_and_fails_below_it(hexa
     assert ok.passed, ok.reason
     slips = simulate_design(result, mu_s=0.5 * d.lean_friction, mu_t=mu_t)
     assert not slips.passed and "overshot θ_d" in slips.reason
+
+
+@pytest.fixture(scope="module")
+def house():
+    return load_instance(ROOT / "instances" / "pentagon-house.json")
+
+
+def test_the_drive_goes_on_past_theta_f_so_a_tip_off_its_height_still_tips_the_part(house):
+    """The pentagon house's design falls from θ_f = 42.4°, only 0.2° past θ_t = 42.2°: with
+    the jaws stopped at θ_f's separation, its toppling tip made 0.07 higher (its stated
+    tolerance) leaves the part resting on {P, A′} short of θ_t, and the final closing
+    pushes it on with a turn back. The default drive goes on 1° past θ_f (Drive's
+    overtravel), and the same error passes."""
+    from jawopt.design.schedule import DEFAULT_SCHEDULE
+    from jawopt.simulate import perturbations
+
+    def run(schedule):
+        result = design_jaws(house, top=1, schedule=schedule)
+        d = result.designs[0]
+        tip_up = perturbations(result)[0]
+        assert tip_up.tip_dz == pytest.approx(d.tolerance) and d.tolerance > 0
+        options = SimulationOptions(perturbation=tip_up)
+        return d, simulate_design(result, mu_s=d.table_friction_needed, mu_t=0.176, options=options)
+
+    d, on = run(DEFAULT_SCHEDULE)
+    assert d.motion.theta_stop == pytest.approx(d.theta_end + math.radians(1.0))
+    assert on.passed, on.reason
+    d0, stopped = run(DEFAULT_SCHEDULE.override(overtravel_deg=0.0))
+    assert d0.motion.theta_stop == d0.theta_end
+    assert not stopped.passed and "turned back" in stopped.reason
+
+
+def test_the_jaws_close_until_they_grip():
+    """A gripper grips with a force: the regular pentagon's fifth design holds its part
+    with one short right module on a sloped face; with the right jaw mounted 0.1 (0.5 %)
+    higher that face stands off the part, and jaws that stop at the design's separation
+    never press it ("do not both hold"). Closing on until both touch (Close's and Hold's
+    ``reach``) holds the part at θ_d."""
+    from jawopt.design.schedule import DEFAULT_SCHEDULE
+    from jawopt.simulate import perturbations
+
+    inst = load_instance(ROOT / "instances" / "pentagon-regular.json")
+
+    def run(schedule):
+        result = design_jaws(inst, top=5, schedule=schedule)
+        d = result.designs[4]
+        higher = next(
+            e
+            for e in perturbations(result, 4)
+            if e.label.startswith("right jaw") and "higher" in e.label
+        )
+        options = SimulationOptions(perturbation=higher)
+        return simulate_design(
+            result, 4, mu_s=d.table_range[0], mu_t=inst.friction.mu_t_max, options=options
+        )
+
+    gripping = run(DEFAULT_SCHEDULE)
+    assert gripping.passed, gripping.reason
+    assert abs(gripping.final_angle_deg - 54.0) < 2.0
+    stopping = run(DEFAULT_SCHEDULE.override(reach=0.0))
+    assert not stopping.passed and "do not both hold" in stopping.reason

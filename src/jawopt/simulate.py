@@ -158,7 +158,7 @@ def simulate_design(
     speed = options.speed if options.speed is not None else schedule.speed * size
     g = options.gravity if options.gravity is not None else 50.0 * size
     target = math.degrees(result.report.theta_d)
-    view = _View(scene, speed, size, d.theta_end)
+    view = _View(scene, speed, size, d.motion.theta_stop)
 
     space = pymunk.Space()
     space.gravity = (0.0, -g)
@@ -249,6 +249,7 @@ def simulate_design(
         step += 1
         theta = math.degrees(body.angle)
         who, deepest = contacts()
+        view.touching = frozenset(who)
         penetration = max(penetration, deepest)
         stages = phases[current].sim_stages
         while stage + 1 < len(stages) and stages[stage + 1][1] in who:  # a stage begins
@@ -306,10 +307,11 @@ _FRAMES = 400  # the scene's motion frames the simulation reads the design's sep
 class _View:
     """What the schedule's phases see of a running simulation (schedule.SimView)."""
 
-    def __init__(self, scene: DesignScene, speed: float, size: float, theta_end: float):
+    def __init__(self, scene: DesignScene, speed: float, size: float, theta_stop: float):
         self.t = self.since = 0.0
         self.separation = math.inf
-        self.speed, self.size, self.theta_end = speed, size, theta_end
+        self.touching: frozenset[str] = frozenset()
+        self.speed, self.size, self.theta_stop = speed, size, theta_stop
         self.final_separation = scene.right.final - scene.left.final
         self._motion = scene.motion_frames
         self._at: dict[float, float] = {}

@@ -43,7 +43,8 @@ def test_left_jaw_is_world_fixed_during_the_fall():
     left jaw's world position x_left + Δx_P is constant (a check of K2 with the jaws at
     rest and of the integration)."""
     m = jaw_motion(SQUARE, 3, 1, 0.05, 0.9, math.radians(46.46), math.radians(60))
-    k = int(np.searchsorted(m.thetas, m.theta_end))
+    k = int(np.searchsorted(m.thetas, m.theta_stop))  # the drive goes on to θ_stop > θ_f
+    assert m.theta_stop > m.theta_end
     world = (m.x_left + m.slide)[k:]
     assert np.ptp(world) < 1e-5
     assert np.all(np.diff(m.slide[k:]) >= 0)  # P slides right

@@ -76,7 +76,10 @@ def test_motion_spans_follow_the_schedule():
     assert m.schedule is DEFAULT_SCHEDULE
     (d0, d1), (f0, f1), close, hold = m.spans
     assert d0 == 0 and d1 == f0 and f1 == len(m.thetas) and close == hold == (f1, f1)
-    assert np.all(m.thetas[:d1] <= m.theta_end) and np.all(m.thetas[f0:] > m.theta_end)
+    # a fall follows, so the drive goes on 1° past θ_f (the default overtravel) to θ_stop
+    assert m.theta_stop == pytest.approx(math.radians(46.46 + 1.0), abs=1e-12)
+    assert np.all(m.thetas[:d1] <= m.theta_stop) and np.all(m.thetas[f0:] > m.theta_stop)
+    assert m.thetas[d1 - 1] == pytest.approx(m.theta_stop, abs=1e-12)
     assert np.all(m.slide[:d1] == 0) and np.all(np.diff(m.slide[f0:]) >= 0)
     same = jaw_motion(
         SQUARE, 3, 1, 0.05, 0.9, math.radians(46.46), math.radians(60), schedule=DEFAULT_SCHEDULE

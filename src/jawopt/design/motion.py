@@ -7,7 +7,9 @@ schedule's (:mod:`jawopt.design.schedule`); under the default one:
 
 * Pushing and driven toppling (0 <= θ <= θ_end): both tips touch their edges, so
   X_L(θ) = x_A′(θ) and X_R(θ) = x_A(θ) — the points of e_i and e_j at the tips' heights.
-* Fall (θ_f < θ <= θ_d): both jaws dwell while P slides right by Δx_P(θ) = ∫ k_A′ dθ
+* When a fall follows, the drive goes on past θ_f by the schedule's overtravel (1°, at most
+  half the way to θ_d), the tips still on their edges' lines, to θ_stop.
+* Fall (θ_stop < θ <= θ_d): both jaws dwell while P slides right by Δx_P(θ) = ∫ k_A′ dθ
   (K2 with the jaws at rest, A′ maintained).  L stays on A′; R, at rest in the world,
   moves left in the pivot frame by Δx_P.
 * Final closing at θ_d: R closes from X_R(θ_d) to its flush position (see
@@ -45,10 +47,12 @@ class JawMotion:
     x_left : (T,) float, X_L(θ)
     x_right : (T,) float, X_R(θ)
     theta_end : float, end of the driven phase (min(θ_f, θ_d))
-    slide : (T,) float, Δx_P(θ) (0 before θ_end)
+    slide : (T,) float, Δx_P(θ) (0 before θ_stop)
     schedule : ClosingSchedule, the schedule the motion follows
     spans : tuple of (lo, hi) per phase of the schedule, the samples ``lo:hi`` it covers
         (empty for a phase that turns the part through no angle)
+    theta_stop : float, where the driven phase ends and the jaws stop: θ_end, or past it
+        by the schedule's overtravel when a fall follows (:class:`~jawopt.design.schedule.Drive`)
     """
 
     thetas: NDArray[np.float64]
@@ -58,6 +62,7 @@ class JawMotion:
     slide: NDArray[np.float64]
     schedule: ClosingSchedule = DEFAULT_SCHEDULE
     spans: tuple[tuple[int, int], ...] = ()
+    theta_stop: float = math.nan
 
 
 def jaw_motion(
@@ -82,12 +87,16 @@ def jaw_motion(
     vertex sweeping across a face just before θ_d hid 1e-6.
     """
     samples: dict[int, NDArray[np.float64]] = {}  # phase index -> its samples
+    after: float | None = None
+    stop: float | None = None  # where the first phase that turns the part ends
     for p, phase in enumerate(schedule.phases):
-        interval = phase.theta_interval(theta_end, theta_d)
+        interval = phase.theta_interval(theta_end, theta_d, after)
         if interval is not None:
             lo, hi = interval
             grid = np.linspace(lo, hi, max(2, math.ceil((hi - lo) / step) + 1))
             samples[p] = grid[1:] if samples else grid  # lo ended the phase before
+            after = hi
+            stop = hi if stop is None else stop
     if not samples:
         raise ValueError("the schedule has no phase that turns the part")
     # the part closes onto the flush faces as θ -> θ_d: sample ever closer to θ_d so that a
@@ -132,6 +141,7 @@ def jaw_motion(
         np.concatenate([t.slide for t in tracks]),
         schedule,
         tuple(spans),
+        float(theta_end if stop is None else stop),
     )
 
 

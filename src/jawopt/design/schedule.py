@@ -19,13 +19,16 @@ The default schedule, :data:`DEFAULT_SCHEDULE` (close, dwell, close, hold):
    topple the part up to θ_end, each on its edge.  The simulation starts the jaws clear of
    the part and closes both at the closing speed until their separation is the design's at
    θ_end (stages "approach", "push" when the left jaw touches, "topple" when the right does).
-2. :class:`Dwell` — the fall: both jaws rest while gravity carries the part from θ_end to
+   When a fall follows, they drive on past θ_f by ``overtravel_deg`` (1°, at most half the
+   way to θ_d), so that a tip a little off its height still carries the part past θ_f.
+2. :class:`Dwell` — the fall: both jaws rest while gravity carries the part from there to
    θ_d onto the left jaw (L stays on A′, P slides by ∫ k_A′ dθ, R — at rest in the world —
    moves left in the pivot frame by as much); the simulation dwells ``dwell`` seconds.
 3. :class:`Close` — the final closing at θ_d: R closes onto its flush position.  The
    simulation closes both jaws to the final grasp's separation less ``squeeze`` of the
-   part's size, so that they press ("close").
-4. :class:`Hold` — the simulation holds ``seconds`` before it judges ("hold").
+   part's size, so that they press ("close"), and on (up to ``reach``) until both touch.
+4. :class:`Hold` — the simulation holds ``seconds`` before it judges ("hold"), closing on
+   while a jaw does not touch (a gripper holds with a force).
 
 A new schedule — say, the right jaw keeps closing during the fall — is one new phase class
 here (its θ interval and jaw tracks, its frames, its control) and one new
@@ -170,8 +173,10 @@ class SimView(Protocol):
     """What a phase sees of a running simulation (:mod:`jawopt.simulate` provides it).
 
     Attributes: ``t`` (now, s), ``since`` (when this phase began, s), ``separation``
-    (x_R − x_L now), ``speed`` (the closing speed, instance units per s), ``size`` (the
-    part's size), ``theta_end`` (radians), ``final_separation`` (the design's x_R − x_L in
+    (x_R − x_L now), ``touching`` (who touches the part now: "left", "right", "table"),
+    ``speed`` (the closing speed, instance units per s), ``size`` (the
+    part's size), ``theta_stop`` (radians: where the motion's driven phase ends,
+    :attr:`JawMotion.theta_stop`), ``final_separation`` (the design's x_R − x_L in
     the final grasp); ``separation_at(θ)`` is the design's separation at the motion frame
     nearest θ (radians), ``first_frame()`` the jaws' design positions at θ = 0.
     """
@@ -179,9 +184,10 @@ class SimView(Protocol):
     t: float
     since: float
     separation: float
+    touching: frozenset[str]
     speed: float
     size: float
-    theta_end: float
+    theta_stop: float
     final_separation: float
 
     def separation_at(self, theta: float) -> float: ...
@@ -203,9 +209,12 @@ class SchedulePhase:
     first begins with the phase (its jaw None); each later one when ``jaw`` ("left" or
     "right") first touches the part."""
 
-    def theta_interval(self, theta_end: float, theta_d: float) -> tuple[float, float] | None:
+    def theta_interval(
+        self, theta_end: float, theta_d: float, after: float | None = None
+    ) -> tuple[float, float] | None:
         """The angles (lo, hi) the part turns through in this phase (radians), or None when
-        the phase happens at one angle.  A phase after another starts at lo, exclusive."""
+        the phase happens at one angle; ``after`` is where the phase before that turned the
+        part ended (None for the first).  A phase after another starts at lo, exclusive."""
         return None
 
     def track(self, view: TrackView) -> Track:
@@ -231,8 +240,20 @@ class Drive(SchedulePhase):
     """The approach at θ = 0, the push and the driven toppling up to θ_end: both tips on
     their edges (X_L(θ) = x_A′(θ), X_R(θ) = x_A(θ)).
 
+    When a fall follows (θ_d > θ_end = θ_f), the jaws drive on past θ_f by
+    ``overtravel_deg`` (at most half the way to θ_d): at θ_f itself the part is on the
+    knife edge of its rest window on {P, A′} (docs/model.md §3.2), and a toppling tip made
+    or mounted a little off its height leaves the part resting short of θ_f when the jaws
+    stop at θ_f's separation (the simulation: the pentagon house stopped 0.1° short of θ_t
+    with the tip 0.07 off). Past θ_f the part falls ahead of the tip, so the drive on needs
+    no force from it; the tracks X_R = x_A(θ) up to the stop are the most closed the right
+    jaw can be while the part is at θ (the tip cannot be inside e_j's line), and the fall
+    then starts from the stop with the jaws at rest, so the modules clear the jaw that comes
+    on (docs/model.md §3.3).
+
     Attributes
     ----------
+    overtravel_deg : float, how far past θ_f the jaws drive when a fall follows (degrees)
     approach_distance : float, how far out (in part sizes) the animation's jaws start
     approach_frames : int, the animation's frames of the approach
     start_gaps : (left, right) float, where the simulation's jaws start: this far (in part
@@ -240,13 +261,26 @@ class Drive(SchedulePhase):
         touches first (the pushing phase)
     """
 
+    overtravel_deg: float = 1.0
     approach_distance: float = 1.0
     approach_frames: int = 12
     start_gaps: tuple[float, float] = (0.1, 0.2)
 
     sim_stages = (("approach", None), ("push", "left"), ("topple", "right"))
 
-    def theta_interval(self, theta_end: float, theta_d: float) -> tuple[float, float] | None:
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.overtravel_deg) and self.overtravel_deg >= 0):
+            raise InvalidArgumentError(
+                f"overtravel_deg: expected an angle >= 0 (degrees), got {self.overtravel_deg!r}",
+                field="overtravel_deg",
+            )
+
+    def theta_interval(
+        self, theta_end: float, theta_d: float, after: float | None = None
+    ) -> tuple[float, float] | None:
+        if theta_d > theta_end + 1e-12:  # a fall follows: drive on past θ_f
+            on = min(math.radians(self.overtravel_deg), 0.5 * (theta_d - theta_end))
+            return (0.0, theta_end + on)
         return (0.0, theta_end)
 
     def track(self, view: TrackView) -> Track:
@@ -263,8 +297,8 @@ class Drive(SchedulePhase):
         return out + view.motion_frames("topple")
 
     def control(self, view: SimView) -> Closing | None:
-        # close until the separation is the design's where the toppling tip lets go
-        if view.separation > view.separation_at(view.theta_end):
+        # close until the separation is the design's where the drive ends (θ_f and on)
+        if view.separation > view.separation_at(view.theta_stop):
             return (view.speed, view.speed)
         return None
 
@@ -289,8 +323,11 @@ class Dwell(SchedulePhase):
 
     sim_stages = (("dwell", None),)
 
-    def theta_interval(self, theta_end: float, theta_d: float) -> tuple[float, float] | None:
-        return (theta_end, theta_d) if theta_d > theta_end + 1e-12 else None
+    def theta_interval(
+        self, theta_end: float, theta_d: float, after: float | None = None
+    ) -> tuple[float, float] | None:
+        lo = theta_end if after is None else after
+        return (lo, theta_d) if theta_d > lo + 1e-12 else None
 
     def track(self, view: TrackView) -> Track:
         start = view.start
@@ -348,10 +385,16 @@ class Close(SchedulePhase):
     frames : int, the animation's steps of the closing (its first is the motion's last)
     squeeze : float, how far past the design's separation the simulation closes, as a
         fraction of the part's size (the jaws must press to hold)
+    reach : float, how much further (a fraction of the part's size) the simulation's jaws
+        close while one of them does not touch the part yet: a gripper closes until it
+        grips, so a jaw mounted or made a little off still meets the part (with the
+        closing stopped at the design's separation alone, a right jaw mounted 0.5 % of the
+        size higher stopped short of a sloped face it should press)
     """
 
     frames: int = 12
     squeeze: float = 0.002
+    reach: float = 0.02
 
     sim_stages = (("close", None),)
 
@@ -364,26 +407,43 @@ class Close(SchedulePhase):
         ]
 
     def control(self, view: SimView) -> Closing | None:
-        if view.separation > view.final_separation - self.squeeze * view.size:
+        target = view.final_separation - self.squeeze * view.size
+        if view.separation > target:
+            return (view.speed, view.speed)
+        # a gripper grips with a force, not at a separation: a jaw that has not met the
+        # part yet (one made or mounted a little off) closes on, up to ``reach``
+        if not {"left", "right"} <= view.touching and view.separation > target - (
+            self.reach * view.size
+        ):
             return (view.speed, view.speed)
         return None
 
 
 @dataclass(frozen=True)
 class Hold(SchedulePhase):
-    """The jaws hold still before the simulation judges the grasp.
+    """The jaws hold before the simulation judges the grasp: still, as long as both touch
+    the part; a gripper holds with a force, so while one does not, both close on (at most
+    ``reach`` of the part's size past the design's separation, as in :class:`Close`).
 
     Attributes
     ----------
     seconds : float
+    reach : float, a fraction of the part's size
     """
 
     seconds: float = 1.0
+    reach: float = 0.02
 
     sim_stages = (("hold", None),)
 
     def control(self, view: SimView) -> Closing | None:
-        return (0.0, 0.0) if view.t < view.since + self.seconds else None
+        if view.t >= view.since + self.seconds:
+            return None
+        if not {"left", "right"} <= view.touching and view.separation > (
+            view.final_separation - self.reach * view.size
+        ):
+            return (view.speed, view.speed)
+        return (0.0, 0.0)
 
 
 # ---------- the schedule ----------

@@ -141,16 +141,25 @@ class JawCache:
 
 
 def _free_fall(part: Part, motion: JawMotion) -> JawMotion | None:
-    """The motion with the right jaw where it stands, in the pivot frame, when the part
-    falls from θ_end with its centre of mass keeping its x (P sliding under it: a part that
-    leaves A′ on a slippery table), instead of A′ kept on e_i; None without a fall."""
+    """The motion with the right jaw where it can be, in the pivot frame, when the part
+    leaves A′ on a slippery table and falls with its centre of mass keeping its x (P
+    sliding under it), instead of A′ kept on e_i; None without a fall.
+
+    Such a part can leave the toppling tip as soon as θ_end (θ_f), while the jaws still
+    drive on to the motion's stop (the schedule's overtravel): from θ_end on, the right
+    jaw is taken at the closest it comes, as if the whole closing left to the stop
+    (``x_right(θ_end) − x_right(θ_stop)`` of separation, the left jaw's share included)
+    were its own, at rest in the world against the falling part's fixed COM."""
     after = motion.thetas > motion.theta_end + 1e-12
     if not after.any():
         return None
     start = int(np.flatnonzero(after)[0]) - 1
+    stop = int(np.searchsorted(motion.thetas, motion.theta_stop + 1e-12)) - 1
+    sep = motion.x_right - motion.x_left
+    closing = max(0.0, float(sep[start] - sep[stop]))
     com_x = rotate_many(np.asarray(part.com, dtype=float), motion.thetas)[:, 0]
     x_right = motion.x_right.copy()
-    x_right[after] = motion.x_right[start] + (com_x[after] - com_x[start])
+    x_right[after] = motion.x_right[start] - closing + (com_x[after] - com_x[start])
     return dataclasses.replace(motion, x_right=x_right)
 
 
