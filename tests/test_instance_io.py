@@ -196,7 +196,6 @@ def test_instance_constructor_validates():
     assert inst.placed.vertices[0].tolist() == [0, 0]
 
 
-
 def test_version_1_files_load_with_the_table_friction_from_zero():
     """Format version 2 adds friction.table_min (the table's range [table_min, table_max]);
     a version-1 document still loads and means table_min = 0, the paper's problem; saving

@@ -350,7 +350,9 @@ def test_the_stated_tolerance_is_what_the_tip_module_can_be_moved_in_the_grasp()
     result = design_jaws(inst, top=1)
     d, report = result.designs[0], result.report
     span = min(d.z_a - d.z_a_tolerance[0], d.z_a_tolerance[1] - d.z_a)
-    assert d.tip_module == "dedicated" and span > 9.0
+    # the feasible span is far wider than what the module may move (3.6 since the right
+    # jaw clears the free fall from θ_f with the drive's overtravel; 9.5 before)
+    assert d.tip_module == "dedicated" and span > 30 * d.tolerance
     assert d.tolerance == d.tip_shift_tolerance == pytest.approx(0.103, abs=1e-3)
     assert any("runs into the part in the final grasp" in n for n in d.notes)
     tip = next(m for m in d.right if m.is_tip)

@@ -87,9 +87,6 @@ def test_motion_spans_follow_the_schedule():
     assert np.array_equal(same.x_right, m.x_right) and np.array_equal(same.thetas, m.thetas)
 
 
-
-
-
 @pytest.fixture(scope="module")
 def hexagon():
     inst = load_instance(ROOT / "instances" / "hexagon-regular.json")

@@ -16,7 +16,7 @@ import functools
 import heapq
 import math
 from collections.abc import Callable
-from typing import TYPE_CHECKING, NamedTuple, TypeVar
+from typing import TYPE_CHECKING, Any, NamedTuple, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -271,14 +271,39 @@ class _Finisher:
 
 
 def _notes(st: TipSetup) -> tuple[str, ...]:
-    """Cautions about every design of a tip choice, in words."""
+    """Cautions about every design of a tip choice, and what it does that a reader of the
+    tips' edges would not expect, in words."""
+    notes = []
     if st.sample.z_ap <= 1e-9 * st.report.part.scale:
-        return (
+        notes.append(
             "the pushing tip sits on the pivot vertex (z_A′ = 0, allowed by ε = 0): the "
             "rigid-body simulation finds such vertex-on-vertex pushes fragile; a clearance "
-            "ε > 0 keeps the tip on the edge",
+            "ε > 0 keeps the tip on the edge"
         )
-    return ()
+    if st.sample.handover:
+        notes.append(handover_words(st.report, st.pair.j, st.sample.theta_end, st.z_a))
+    return tuple(notes)
+
+
+def handover_words(report: Any, j: int, theta_end: float, z_a: float) -> str:
+    """The toppling tip's contact sequence in words ("A on e_1 to 23.4°, then on e_0 to
+    θ_end = 41.2°"), for a tip that hands over along the right chain."""
+    from jawopt.design.motion import chain_edges
+
+    thetas = np.linspace(0.0, theta_end, 2001)
+    edges = chain_edges(report.part, j, thetas, z_a)
+    runs: list[tuple[int, float]] = []  # (edge, where it ends)
+    for th, e in zip(thetas, edges, strict=True):
+        if runs and runs[-1][0] == e:
+            runs[-1] = (e, float(th))
+        else:
+            runs.append((e, float(th)))
+    parts = [f"on e_{report.label(e)} to {math.degrees(end):.1f}°" for e, end in runs[:-1]]
+    parts.append(f"on e_{report.label(runs[-1][0])} to θ_end = {math.degrees(theta_end):.1f}°")
+    return (
+        "the toppling tip hands over across a vertex as the part turns (no height stays on "
+        "e_j alone): A " + ", then ".join(parts)
+    )
 
 
 def may_lean(design: Design, theta_t: float, theta_d: float) -> bool:

@@ -76,8 +76,12 @@ def jaw_motion(
     step: float = math.radians(0.1),
     *,
     schedule: ClosingSchedule = DEFAULT_SCHEDULE,
+    handover: bool = False,
 ) -> JawMotion:
     """Sample the jaws' motion for tips at heights z_A′ on e_i and z_A on e_j.
+
+    With ``handover`` the right tip follows the part's right side at its height — on e_j,
+    then across a vertex on the next edge (:func:`chain_track`) — instead of e_j's line.
 
     Each phase of ``schedule`` that turns the part is sampled over its θ interval at about
     ``step`` and says where the jaws are (:meth:`SchedulePhase.track`).  The default step
@@ -111,6 +115,8 @@ def jaw_motion(
     def right_on_edge(
         angles: NDArray[np.float64],
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        if handover:
+            return chain_track(part, j, angles, z_a)
         return _tip_track(part, j, angles, z_a)
 
     tracks: list[Track] = []
@@ -142,6 +148,49 @@ def jaw_motion(
         schedule,
         tuple(spans),
         float(theta_end if stop is None else stop),
+    )
+
+
+def chain_track(
+    part: Part, j: int, thetas: NDArray[np.float64], z: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """x of the part's rightmost point at height z, and K2's k there, at each θ: where a
+    tip at that height on the right jaw touches the part (on e_j, then on whichever edge
+    of the right side spans the height).  Where no edge facing the right jaw spans it (the
+    part turned away from the tip), e_j's line, as :func:`_tip_track`."""
+    x, k, _ = _chain(part, j, thetas, z)
+    return x, k
+
+
+def chain_edges(part: Part, j: int, thetas: NDArray[np.float64], z: float) -> list[int]:
+    """The edge a tip at height z on the right jaw touches at each θ (:func:`chain_track`;
+    e_j where none spans the height)."""
+    return [int(e) for e in _chain(part, j, thetas, z)[2]]
+
+
+def _chain(
+    part: Part, j: int, thetas: NDArray[np.float64], z: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.intp]]:
+    th = np.asarray(thetas, dtype=float)
+    x_j, k_j = _tip_track(part, j, th, z)
+    verts = rotate_many(part.vertices, th)  # (T, n, 2)
+    normals = rotate_many(part.inward_normals, th)  # (T, n, 2)
+    a, b = verts, np.roll(verts, -1, axis=1)
+    za, zb = a[..., 1], b[..., 1]
+    lo, hi = np.minimum(za, zb), np.maximum(za, zb)
+    facing = normals[..., 0] < -1e-9
+    spans = facing & (lo <= z) & (z <= hi) & (hi - lo > 1e-12)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = a[..., 0] + (z - za) / (zb - za) * (b[..., 0] - a[..., 0])
+        kk = z - x * normals[..., 1] / normals[..., 0]
+    x = np.where(spans, x, -np.inf)
+    best = np.argmax(x, axis=1)
+    rows = np.arange(len(th))
+    found = np.isfinite(x[rows, best])
+    return (
+        np.where(found, x[rows, best], x_j),
+        np.where(found, kk[rows, best], k_j),
+        np.where(found, best, j),
     )
 
 

@@ -98,7 +98,7 @@ class JawCache:
     def motion(self, pair: PairFeasibility, sample: HeightSample, z_a: float) -> JawMotion:
         """:func:`jaw_motion` of a tip choice (a z_A′ sample's left jaw and its first tip
         choice ask for the same one; 708 asks on 16 generated 10-gons, 475 distinct)."""
-        key = (pair.i, pair.j, sample.z_ap, z_a, sample.theta_end)
+        key = (pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, sample.handover)
         if key not in self._motions:
             self._motions[key] = jaw_motion(
                 self.part,
@@ -109,6 +109,7 @@ class JawCache:
                 sample.theta_end,
                 self.theta_d,
                 schedule=self.schedule,
+                handover=sample.handover,
             )
         return self._motions[key]
 

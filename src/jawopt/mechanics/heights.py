@@ -40,6 +40,9 @@ class FeasibilityOptions:
         the table the rear support v_1 must carry at least this share of its weight
         (default 0.1), so that the push stays away from premature rolling (at 0 the part
         may slide with v_1 about to lift: the paper's condition, without margin)
+    handover : bool, let the toppling tip hand over from e_j across a vertex to the next
+        edge of the right chain when no height stays on e_j alone (default True;
+        docs/model.md §3.2, "Hand-over")
     """
 
     theta_step: float = math.radians(2.0)
@@ -49,6 +52,7 @@ class FeasibilityOptions:
     refine: bool = True
     backend: str = "closed-form"
     push_rear_share: float = 0.1
+    handover: bool = True
 
     def __post_init__(self) -> None:
         if not isinstance(self.backend, str) or self.backend not in BACKENDS:
@@ -92,6 +96,8 @@ class HeightSample:
     theta_f : float, end of the driven phase (max over the friction corners)
     theta_end : float, min(θ_f, θ_d)
     reason : Reason or None, why ``z_a`` is empty (None when it is not)
+    handover : bool, the heights ``z_a`` hand over from e_j to the next edges of the right
+        chain as the part turns (no height stays on e_j alone)
     """
 
     z_ap: float
@@ -99,6 +105,7 @@ class HeightSample:
     theta_f: float
     theta_end: float
     reason: Reason | None = None
+    handover: bool = False
 
 
 @dataclass(frozen=True)

@@ -42,8 +42,9 @@ from typing import Any, ClassVar, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from jawopt.geometry.transforms import rotation_matrix
 from jawopt.mechanics.backends import BACKENDS
-from jawopt.mechanics.contacts import edge_at
+from jawopt.mechanics.contacts import edge_at, right_chain
 from jawopt.mechanics.functions import TipPair
 from jawopt.mechanics.height_sets import edge_states, feasible_sets, refine, tip_setups
 from jawopt.mechanics.heights import FeasibilityOptions, HeightSample, PairFeasibility
@@ -107,6 +108,147 @@ class AnalysisProblem:
         )
         object.__setattr__(self, "feasible_many", many)
 
+    @functools.cached_property
+    def handover_many(self) -> Handover:
+        """The feasible sets of a toppling tip that hands over along the right chain
+        (:class:`Handover`), built when first asked for."""
+        return Handover(self)
+
+
+class Handover:
+    """The toppling tip's feasible heights when it may hand over from e_j to the next
+    edges of the right chain (docs/model.md §3.2, "Hand-over").
+
+    A tip at a fixed height z on the horizontally moving right jaw touches the part at its
+    rightmost point at that height; as the part turns, that point moves along e_j to a
+    vertex and on to the next edge.  At each angle the set is the union, over the edges
+    facing the right jaw then, of their feasible sets (each the tip-on-edge conditions at
+    that edge, ε from its vertices, as for e_j), with the 2ε band around a vertex between
+    two such edges added when both edges' sets reach it (the transit: the conditions hold
+    on either side of the vertex).  At θ = 0 only e_j counts (a height on another edge
+    there is that edge's own pair).  The lifting support edge is part of the chain (a tip
+    that slides past the lower vertex of e_j ends up under it, pushing it up), but its
+    rolling set does not grow with μ_s as the other edges' do (docs/model.md §4.3), so
+    there it is intersected over μ_s,min, the middle of the table range and μ_s,max (the
+    wedge and pinch sets only grow with friction: μ_s,max as everywhere).
+
+    Called like ``AnalysisProblem.feasible_many``: (thetas, zs, which, groups, until) ->
+    one (Intervals, Reason or None) per entry, ``which`` indexing ``pb.tips``.
+    """
+
+    def __init__(self, pb: AnalysisProblem) -> None:
+        part = pb.part
+        self.pb = pb
+        support = {
+            k
+            for k in range(part.n)
+            if abs(part.vertices[k][1]) <= 1e-9 * part.scale
+            and abs(part.vertices[(k + 1) % part.n][1]) <= 1e-9 * part.scale
+        }
+        lefts = sorted({i for i, _ in pb.tips})
+        self.support = support
+        self.tips = tuple((i, k) for i in lefts for k in range(part.n) if k != i)
+        self.index = {t: q for q, t in enumerate(self.tips)}
+
+        def at(mu_s: float, tips: tuple[tuple[int, int], ...]) -> Callable[..., Any]:
+            return functools.partial(
+                feasible_sets,
+                part,
+                tips,
+                pb.epsilon,
+                mu_s,
+                pb.mus,
+                pb.options,
+                setups=tip_setups(part, tips, mu_s, pb.mus),
+            )
+
+        self.many = at(pb.mu_s_max, self.tips)
+        lows = sorted({pb.mu_s_min, 0.5 * (pb.mu_s_min + pb.mu_s_max)} - {pb.mu_s_max})
+        self.low_many = [at(mu, self.tips) for mu in lows] if support else []
+
+    def chain(self, i: int, j: int, theta: float) -> list[int]:
+        """The edges the tip of pair (e_i, e_j) may touch at θ: e_j alone at θ = 0, then
+        every edge facing the right jaw but e_i and the support edge."""
+        if theta <= 0.0:
+            return [j]
+        return [k for k in right_chain(self.pb.part, theta) if (i, k) in self.index]
+
+    def __call__(
+        self,
+        thetas: Any,
+        zs: Any,
+        which: Any,
+        groups: Any = None,
+        until: NDArray[np.float64] | None = None,
+    ) -> list[tuple[Intervals, Reason | None]]:
+        pb = self.pb
+        part, eps = pb.part, pb.epsilon
+        thetas = np.asarray(thetas, dtype=float)
+        zs = np.asarray(zs, dtype=float)
+        owner, ext_t, ext_z, ext_q, rows = [], [], [], [], []
+        chains = []
+        for e, (th, z, q) in enumerate(zip(thetas, zs, which, strict=True)):
+            i, j = pb.tips[int(q)]
+            ks = self.chain(i, j, float(th))
+            chains.append(ks)
+            for k in ks:
+                owner.append(e)
+                ext_t.append(th)
+                ext_z.append(z)
+                ext_q.append(self.index[(i, k)])
+                rows.append(e)
+        out: list[tuple[Intervals, Reason | None]] = []
+        if not owner:
+            return [(Intervals(), None) for _ in thetas]
+        flat = self.many(
+            np.asarray(ext_t),
+            np.asarray(ext_z),
+            np.asarray(ext_q, dtype=np.intp),
+            None,
+            until=None if until is None else np.asarray(until)[np.asarray(rows)],
+        )
+        on_support = [n for n, q in enumerate(ext_q) if self.tips[q][1] in self.support]
+        if on_support and self.low_many:
+            flat = list(flat)
+            sel = np.asarray(on_support)
+            for low in self.low_many:
+                more = low(
+                    np.asarray(ext_t)[sel],
+                    np.asarray(ext_z)[sel],
+                    np.asarray(ext_q, dtype=np.intp)[sel],
+                    None,
+                    until=None if until is None else np.asarray(until)[np.asarray(rows)][sel],
+                )
+                for n, (f, why) in zip(on_support, more, strict=True):
+                    f0, why0 = flat[n]
+                    both = f0.intersect(f)
+                    flat[n] = (both, None if not both.empty else (why0 or why))
+        per: dict[int, list[tuple[int, Intervals, Reason | None]]] = {}
+        for e, q, (f, why) in zip(owner, ext_q, flat, strict=True):
+            per.setdefault(e, []).append((self.tips[q][1], f, why))
+        tol = 1e-9 * part.scale
+        for e, th in enumerate(thetas):
+            got = per.get(e, [])
+            union = Intervals()
+            for _, f, _ in got:
+                union = union.union(f)
+            ks = set(chains[e])
+            if len(ks) > 1:
+                heights = (part.vertices @ rotation_matrix(float(th)).T)[:, 1]
+                shared = [float(heights[(k + 1) % part.n]) for k in ks if (k + 1) % part.n in ks]
+                bands = [(vz - eps, vz + eps) for vz in shared]
+                for lo, hi in bands:
+                    if union.contains(lo, tol) and union.contains(hi, tol):
+                        union = union.union(Intervals.of((lo, hi)))
+            if union.empty:
+                j = pb.tips[int(which[e])][1]
+                whys = [why for k, _, why in got if k == j and why is not None]
+                whys += [why for _, _, why in got if why is not None]
+                out.append((union, whys[0] if whys else None))
+            else:
+                out.append((union, None))
+        return out
+
 
 @dataclass
 class PairState:
@@ -142,11 +284,14 @@ class HeightState:
     per_theta: list[Intervals] = field(default_factory=list)  # the sets at the grid's angles
     running: Intervals = field(default_factory=lambda: Intervals.of((-math.inf, math.inf)))
     result: HeightSample | None = None
+    handover: bool = False  # the toppling tip may hand over along the right chain
 
     def decide(self, z_a: Intervals, reason: Reason | None) -> None:
         if self.theta_f is None or self.theta_end is None:
             raise AssertionError("a height was decided before its driven phase's end was set")
-        self.result = HeightSample(self.z_ap, z_a, self.theta_f, self.theta_end, reason)
+        self.result = HeightSample(
+            self.z_ap, z_a, self.theta_f, self.theta_end, reason, self.handover
+        )
 
 
 class PairPhase(Protocol):
@@ -440,14 +585,48 @@ class Toppling:
     phase: ClassVar[Phase] = Phase.TOPPLING
 
     def narrow(self, pb: AnalysisProblem, states: list[HeightState]) -> None:
-        grids = {n: self._grid(pb, st) for n, st in enumerate(states)}
-        feasible_many = self._per_friction_ends(pb, states)
-        alive = {n: st for n, st in enumerate(states)}
         # θ = 0, always the first sample, is ToppleStart's when it ran before
         done = {len(st.per_theta) for st in states}
         if len(done) != 1 or done - {0, 1}:
             raise AssertionError(f"the heights come with {sorted(done)} angles decided")
         start = done.pop()
+        kept = [(st.per_theta[:start], st.running) for st in states]
+        self._walk_grid(pb, states, start, self._per_friction_ends(pb, states, pb.feasible_many))
+        if not pb.options.handover:
+            return
+        # no height stays on e_j alone: let the tip hand over along the right chain
+        retry = [
+            (st, first)
+            for st, first in zip(states, kept, strict=True)
+            if st.result is not None
+            and st.result.z_a.empty
+            and st.result.reason is not None
+            and st.result.reason.what == "no-common-height"
+        ]
+        if not retry:
+            return
+        single = {id(st): st.result for st, _ in retry}
+        again = []
+        for st, (per_theta, running) in retry:
+            st.result, st.per_theta, st.running, st.handover = None, list(per_theta), running, True
+            again.append(st)
+        self._walk_grid(pb, again, start, self._per_friction_ends(pb, again, pb.handover_many))
+        for st in again:
+            if st.result is None or st.result.z_a.empty:  # the first diagnosis stands
+                st.handover = False
+                st.result = single[id(st)]
+
+    def _walk_grid(
+        self,
+        pb: AnalysisProblem,
+        states: list[HeightState],
+        start: int,
+        feasible_many: Callable[..., list[tuple[Intervals, Reason | None]]],
+    ) -> None:
+        """The running intersection over the grid's angles from ``start`` on, in blocks,
+        then the zoom on the binding angles; decides every state."""
+        grids = {n: self._grid(pb, st) for n, st in enumerate(states)}
+        alive = {n: st for n, st in enumerate(states)}
         for size in _GRID_BLOCKS:
             order = [n for n in alive if start < len(grids[n])]
             if not order:
@@ -496,7 +675,9 @@ class Toppling:
 
     @staticmethod
     def _per_friction_ends(
-        pb: AnalysisProblem, states: list[HeightState]
+        pb: AnalysisProblem,
+        states: list[HeightState],
+        base: Callable[..., list[tuple[Intervals, Reason | None]]],
     ) -> Callable[..., list[tuple[Intervals, Reason | None]]]:
         """``pb.feasible_many`` in which each sampled jaw friction's rolling set binds up
         to that friction's own θ_f (``HeightState.theta_f_mu``): past it the part leaves
@@ -508,7 +689,7 @@ class Toppling:
             if st.theta_f_mu is not None
         }
         if not ends:
-            return pb.feasible_many
+            return base
         free = np.full(len(pb.mus), math.inf)
 
         def many(
@@ -517,7 +698,7 @@ class Toppling:
             until = np.array(
                 [ends.get((int(q), float(z)), free) for q, z in zip(which, zs, strict=True)]
             ).reshape(len(zs), len(pb.mus))
-            return pb.feasible_many(thetas, zs, which, groups, until=until)
+            return base(thetas, zs, which, groups, until=until)
 
         return many
 
