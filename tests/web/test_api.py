@@ -27,7 +27,11 @@ def client():
 
 def err(response):
     body = response.json()
-    assert set(body) == {"error"} and set(body["error"]) == {"field", "message"}
+    assert set(body) == {"error"} and {"field", "message"} <= set(body["error"])
+    # and, when it says more than the field, the full dotted field it is about
+    assert set(body["error"]) <= {"field", "message", "path"}
+    if "path" in body["error"]:
+        assert body["error"]["path"].startswith(body["error"]["field"] + ".")
     return body["error"]
 
 
@@ -325,3 +329,44 @@ def test_every_error_field_has_a_place_on_the_page(client):
     targets = {w for group in re.findall(r'data-field="([^"]*)"', page) for w in group.split()}
     sent = {f for _, f in _FIELD_CASES} | {"closure", "top", "options", "instance", "design"}
     assert sent <= targets, sent - targets
+
+
+def test_api_docs_are_served_from_the_package(client):
+    """/docs is the package's own page (no CDN, no inline script); FastAPI's are off."""
+    r = client.get("/docs")
+    assert r.status_code == 200 and "/static/docs.js" in r.text
+    assert "cdn" not in r.text.lower() and "<script>" not in r.text
+    assert client.get("/static/docs.js").status_code == 200
+    assert client.get("/redoc").status_code == 404
+
+
+def test_instance_check_reports_the_rotation_without_refusing(client):
+    r = client.post("/api/instance", json={"instance": {**SQUARE, "rotation_deg": 0}})
+    assert r.status_code == 200 and r.json()["rotation_error"]["field"] == "rotation_deg"
+    r = client.post("/api/instance", json={"instance": {**SQUARE, "vertices": "x"}})
+    assert r.status_code == 422 and err(r)["field"] == "vertices"
+
+
+@pytest.mark.parametrize(
+    ("change", "field", "path"),
+    [
+        ({"instance": {**SQUARE, "epsilon": 1000}}, "epsilon", None),
+        ({"instance": SQUARE, "options": {"tip_margin": 1e9}}, "options", "options.tip_margin"),
+        ({"instance": SQUARE, "options": {"min_gap": 1e4}}, "options", "options.min_gap"),
+    ],
+)
+def test_lengths_are_checked_against_the_part(client, change, field, path):
+    r = client.post("/api/design", json=change)
+    assert r.status_code == 422
+    e = err(r)
+    assert e["field"] == field and e.get("path") == path
+    assert "expected at most" in e["message"] and "got" in e["message"]
+
+
+def test_a_no_design_answer_leads_with_a_headline(client):
+    r = client.post("/api/design", json={"instance": SQUARE})
+    summary = r.json()["summary"]
+    assert summary["headline"].startswith("No design:") and len(summary["headline"]) < 300
+    assert sum(p["pairs"] for p in summary["phases"]) == len(
+        r.json()["result"]["pairs_without_design"]
+    )

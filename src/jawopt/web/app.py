@@ -78,9 +78,12 @@ class DesignRequest(BaseModel):
 
 
 class ApiError(Exception):
-    def __init__(self, status: int, field: str, message: str):
+    """A rejection in words: ``field`` is the top-level request or instance field it is
+    about, ``path`` (optional) the full dotted field ("options.min_gap")."""
+
+    def __init__(self, status: int, field: str, message: str, path: str | None = None):
         super().__init__(message)
-        self.status, self.field, self.message = status, field, message
+        self.status, self.field, self.message, self.path = status, field, message, path
 
 
 def _page_field(field: str | None, default: str) -> str:
@@ -90,8 +93,9 @@ def _page_field(field: str | None, default: str) -> str:
     return field.split(".", 1)[0] if field else default
 
 
-def _instance(doc: dict[str, Any], config: ServerConfig):
-    """Validate an instance document; ApiError (422, field, message) when it is bad."""
+def _instance(doc: dict[str, Any], config: ServerConfig, *, rotation: bool = True):
+    """Validate an instance document; ApiError (422, field, message) when it is bad
+    (``rotation=False``: all but the desired rotation, which is checked lazily)."""
     vertices = doc.get("vertices")
     if isinstance(vertices, list) and len(vertices) > config.max_vertices:
         raise ApiError(
@@ -110,15 +114,86 @@ def _instance(doc: dict[str, Any], config: ServerConfig):
         inst = load_instance_text(text, source="instance")
     except InstanceFormatError as exc:
         field = _page_field(exc.field, "instance")
-        raise ApiError(422, field, "; ".join(exc.problems) or str(exc)) from None
+        raise ApiError(422, field, "; ".join(exc.problems) or str(exc), exc.field) from None
     except JawoptError as exc:
         field = _page_field(exc.field, "instance")
-        raise ApiError(422, field, str(exc).removeprefix("instance: ")) from None
-    try:
-        _ = inst.rotation  # validated lazily: ask now
-    except JawoptError as exc:
-        raise ApiError(422, _page_field(exc.field, "rotation_deg"), str(exc)) from None
+        raise ApiError(422, field, str(exc).removeprefix("instance: "), exc.field) from None
+    if rotation:
+        try:
+            _ = inst.rotation  # validated lazily: ask now
+        except JawoptError as exc:
+            raise ApiError(
+                422, _page_field(exc.field, "rotation_deg"), str(exc), exc.field
+            ) from None
     return inst
+
+
+def _part_extent(inst) -> tuple[float, float]:
+    """(largest extent, longest edge) of an instance's outline, in its units."""
+    import numpy as np
+
+    v = np.asarray(inst.part.vertices, dtype=float)
+    edges = np.hypot(*(np.roll(v, -1, axis=0) - v).T)
+    return float(np.ptp(v, axis=0).max()), float(edges.max())
+
+
+def _check_sizes(inst, options: dict[str, Any]) -> None:
+    """Lengths the user sets against the part's size: a clearance or margin that no point
+    of an edge can keep, or a module taller than the part, is refused in words."""
+    size, longest = _part_extent(inst)
+    units = getattr(inst, "units", "") or ""
+    half = longest / 2
+
+    def refuse(field: str, path: str, label: str, bound: float, why: str, got: float, todo: str):
+        raise ApiError(
+            422,
+            field,
+            f"{label}: expected at most {bound:.4g} {units} ({why}), got {got:g}; {todo}",
+            path,
+        )
+
+    eps = float(getattr(inst, "epsilon", 0.0) or 0.0)
+    if eps >= half:
+        refuse(
+            "epsilon",
+            "epsilon",
+            "epsilon (clearance ε)",
+            half,
+            f"half the part's longest edge, {longest:.4g} {units}: no point of an edge is "
+            "farther than that from both its corners",
+            eps,
+            "enter a smaller clearance",
+        )
+    margin = options.get("tip_margin")
+    if margin is not None and float(margin) >= half:
+        refuse(
+            "options",
+            "options.tip_margin",
+            "options.tip_margin",
+            half,
+            f"half the part's longest edge, {longest:.4g} {units}: the toppling tip must keep "
+            "that far from both ends of its edge",
+            float(margin),
+            "enter a smaller tip margin or leave it empty (1 % of the part)",
+        )
+    for key, label in (("min_module_height", "min module height"), ("min_gap", "min gap")):
+        value = options.get(key)
+        if value is not None and float(value) > size:
+            refuse(
+                "options",
+                f"options.{key}",
+                f"options.{key} ({label})",
+                size,
+                f"the part's size: it is {size:.4g} {units} across",
+                float(value),
+                f"enter a smaller {label}",
+            )
+
+
+class InstanceRequest(BaseModel):
+    """POST /api/instance: an instance document to check."""
+
+    instance: dict[str, Any] = Field(..., description="a jawopt-instance document")
 
 
 class PartRequest(BaseModel):
@@ -225,6 +300,7 @@ def _export_file(name, units, result, rank: int, fmt: str) -> bytes | str:
     return buf.getvalue()
 
 
+_ROTATION_FIELDS = ("rotation_deg", "target_edge", "target_direction")
 _OPTIONS = ("min_module_height", "min_gap", "max_modules", "tip_margin")
 
 
@@ -246,7 +322,10 @@ def _design_options(raw: dict[str, Any]):
     try:
         return DesignOptions(**values)
     except ValueError as exc:
-        raise ApiError(422, "options", f"options: {exc}") from None
+        name = getattr(exc, "field", None)
+        raise ApiError(
+            422, "options", f"options: {exc}", f"options.{name}" if name else None
+        ) from None
 
 
 # The toppling analysis's answers a solver process keeps across its solves: a solve goes
@@ -279,8 +358,59 @@ def _solve(doc: dict[str, Any], top: int, closure: str, options: dict[str, Any])
         "result": result_to_dict(result, instance_name=inst.name),
         "part": part_scene(result).to_dict(),
         "scenes": [design_scene(result, k).to_dict() for k in range(len(result.designs))],
+        "summary": _summary(result),
     }
     return CachedResult(_json_bytes(body), pickle.dumps((inst.name, inst.units, result)))
+
+
+# what fails in each phase, in plain words, for the headline of a diagnosis
+_PHASE_WORDS = {
+    "set-up": "the tip edges do not face their jaws when the gripper starts to close",
+    "pushing": "pushing at θ = 0 makes the part jam, roll early or slide off the tips",
+    "toppling": "no jaw can keep the part rolling about its pivot until its centre of mass "
+    "passes over the pivot",
+    "fall": "the part stops falling before it reaches the desired pose",
+    "jaws": "no modules that can be made within the manufacturing limits fit the part",
+    "final push": "the final push does not bring the part down onto the table",
+    "grasp": "no module arrangement holds the part in form closure at the desired pose",
+}
+
+
+def _summary(result) -> dict[str, Any]:
+    """A diagnosis's headline and the count of tip pairs failing in each phase (the page
+    leads with the headline and folds the per-pair details away)."""
+    if result.designs:
+        return {"headline": "", "phases": []}
+    counts: dict[str, int] = {}
+    for reason in result.reasons.values():
+        phase = getattr(getattr(reason, "phase", None), "value", "other")
+        counts[phase] = counts.get(phase, 0) + 1
+    phases = [
+        {"phase": p, "pairs": c, "words": _PHASE_WORDS.get(p, p)}
+        for p, c in sorted(counts.items(), key=lambda kv: -kv[1])
+    ]
+    report = result.report
+    told = report.diagnosis()
+    if told.startswith("the apex lies inside the Thales circle"):
+        headline = (
+            "No design: the triangle's apex angle exceeds 90° (its apex lies inside the Thales "
+            "circle over the support edge), so no push at the tips can start it toppling, "
+            "for any friction."
+        )
+    elif told.startswith("θ_t"):
+        headline = "No design: " + told.split(":", 1)[1].strip() + f" ({told.split(':')[0]})."
+    elif not phases:
+        headline = "No design: " + (told or "no tip pair was found") + "."
+    else:
+        top, total = phases[0], sum(counts.values())
+        if total == 1:
+            tail = "the one tip pair tried"
+        elif top["pairs"] == total:
+            tail = f"all {total} tip pairs tried"
+        else:
+            tail = f"{top['pairs']} of the {total} tip pairs tried; the others fail elsewhere"
+        headline = f"No design: {top['words']} ({tail})."
+    return {"headline": headline, "phases": phases}
 
 
 def _json_bytes(body) -> bytes:
@@ -291,7 +421,7 @@ def _json_bytes(body) -> bytes:
 
 
 def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
-    """The FastAPI app (OpenAPI schema at /openapi.json, docs at /docs)."""
+    """The FastAPI app (OpenAPI schema at /openapi.json, its reference page at /docs)."""
     solver = SolverPool(
         concurrent=max(config.workers, 1),
         queue=config.max_queue,
@@ -307,6 +437,8 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
         solver.close()  # the solver processes end with the server
 
     app = FastAPI(
+        docs_url=None,  # FastAPI's own pages load assets from a CDN: /docs is ours
+        redoc_url=None,
         title="jawopt",
         description="Design gripper jaws that topple a part into a desired orientation and "
         "hold it in form closure.",
@@ -347,7 +479,7 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
 
     @app.exception_handler(ApiError)
     async def _api_error(request: Request, exc: ApiError):
-        return _error(exc.status, exc.field, exc.message)
+        return _error(exc.status, exc.field, exc.message, exc.path)
 
     @app.exception_handler(RequestValidationError)
     async def _invalid_request(request: Request, exc: RequestValidationError):
@@ -367,6 +499,11 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
     @app.get("/", include_in_schema=False)
     async def index() -> FileResponse:
         return FileResponse(STATIC / "index.html", media_type="text/html")
+
+    @app.get("/docs", include_in_schema=False)
+    async def api_docs() -> FileResponse:
+        # the API's reference, drawn by the page's own script from /openapi.json (no CDN)
+        return FileResponse(STATIC / "docs.html", media_type="text/html")
 
     app.mount("/static", StaticFiles(directory=STATIC), name="static")
 
@@ -415,6 +552,23 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
         origin), its θ_t and the rotation limits each way."""
         return _part_info(req, config)
 
+    @app.post("/api/instance")
+    async def instance(req: InstanceRequest) -> dict[str, Any]:
+        """Check an instance document (an upload, a permalink) before the page shows it: a
+        422 naming the field when it cannot be loaded; the desired rotation's problem, if
+        any, is returned (not refused): the page lets the user set it."""
+        problem = None
+        try:
+            inst = _instance(req.instance, config)
+        except ApiError as exc:
+            if exc.field not in _ROTATION_FIELDS:
+                raise
+            problem = {"field": exc.field, "path": exc.path or exc.field, "message": exc.message}
+            # the rest of the document, with a rotation the page will ask the user for
+            rest = {k: v for k, v in req.instance.items() if k not in _ROTATION_FIELDS}
+            inst = _instance({**rest, "rotation_deg": 1e-6}, config, rotation=False)
+        return {"name": inst.name, "n": len(req.instance["vertices"]), "rotation_error": problem}
+
     @app.post("/api/design", response_model=dict[str, Any])
     async def design(req: DesignRequest, request: Request) -> Response:
         """Design jaws: the ranked designs with their drawings, or the diagnosis."""
@@ -422,8 +576,9 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
             raise ApiError(
                 422, "top", f"top: at most {config.max_top} designs per request, got {req.top}"
             )
-        _instance(req.instance, config)
+        inst = _instance(req.instance, config)
         _design_options(req.options)
+        _check_sizes(inst, req.options)
         key = request_key(req.instance, req.top, req.closure, req.options)
         item = cache.get(key)
         if item is None or not item.response:  # (an export keeps the result alone)
@@ -443,8 +598,9 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
     @app.post("/api/export")
     async def export(req: ExportRequest, request: Request) -> Response:
         """One design as a file: DXF profiles, STL solids, or the drawing (SVG, PNG)."""
-        _instance(req.instance, config)
+        inst = _instance(req.instance, config)
         _design_options(req.options)
+        _check_sizes(inst, req.options)
         top = max(req.top, req.design)
         key = request_key(req.instance, top, req.closure, req.options)
         item = cache.get(key)
@@ -475,6 +631,9 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
             headers={"Content-Disposition": f'attachment; filename="{name}"'},
         )
 
+    from jawopt.web import rotations  # here: it imports this module's request helpers
+
+    app.include_router(rotations.router(config, solve))
     return app
 
 
@@ -546,8 +705,11 @@ def _example_files(config: ServerConfig) -> dict[str, Path]:
     return {p.stem: p for p in sorted(folder.glob("*.json")) if p.is_file()}
 
 
-def _error(status: int, field: str, message: str) -> Response:
-    return JSONResponse(status_code=status, content={"error": {"field": field, "message": message}})
+def _error(status: int, field: str, message: str, path: str | None = None) -> Response:
+    body: dict[str, Any] = {"field": field, "message": message}
+    if path and path != field:
+        body["path"] = path  # the full dotted field, when it says more than ``field``
+    return JSONResponse(status_code=status, content={"error": body})
 
 
 def _version() -> str:
