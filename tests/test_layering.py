@@ -33,6 +33,7 @@ CORE = (
     "jawopt.design",
     "jawopt.io",
     "jawopt.generate",
+    "jawopt.rotations",
 )
 FRONT_ENDS = (
     "jawopt.cli",
@@ -40,6 +41,7 @@ FRONT_ENDS = (
     "jawopt.exports",
     "jawopt.simulate",
     "jawopt.plots",
+    "jawopt.rotation_plot",
     "jawopt.existence",
 )
 # the third-party libraries of the extras ([web], [export], [sim], [dask]): importing

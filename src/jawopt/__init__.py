@@ -8,7 +8,8 @@ The public API is the names below; everything else is an implementation detail.
 >>> result.designs[0].objective, result.designs[0].closure.status  # doctest: +SKIP
 
 The design engine and form closure (``design_jaws``, ``DesignOptions``, ``Design``,
-``DesignResult``, ``form_closure``, ``AnalysisMemo``) are imported on first use, so that
+``DesignResult``, ``form_closure``, ``AnalysisMemo``) and the rotation map
+(``feasible_rotations``, ``RotationMap``) are imported on first use, so that
 ``import jawopt`` stays quick for the commands that never design.
 """
 
@@ -38,7 +39,9 @@ _LAZY = {
     "Design": "jawopt.design.engine",
     "DesignOptions": "jawopt.design.options",
     "DesignResult": "jawopt.design.engine",
+    "RotationMap": "jawopt.rotations",
     "design_jaws": "jawopt.design.engine",
+    "feasible_rotations": "jawopt.rotations",
     "form_closure": "jawopt.closure",
 }
 
@@ -59,6 +62,7 @@ __all__ = [
     "JawoptError",
     "NonConvexPartError",
     "Part",
+    "RotationMap",
     "SolverError",
     "StablePose",
     "Tolerances",
@@ -67,6 +71,7 @@ __all__ = [
     "__version__",
     "design_jaws",
     "dump_instance",
+    "feasible_rotations",
     "form_closure",
     "load_instance",
     "load_instance_text",

@@ -13,7 +13,7 @@ import sys
 from collections.abc import Sequence
 
 from jawopt._version import __version__
-from jawopt.cli import _design, _inspect
+from jawopt.cli import _design, _inspect, _rotations
 from jawopt.cli._common import (
     _EXTRA_OF,
     _FULL,
@@ -41,6 +41,7 @@ _COMMANDS = [
     _inspect.add_serve,
     _design.add_bench,
     _inspect.add_topple,
+    _rotations.add_rotations,
     _inspect.add_closure_compare,
     _inspect.add_schema,
 ]

@@ -262,7 +262,7 @@ def _extras_needed(args: argparse.Namespace) -> list[tuple[str, tuple[str, ...]]
         return [("web", ("fastapi", "uvicorn", "matplotlib", "ezdxf", "stl"))]
     if c == "simulate" or (c == "bench" and args.simulate):
         return [("sim", ("pymunk",))]
-    if c == "render" or (c == "topple" and args.plot is not None):
+    if c == "render" or (c in ("topple", "rotations") and args.plot is not None):
         return [("plot", ("matplotlib",))]
     if c == "existence":
         dask = [("dask", ("distributed",))] if args.scheduler else []
