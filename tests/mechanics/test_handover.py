@@ -146,3 +146,22 @@ def test_the_hand_over_design_passes_the_simulation(heptagon):
     assert runs and all(r.passed for r in runs), [r.reason for r in runs if not r.passed]
     for err, rs in simulate_perturbed(handed, inst, 0):
         assert all(r.passed for r in rs), (err.label, [r.reason for r in rs if not r.passed])
+
+
+def test_the_hand_over_takes_no_design_away():
+    """The hand-over only adds tip heights, so it must not cost a part its designs: on the
+    bundled 32-gon many pairs gain hand-over heights that find no design, and they once
+    took the full tip grid's budget (``grid_pairs``) from the pair whose designs show only
+    there. Pairs that work on one edge now come first among those without a first-pass
+    design."""
+    from jawopt import load_instance
+
+    from ..conftest import ROOT
+
+    inst = load_instance(ROOT / "instances" / "random-32-gon-seed32.json")
+    single = design_jaws(inst, options=SINGLE)
+    handed = design_jaws(inst)
+    assert single.found
+    assert [round(d.objective, 9) for d in handed.designs] == [
+        round(d.objective, 9) for d in single.designs
+    ]

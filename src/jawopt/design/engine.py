@@ -249,8 +249,11 @@ def design_jaws(
         if not found:
             reasons[key] = _given(why)
 
-    def best(n: int) -> float:
-        return -max((c.design.objective for c in first[n]), default=-1.0)
+    def best(n: int) -> tuple[float, bool]:
+        # the best first-pass design; among pairs without one, those whose heights stay on
+        # e_j (the hand-over is the fallback) first, the rest in the pairs' order
+        on_one_edge = any(not s.handover and not s.z_a.empty for s in report.pairs[n].samples)
+        return -max((c.design.objective for c in first[n]), default=-1.0), not on_one_edge
 
     for n in sorted(first, key=best)[: ctx.options.grid_pairs]:
         if ctx.options.tip_grid > 1:  # a second search of the pair, on the full grid

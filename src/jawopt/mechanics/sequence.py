@@ -168,10 +168,23 @@ class Handover:
 
     def chain(self, i: int, j: int, theta: float) -> list[int]:
         """The edges the tip of pair (e_i, e_j) may touch at θ: e_j alone at θ = 0, then
-        every edge facing the right jaw but e_i and the support edge."""
+        e_j and every other edge facing the right jaw but e_i whose heights at θ meet e_j's
+        at θ = 0 (a height must lie on e_j at the start, so no other edge can hold it)."""
         if theta <= 0.0:
             return [j]
-        return [k for k in right_chain(self.pb.part, theta) if (i, k) in self.index]
+        part = self.pb.part
+        z0 = part.vertices[[j, (j + 1) % part.n], 1]
+        lo, hi = float(z0.min()), float(z0.max())
+        z = (part.vertices @ rotation_matrix(theta).T)[:, 1]
+        return [
+            k
+            for k in right_chain(part, theta)
+            if (i, k) in self.index
+            and (
+                k == j
+                or (min(z[k], z[(k + 1) % part.n]) <= hi and max(z[k], z[(k + 1) % part.n]) >= lo)
+            )
+        ]
 
     def __call__(
         self,
