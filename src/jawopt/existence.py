@@ -24,6 +24,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+# an apex within THALES_TOL of the Thales circle is on it, not inside: the core's tolerance,
+# so that the map, the diagnosis and the web page's circle agree
+from jawopt.mechanics.analysis import THALES_TOL
+
 __all__ = [
     "ExistenceMap",
     "THALES_TOL",
@@ -34,11 +38,6 @@ __all__ = [
 ]
 
 FRACTIONS = (0.25, 0.5, 0.75)  # desired rotations tried: θ_t + f (θ_max − θ_t)
-
-# An apex within this of the Thales circle, in (x₃ − ½)² + z₃² − ¼ with the support edge
-# of unit length, is on the circle, not inside: far above the rounding of the expression
-# (a few 1e-17 for apexes of order 1), far below any apex one would draw.
-THALES_TOL = 1e-9
 
 
 def is_inside_thales(x3: ArrayLike, z3: ArrayLike, *, tol: float = THALES_TOL) -> np.ndarray:

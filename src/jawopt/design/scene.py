@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike
 from jawopt.design.engine import Design, DesignResult
 from jawopt.design.schedule import FrameSpec, SceneView
 from jawopt.design.segments import Module
-from jawopt.mechanics.analysis import thales_value
+from jawopt.mechanics.analysis import inside_thales
 from jawopt.mechanics.contacts import edge_at
 
 __all__ = [
@@ -258,7 +258,7 @@ def part_scene(result: DesignResult) -> PartScene:
     thales = None
     if part.n == 3:
         length = float(part.vertices[1][0])
-        thales = Thales((_r(length / 2), 0.0), _r(length / 2), bool(thales_value(part) < 0))
+        thales = Thales((_r(length / 2), 0.0), _r(length / 2), inside_thales(part))
     return PartScene(
         vertices=_pts(part.vertices),
         com=_pts(part.com)[0],

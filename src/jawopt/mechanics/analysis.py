@@ -25,7 +25,14 @@ from jawopt.mechanics.reasons import Reason
 from jawopt.mechanics.sequence import DEFAULT_SEQUENCE, PhaseSequence
 from jawopt.part import Part
 
-__all__ = ["ToppleReport", "analyse_toppling", "geometric_functions", "thales_value"]
+__all__ = [
+    "THALES_TOL",
+    "ToppleReport",
+    "analyse_toppling",
+    "geometric_functions",
+    "inside_thales",
+    "thales_value",
+]
 
 
 @dataclass(frozen=True)
@@ -61,7 +68,7 @@ class ToppleReport:
             return "no edge pair faces the two jaws at θ = 0"
         if self.part.n == 3:
             thales = thales_value(self.part)
-            if thales < 0:
+            if inside_thales(self.part):
                 return (
                     "the apex lies inside the Thales circle over the support edge "
                     f"((x−½)² + z² − ¼ = {thales:.4g} < 0 in units of the edge): the apex angle "
@@ -86,6 +93,18 @@ class ToppleReport:
     def words(self, reason: Reason | None) -> str:
         """A reason of the analysis in words, in the user's edge numbering ("" for None)."""
         return "" if reason is None else reason.text(self.label)
+
+
+THALES_TOL = 1e-9
+"""An apex within this of the Thales circle, in (x₃ − ½)² + z₃² − ¼ with the support edge
+of unit length, is on the circle, not inside: far above the rounding of the expression (a
+few 1e-17 for apexes of order 1), far below any apex one would draw."""
+
+
+def inside_thales(part: Part) -> bool:
+    """Whether a placed triangle's apex lies strictly inside the Thales circle over its
+    support edge, by :data:`THALES_TOL` (an apex on the circle up to rounding is not)."""
+    return thales_value(part) < -THALES_TOL
 
 
 def thales_value(part: Part) -> float:
