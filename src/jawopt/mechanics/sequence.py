@@ -72,6 +72,9 @@ __all__ = [
 _THETA_F_GAP = 1e-6  # radians
 # the grid's angles per batched call, in order (the last block takes the rest)
 _GRID_BLOCKS = (4, 8, 10**9)
+# the hand-over's blocks: its sets cannot skip the wedge and pinch sets of angles past a
+# height's end (no groups: a group's running set is per edge), so it walks in smaller steps
+_HANDOVER_BLOCKS = (2, 4, 8, 16, 32, 10**9)
 
 
 @dataclass(frozen=True)
@@ -604,7 +607,9 @@ class Toppling:
             raise AssertionError(f"the heights come with {sorted(done)} angles decided")
         start = done.pop()
         kept = [(st.per_theta[:start], st.running) for st in states]
-        self._walk_grid(pb, states, start, self._per_friction_ends(pb, states, pb.feasible_many))
+        self._walk_grid(
+            pb, states, start, self._per_friction_ends(pb, states, pb.feasible_many), _GRID_BLOCKS
+        )
         if not pb.options.handover:
             return
         # no height stays on e_j alone: let the tip hand over along the right chain
@@ -615,6 +620,7 @@ class Toppling:
             and st.result.z_a.empty
             and st.result.reason is not None
             and st.result.reason.what == "no-common-height"
+            and self._may_leave_e_j(pb, st, first[0])
         ]
         if not retry:
             return
@@ -623,11 +629,32 @@ class Toppling:
         for st, (per_theta, running) in retry:
             st.result, st.per_theta, st.running, st.handover = None, list(per_theta), running, True
             again.append(st)
-        self._walk_grid(pb, again, start, self._per_friction_ends(pb, again, pb.handover_many))
+        self._walk_grid(
+            pb, again, start, self._per_friction_ends(pb, again, pb.handover_many), _HANDOVER_BLOCKS
+        )
         for st in again:
             if st.result is None or st.result.z_a.empty:  # the first diagnosis stands
                 st.handover = False
                 st.result = single[id(st)]
+
+    @staticmethod
+    def _may_leave_e_j(pb: AnalysisProblem, st: HeightState, start: list[Intervals]) -> bool:
+        """Whether a hand-over can change a height that failed on e_j: only if some height
+        it started with (the set at θ = 0) leaves e_j's ε range before the angle where it
+        failed.  While every starting height is still on e_j, a height of the hand-over's
+        union is on e_j alone (another edge spans it only within ε of a vertex), so the
+        union gives the single edge's answer there and the walk would fail at the same
+        angle; skipping it changes no answer."""
+        why = st.result.reason if st.result is not None else None
+        if not start or why is None or why.theta is None:
+            return True
+        first = start[0]
+        if first.empty:
+            return False
+        j = pb.tips[st.q][1]
+        thetas = np.linspace(0.0, why.theta, max(2, math.ceil(why.theta / math.radians(0.25)) + 1))
+        _, lo, hi = edge_states(pb.part, j, thetas, pb.epsilon)
+        return bool(first.lo < lo.max() - 1e-12 or first.hi > hi.min() + 1e-12)
 
     def _walk_grid(
         self,
@@ -635,12 +662,13 @@ class Toppling:
         states: list[HeightState],
         start: int,
         feasible_many: Callable[..., list[tuple[Intervals, Reason | None]]],
+        blocks: tuple[int, ...],
     ) -> None:
-        """The running intersection over the grid's angles from ``start`` on, in blocks,
-        then the zoom on the binding angles; decides every state."""
+        """The running intersection over the grid's angles from ``start`` on, in blocks
+        of ``blocks`` angles, then the zoom on the binding angles; decides every state."""
         grids = {n: self._grid(pb, st) for n, st in enumerate(states)}
         alive = {n: st for n, st in enumerate(states)}
-        for size in _GRID_BLOCKS:
+        for size in blocks:
             order = [n for n in alive if start < len(grids[n])]
             if not order:
                 break
