@@ -22,6 +22,7 @@ began.  Everything is in the engine's canonical frame (pivot P at the origin at 
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import math
 from collections.abc import Sequence
@@ -231,6 +232,10 @@ def simulate_design(
     t_limit = 4 * (abs(jaws["right"][0].position.x - jaws["left"][0].position.x) / speed) + 10
     reason = ""
     step = 0
+    # who touched the part in each of the last steps: a resting contact flickers in and out
+    # of pymunk's arbiters from one step to the next, so the grip is judged over the last
+    # quarter second, not at the last step alone
+    recent: collections.deque[set[str]] = collections.deque(maxlen=max(1, round(0.25 / options.dt)))
     while t < t_limit:
         view.t = t
         view.separation = jaws["right"][0].position.x - jaws["left"][0].position.x
@@ -249,6 +254,7 @@ def simulate_design(
         step += 1
         theta = math.degrees(body.angle)
         who, deepest = contacts()
+        recent.append(who)
         view.touching = frozenset(who)
         penetration = max(penetration, deepest)
         stages = phases[current].sim_stages
@@ -277,8 +283,7 @@ def simulate_design(
                 )
             )
     final = math.degrees(body.angle)
-    who, _ = contacts()
-    held = {"left", "right"} <= who
+    held = all(sum(jaw in w for w in recent) >= 0.5 * len(recent) for jaw in ("left", "right"))
     if not reason and abs(final - target) > options.tolerance_deg:
         reason = (
             f"the part ended at {final:.2f}°, not within {options.tolerance_deg:g}° of "
