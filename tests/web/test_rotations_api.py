@@ -70,3 +70,41 @@ def test_bad_requests_are_refused_naming_the_field(client, body, field):
     r = client.post("/api/rotations", json=body)
     assert r.status_code == 422
     assert r.json()["error"]["field"] == field
+
+
+def test_a_client_that_goes_away_stops_the_map_in_every_lane():
+    """Two solver processes, two lanes of batches: a client that hangs up mid-map frees
+    both within a few seconds, and no further batch starts (the decagon's map takes tens
+    of seconds)."""
+    import socket
+
+    from .conftest import _Server
+
+    s = _Server(ServerConfig(workers=2, solve_timeout=60.0))
+    try:
+        solver = s.server.config.app.state.solver
+        doc = json.loads(
+            (ROOT / "instances" / "decagon-irregular.json").read_text(encoding="utf-8")
+        )
+        body = json.dumps({"instance": doc}).encode()
+        conn = socket.create_connection(("127.0.0.1", s.port))
+        conn.sendall(
+            b"POST /api/rotations HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+            b"Content-Type: application/json\r\n"
+            + f"Content-Length: {len(body)}\r\n\r\n".encode()
+            + body
+        )
+        deadline = time.monotonic() + 20
+        while len(solver.running) < 2:  # both lanes at work
+            assert time.monotonic() < deadline, "the map did not start in both processes"
+            time.sleep(0.02)
+        t0 = time.monotonic()
+        conn.close()
+        while solver.running:
+            assert time.monotonic() - t0 < 3.0, "the map's batches ran on"
+            time.sleep(0.02)
+        time.sleep(1.0)
+        assert not solver.running  # and no batch was started after the hang-up
+        assert s.server.config.app.state.cache.stats()["entries"] == 0
+    finally:
+        s.stop()

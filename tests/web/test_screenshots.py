@@ -63,3 +63,37 @@ def test_screenshots_of_the_page(browser, server, size):
     shoot(pg, f"web-no-design-{size}", mobile)
     context.close()
     assert not errors, errors
+
+
+def test_screenshot_of_the_rotation_ranges(browser, server):
+    """The θ_d ranges with a design on the drag arc and in the read-out, after a drag into
+    the gap was moved into the nearest range on release (rectangle-1x4: a quick map)."""
+    import math
+
+    from .test_browser import drag_world, wait_until
+
+    width, height = SIZES["1366"]
+    context = browser.new_context(viewport={"width": width, "height": height})
+    pg = context.new_page()
+    errors: list[str] = []
+    pg.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+    pg.goto(server.url + "/")
+    pg.wait_for_selector("body[data-ready='1']")
+    load_example(pg, "rectangle-1x4")
+    wait_until(pg, lambda: pg.get_attribute("#ranges", "data-state") == "ready", 60)
+
+    def turned(deg):
+        t = math.radians(deg)
+        return (5 * math.cos(t) - 30 * math.sin(t), 5 * math.sin(t) + 30 * math.cos(t))
+
+    drag_world(pg, turned(52), turned(62), steps=15)  # into the gap: moved to 71.75°
+    assert "moved to 71.75°" in pg.inner_text("#pose-msg")
+    assert pg.evaluate("() => document.documentElement.scrollWidth") <= width + 1
+    box = pg.locator("[data-role=gauge]").bounding_box()
+    canvas = pg.locator("#canvas").bounding_box()
+    assert box["x"] >= canvas["x"] and box["y"] >= canvas["y"]  # the arc is in view
+    assert box["x"] + box["width"] <= canvas["x"] + canvas["width"]
+    shoot(pg, "web-rotation-ranges-1366", False)
+    context.close()
+    assert not errors, errors

@@ -6,7 +6,9 @@ limit), as many batches at once as the server has solver processes, each batch g
 the process that last solved the same instance (its ``AnalysisMemo`` keeps the analysis's
 answers for the part).  The sampling's refinement rounds run here, between the batches.
 The answer is cached with the instance (and closure and options) in the app's result
-cache; a client that goes away cancels the batches still running.
+cache; a client that goes away (the page aborts its request when the part changes)
+cancels the batch running in each solver process (``solve`` polls the connection and kills
+the process) and starts no further batch or refinement round.
 
 Included in the app by :func:`jawopt.web.app.create_app` (one line: ``router(config,
 solve)``).
@@ -99,6 +101,8 @@ def router(config, solve) -> APIRouter:
         samples: list[Any] = []
         todo = first = first_angles(theta_t(part), part.exterior_angle(0), step, resolution)
         while todo:
+            if await request.is_disconnected():  # the page moved on: start no more rounds
+                raise asyncio.CancelledError("the client went away")
             samples += await _evaluate(request, solve, req, list(todo))
             todo = next_angles(samples, resolution, fine, first)
         m = rotation_map(
@@ -120,6 +124,12 @@ async def _evaluate(request: Request, solve, req: RotationsRequest, thetas: list
 
     async def drain() -> None:
         while queue:
+            # a batch in a process is cancelled by ``solve`` when the client goes away;
+            # this stops the lanes from starting the next one (and killing its process)
+            if await request.is_disconnected():
+                raise asyncio.CancelledError("the client went away")
+            if not queue:  # another lane took the last batch while this one looked
+                return
             n, batch = queue.pop(0)
             results[n] = await solve(
                 request,

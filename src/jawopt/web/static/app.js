@@ -38,6 +38,7 @@ const state = {
   anim: null,            // {from, t0}: a settle animation in progress (drawing only)
   hoverModule: null,
   converted: null,       // the friction values as typed before the last unit switch
+  mapDir: "ccw",         // the direction whose θ_d ranges are shown at rotation 0 (the last dragged)
 };
 
 // ---------- geometry helpers ----------
@@ -170,6 +171,7 @@ function fitPart() {
     for (let a = 0; a <= 1.0001; a += 0.25) {
       for (const p of v) { pts.push(rotate(p, a * state.info.ccw_limit_deg, [0, 0])); pts.push(rotate(p, -a * state.info.cw_limit_deg, [L, 0])); }
     }
+    pts.push(...gaugeFitPoints());  // and the drag arcs with their θ_d ranges
   }
   fitPoints(pts);
 }
@@ -218,6 +220,7 @@ function showError(field, message) {
 }
 function showApiError(e, fallback) { showError(e.path || e.field || fallback, e.message || String(e)); }
 function clearErrors() {
+  if ($("offer")) hideOffer();
   for (const m of document.querySelectorAll(".msg")) { m.textContent = ""; m.classList.remove("ok"); }
   for (const i of document.querySelectorAll(".invalid")) i.classList.remove("invalid");
 }
@@ -298,7 +301,8 @@ function drawGrid() {
   for (let z = za; z <= zb; z += step) {
     if (z < 0) el("line", { x1: vis.x, y1: z, x2: xb, y2: z, class: "grid below", "stroke-width": px }, g);
     else el("line", { x1: vis.x, y1: z, x2: xb, y2: z, class: "grid", "stroke-width": px, "data-role": "grid" }, g);
-    if (z > 0) { const lab = el("text", { x: vis.x + 4 * px, y: -z - 2 * px, "font-size": fs, class: "tick" }, t); lab.textContent = fmt(round(z, 9), 4); }
+    // (none under the axis label at the top)
+    if (z > 0 && -z - vis.y > 22 * px) { const lab = el("text", { x: vis.x + 4 * px, y: -z - 2 * px, "font-size": fs, class: "tick" }, t); lab.textContent = fmt(round(z, 9), 4); }
   }
   // the table: a line, shaded below
   if (za < 0) el("rect", { x: vis.x, y: za, width: vis.w, height: -za, class: "table-fill" }, g);
@@ -356,6 +360,7 @@ function drawPart() {
   clear("thales-layer"); clear("jaw-layer");
   if (!drag) { $("hover").textContent = ""; state.hoverModule = null; }
   const u = unit();
+  refreshMaps();
   if (state.result && state.result.scenes.length) { drawDesign(); return; }
   if (state.result && !state.result.scenes.length) drawThales();
   const v = shownVertices();
@@ -378,6 +383,7 @@ function drawPart() {
       c.addEventListener("pointerdown", startComDrag);
     }
   }
+  drawGauge(v);
   // vertex handles on the resting outline (the ghost when the part is turned)
   v.forEach((p, k) => {
     if (!finite(p)) return;
@@ -441,7 +447,8 @@ function drawDesign() {
   const frame = state.frame >= 0 ? sc.frames[state.frame] : { theta_deg: part.theta_d_deg, left: sc.left.final, right: sc.right.final, phase: "final grasp" };
   const th = frame.theta_deg, turn = userTurn(part, th);
   const g = clear("part-layer"), jaws = clear("jaw-layer"), ghost = clear("ghost-layer"), labels = clear("label-layer");
-  clear("handle-layer"); clear("thales-layer");
+  clear("handle-layer"); clear("thales-layer"); clear("gauge-layer"); clear("gauge-labels");
+  rangesReadout();
   if (!drag && !state.hoverModule) $("hover").textContent = "";
   const user = (p) => [X(p[0]), p[1]];
   el("polygon", { points: ptsAttr(state.vertices), fill: "#e9ecef", stroke: "#adb5bd", "stroke-width": u * 0.4, "stroke-dasharray": `${u * 2} ${u}`, "data-role": "ghost" }, ghost);
@@ -482,6 +489,288 @@ function moduleHover(p) {
   $("hover").textContent = `${hm.name} (${m.kind === "tip" ? "toppling tip" : `flush on e${m.edge}`}, z ${fmt(m.z[0], 4)}–${fmt(m.z[1], 4)}): ` +
     `world (${fmt(p[0], 4)}, ${fmt(p[1], 4)}), jaw frame (${fmt(jawX, 4)}, ${fmt(p[1], 4)}) ${state.units}`;
 }
+
+// ---------- the rotation map: which θ_d have a design ----------
+// POST /api/rotations, once per direction for the placed pose (the instance with
+// target_edge for the direction, so the rotation itself is not part of the key), off the
+// event loop on the server, cached here by the request and there with the instance. A new
+// part, pose, friction or option aborts the request still running (the server then stops
+// its work) and asks again; the page stays usable while a map is computed.
+const MAP_DELAY_MS = 250;   // a pose that changes again within this is not asked for
+const MAP_KEEP = 24;        // maps kept on the page
+const rmap = { cache: new Map(), errors: {}, keys: {}, sig: "", controller: null, timer: null };
+const DEG_TOL = 1e-6;       // the map's JSON has its angles to 1e-6°
+
+function activeDir() { return state.rotation < 0 ? "cw" : state.rotation > 0 ? "ccw" : (state.mapDir || "ccw"); }
+function mapBody(dir) {
+  // the request for this direction's map, or null while there is no placed part (or a field
+  // the request needs cannot be read)
+  if (state.mode !== "closed" || !state.info) return null;
+  let doc, options;
+  try { doc = instanceDoc(); options = optionsDoc(); } catch (_) { return null; }
+  if (mapInputsProblem(doc, options)) return null;  // Design jaws says what is wrong
+  const n = state.vertices.length;
+  delete doc.rotation_deg;
+  doc.target_edge = dir === "ccw" ? mod(state.labelOffset - 1, n) : mod(state.labelOffset + 1, n);
+  doc.target_direction = dir;
+  return { instance: doc, closure: $("closure").value, options };
+}
+function mapInputsProblem(doc, options) {
+  // inputs the server refuses (an empty friction range, a length the part cannot take: see
+  // _check_sizes in app.py): no map is asked for, so no refusal is logged while typing
+  const f = doc.friction, get = (k) => f[k] ?? f[k + "_deg"];
+  const mu = [get("table_min") ?? 0, get("table_max"), get("jaw_min"), get("jaw_max")];
+  if (mu.some((x) => !(x >= 0)) || mu[0] > mu[1] || mu[2] > mu[3]) return true;
+  if (unitsDeg() && mu.some((x) => x >= 90)) return true;
+  const v = doc.vertices, half = Math.max(...v.map((p, k) => { const q = v[(k + 1) % v.length]; return Math.hypot(q[0] - p[0], q[1] - p[1]); })) / 2;
+  const size = extent(v);
+  if (!(doc.epsilon >= 0 && doc.epsilon < half)) return true;
+  if ("tip_margin" in options && !(options.tip_margin >= 0 && options.tip_margin < half)) return true;
+  for (const k of ["min_module_height", "min_gap"]) if (k in options && !(options[k] >= 0 && options[k] <= size)) return true;
+  if ("max_modules" in options && !(Number.isInteger(options.max_modules) && options.max_modules >= 1)) return true;
+  return false;
+}
+function cancelMaps() {
+  clearTimeout(rmap.timer); rmap.timer = null;
+  if (rmap.controller) rmap.controller.abort();
+  rmap.controller = null; rmap.errors = {};
+}
+function refreshMaps() {
+  // called whenever the drawing is redrawn: a new request only when the part changed
+  const dirs = activeDir() === "cw" ? ["cw", "ccw"] : ["ccw", "cw"];
+  const bodies = dirs.map(mapBody);
+  const keys = bodies.map((b) => (b ? JSON.stringify(b) : null));
+  const sig = keys.every(Boolean) ? [...keys].sort().join("\n") : "";
+  if (sig === rmap.sig) return;
+  rmap.sig = sig;
+  cancelMaps();
+  rmap.keys = sig ? Object.fromEntries(dirs.map((d, k) => [d, keys[k]])) : {};
+  if (!sig) return;
+  const todo = dirs.map((dir, k) => ({ dir, key: keys[k], body: bodies[k] })).filter((r) => !rmap.cache.has(r.key));
+  if (!todo.length) return;
+  const controller = new AbortController();
+  rmap.controller = controller;
+  rmap.timer = setTimeout(() => runMaps(todo, controller), MAP_DELAY_MS);
+}
+async function runMaps(todo, controller) {
+  // the directions one after the other (the one being dragged first)
+  for (const r of todo) {
+    if (controller.signal.aborted) return;
+    if (rmap.cache.has(r.key)) continue;
+    $("canvas").dataset.mapRequests = String(Number($("canvas").dataset.mapRequests || 0) + 1);
+    try {
+      const res = await fetch("/api/rotations", {
+        method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(r.body), signal: controller.signal,
+      });
+      const data = await res.json().catch(() => null);
+      if (controller.signal.aborted) return;
+      if (!res.ok || !data) {
+        rmap.errors[r.key] = (data && data.error && data.error.message) || `server answered ${res.status}`;
+      } else {
+        rmap.cache.set(r.key, data);
+        while (rmap.cache.size > MAP_KEEP) rmap.cache.delete(rmap.cache.keys().next().value);
+      }
+    } catch (e) {
+      if (controller.signal.aborted || (e && e.name === "AbortError")) return;
+      rmap.errors[r.key] = `the request failed (${e && e.message ? e.message : e})`;
+    }
+    mapChanged();
+  }
+  if (rmap.controller === controller) rmap.controller = null;
+}
+function mapOf(dir) {
+  // {state: "none" | "computing" | "ready" | "error", data, message}
+  const key = rmap.keys[dir];
+  if (!key) return { state: "none" };
+  if (rmap.cache.has(key)) return { state: "ready", data: rmap.cache.get(key) };
+  if (key in rmap.errors) return { state: "error", message: rmap.errors[key] };
+  return { state: "computing" };
+}
+function mapChanged() {
+  // a map arrived: redraw the arc and the read-out (never the part under a drag)
+  if (state.result && state.result.scenes.length) { rangesReadout(); return; }
+  drawPart();
+}
+function inRange(data, th) { return data.intervals.find((i) => i.lo_deg - DEG_TOL <= th && th <= i.hi_deg + DEG_TOL) || null; }
+function nearestFeasible(data, th, whole = false) {
+  // the θ_d (degrees, magnitude) with a design nearest to th (RotationMap.nearest); with
+  // whole, the nearest whole degree inside a range (else the exact nearest); null: none
+  let best = null;
+  const better = (t) => { if (best === null || Math.abs(t - th) < Math.abs(best - th) - 1e-12) best = t; };
+  if (whole) {
+    for (const i of data.intervals) {
+      const a = Math.ceil(i.lo_deg - DEG_TOL), b = Math.floor(i.hi_deg + DEG_TOL);
+      if (a <= b) better(Math.min(Math.max(Math.round(th), a), b));
+    }
+    if (best !== null) return best;
+  }
+  for (const i of data.intervals) better(Math.min(Math.max(th, i.lo_deg), i.hi_deg));
+  return best;
+}
+function gapCause(data, th) {
+  // the map's words for why th has no design: the cause whose run holds th, else the nearest
+  let best = null, bd = Infinity;
+  for (const g of data.gaps) for (const c of g.causes) {
+    const d = th < c.lo_deg ? c.lo_deg - th : th > c.hi_deg ? th - c.hi_deg : 0;
+    if (d < bd) { bd = d; best = c; }
+  }
+  if (!best) return "";
+  const pair = best.pair ? `e${best.pair[0]}/e${best.pair[1]} ` : "";
+  const words = best.reason || best.diagnosis || "";
+  return `${best.phase ? best.phase + ": " : ""}${pair}${words}`;
+}
+const degText = (x) => `${fmt(x, x >= 10 ? 4 : 3)}°`;
+function rangeText(i) { return Math.abs(i.hi_deg - i.lo_deg) < 0.05 ? degText(i.lo_deg) : `${fmt(i.lo_deg, 4)}–${degText(i.hi_deg)}`; }
+function limitsOf(dir) {
+  // θ_t and θ_max of a direction (degrees): the map's, or from the pose until it comes
+  const info = state.info, m = mapOf(dir);
+  if (m.state === "ready") return { t: m.data.theta_t_deg, max: m.data.theta_max_deg };
+  if (!info) return null;
+  if (dir === "ccw") return { t: info.theta_t_deg, max: info.ccw_limit_deg };
+  const c = state.com || centroid(state.vertices);
+  return { t: (Math.atan2(c[1], c[0] - info.support_length) * 180) / Math.PI - 90, max: info.cw_limit_deg };
+}
+function rangesReadout() {
+  const out = $("ranges"), dir = activeDir(), m = mapOf(dir), lim = limitsOf(dir);
+  out.dataset.state = m.state; out.dataset.direction = dir;
+  while (out.firstChild) out.removeChild(out.firstChild);
+  if (m.state === "none" || !lim) { out.title = ""; return; }
+  const way = dir === "ccw" ? "counter-clockwise" : "clockwise";
+  const tail = ` · θ_t ${degText(lim.t)} · θ_max ${degText(lim.max)}`;
+  let head;
+  if (m.state === "computing") head = `θ_d with a design (${way}): computing…`;
+  else if (m.state === "error") head = `θ_d ranges (${way}): not available — ${m.message}`;
+  else if (!m.data.intervals.length) head = `no θ_d has a design (${way})`;
+  else {
+    out.append(`θ_d with a design (${way}): `);
+    const b = document.createElement("b");
+    b.textContent = m.data.intervals.map(rangeText).join(", ");
+    out.append(b, tail);
+    out.title = out.textContent;
+    return;
+  }
+  out.textContent = head + tail;
+  out.title = out.textContent;
+}
+function gaugeGeometry(dir, v) {
+  // the drag arc of a direction: about the pivot, outside the part at every rotation; the
+  // rotation θ sits where the centre of mass points (θ_t: straight up)
+  const info = state.info, P = dir === "ccw" ? [0, 0] : [info.support_length, 0], sgn = dir === "ccw" ? 1 : -1;
+  const c = state.com || centroid(v);
+  const reach = Math.max(...v.map((p) => Math.hypot(p[0] - P[0], p[1] - P[1])));
+  const phi0 = Math.atan2(c[1] - P[1], c[0] - P[0]);
+  const R = reach * 1.12;
+  const at = (th, r = R) => { const a = phi0 + (sgn * th * Math.PI) / 180; return [P[0] + r * Math.cos(a), P[1] + r * Math.sin(a)]; };
+  return { P, R, at, max: dir === "ccw" ? info.ccw_limit_deg : info.cw_limit_deg };
+}
+function arcPoints(at, a, b, r) {
+  const n = Math.max(2, Math.ceil(Math.abs(b - a)) + 1), pts = [];
+  for (let k = 0; k < n; k++) pts.push(at(a + ((b - a) * k) / (n - 1), r));
+  return pts;
+}
+function drawGauge(v) {
+  const g = clear("gauge-layer"), labels = clear("gauge-labels");
+  rangesReadout();
+  if (state.mode !== "closed" || !state.info || state.anim || !isConvex(v) || selfIntersects(v)) { g.dataset.state = "none"; return; }
+  const dir = activeDir(), m = mapOf(dir), lim = limitsOf(dir), px = pixel();
+  const { P, R, at, max } = gaugeGeometry(dir, v);
+  g.dataset.state = m.state; g.dataset.direction = dir;
+  const band = 7 * px;
+  el("polyline", { points: ptsAttr(arcPoints(at, 0, max, R)), class: "gauge-track", "stroke-width": band, "data-role": "gauge", "data-direction": dir }, g);
+  const label = (th, r, text, cls, anchorOut = true) => {
+    const q = at(th, r);
+    const anchor = !anchorOut ? "middle" : q[0] < P[0] - 1e-9 ? "end" : q[0] > P[0] + 1e-9 ? "start" : "middle";
+    const t = el("text", { x: q[0], y: -q[1] + 4 * px, "font-size": 11 * px, "text-anchor": anchor, class: `gauge-label ${cls}`, "data-role": "gauge-label" }, labels);
+    t.textContent = text;
+    return t;
+  };
+  if (m.state === "ready") {
+    for (const gap of m.data.gaps) {
+      const e = el("polyline", { points: ptsAttr(arcPoints(at, gap.lo_deg, gap.hi_deg, R)), class: "gauge-gap", "stroke-width": band, "data-role": "gap-range", "data-lo": gap.lo_deg, "data-hi": gap.hi_deg }, g);
+      el("title", {}, e).textContent = `no design for θ_d ${fmt(gap.lo_deg, 4)}–${degText(gap.hi_deg)}`;
+    }
+    for (const i of m.data.intervals) {
+      // a range of one sample is drawn as wide as 3 px, so that it can be seen
+      const w = Math.abs(i.hi_deg - i.lo_deg), mid = (i.lo_deg + i.hi_deg) / 2, half = Math.max(w / 2, ((1.5 * px) / R) * (180 / Math.PI));
+      const e = el("polyline", { points: ptsAttr(arcPoints(at, mid - half, mid + half, R)), class: "gauge-range", "stroke-width": band * 1.3, "data-role": "feasible-range", "data-lo": i.lo_deg, "data-hi": i.hi_deg, "data-direction": dir }, g);
+      el("title", {}, e).textContent = `θ_d ${rangeText(i)} has a design: best contact length ${fmt(i.best_objective, 4)} ${state.units} at ${degText(i.best_at_deg)}`;
+      if ((w * Math.PI / 180) * R / px > 70) label(mid, R - 20 * px, rangeText(i), "range", false);
+    }
+  }
+  // ticks: 0, θ_t and θ_max
+  for (const [what, th, text] of [["zero", 0, "0°"], ["theta_t", lim.t, `θ_t ${degText(lim.t)}`], ["theta_max", max, `θ_max ${degText(max)}`]]) {
+    if (!(th >= 0 && th <= max + 1e-9)) continue;
+    const a = at(th, R - band), b = at(th, R + band);
+    el("line", { x1: a[0], y1: a[1], x2: b[0], y2: b[1], class: "gauge-tick", "stroke-width": 1.5 * px, "data-role": "gauge-tick", "data-what": what, "data-theta": fmt(th, 6) }, g);
+    label(th, R + band + 5 * px, text, what);
+  }
+  // the needle: from the pivot through the centre of mass to the rotation on the arc
+  const rot = (dir === "ccw") === (state.rotation >= 0) ? Math.abs(state.rotation) : 0;
+  const tip = at(rot, R - band / 2);
+  el("line", { x1: P[0], y1: P[1], x2: tip[0], y2: tip[1], class: "gauge-needle", "stroke-width": px, "stroke-dasharray": `${4 * px} ${3 * px}`, "data-role": "gauge-needle" }, g);
+  const known = m.state === "ready";
+  const ok = known && rot > 0 && !!inRange(m.data, rot);
+  const q = at(rot, R);
+  el("circle", { cx: q[0], cy: q[1], r: 5 * px, fill: !known || rot === 0 ? "#fff" : ok ? "#2f9e44" : "#b42318", stroke: "#1d2733", "stroke-width": 1.2 * px, "data-role": "rotation-marker", "data-feasible": known && rot > 0 ? (ok ? "1" : "0") : "" }, g);
+}
+function gaugeFitPoints() {
+  // the arcs of both directions (and room for their labels), for Fit
+  if (state.mode !== "closed" || !state.info || !isConvex(state.vertices)) return [];
+  const pts = [];
+  for (const dir of ["ccw", "cw"]) {
+    const { R, at, max } = gaugeGeometry(dir, state.vertices);
+    pts.push(...arcPoints(at, 0, max, R * 1.08));
+  }
+  return pts;
+}
+function snapToRange(whole) {
+  // on release: a rotation outside every range with a design moves into the nearest one
+  if (!state.rotation) return;
+  const dir = state.rotation < 0 ? "cw" : "ccw", m = mapOf(dir), th = Math.abs(state.rotation);
+  if (m.state !== "ready" || inRange(m.data, th)) return;
+  const to = nearestFeasible(m.data, th, whole);
+  if (to === null) { note("rotation_deg", `no θ_d ${dir === "ccw" ? "counter-clockwise" : "clockwise"} has a design for this part, pose and friction`); return; }
+  setRotationMagnitude(dir, to);
+  note("rotation_deg", `no design at ${degText(th)}; moved to ${degText(to)}, the nearest θ_d with a design${whole && Number.isInteger(to) ? " (whole degrees)" : ""}`);
+  $("canvas").dataset.snappedFrom = fmt(th, 6);
+}
+function setRotationMagnitude(dir, th) {
+  const info = state.info, max = dir === "ccw" ? info.ccw_limit_deg : info.cw_limit_deg;
+  state.rotation = dir === "ccw" ? th : -th;
+  state.snapped = Math.abs(th - max) < 1e-6 ? dir : null;  // the neighbouring edge lands: target_edge
+  if (state.snapped) state.rotation = dir === "ccw" ? max : -max;
+}
+function hideOffer() { $("offer").hidden = true; }
+function offRange() {
+  // the rotation lies outside every range of a known map: what to say and offer (else null)
+  const dir = state.rotation < 0 ? "cw" : "ccw", m = mapOf(dir), th = Math.abs(state.rotation);
+  if (!state.rotation || m.state !== "ready" || inRange(m.data, th)) return null;
+  return { dir, th, to: nearestFeasible(m.data, th), cause: gapCause(m.data, th), ranges: m.data.intervals.map(rangeText) };
+}
+function showOffer(off) {
+  const cut = (t, n) => (t.length > n ? t.slice(0, n - 1) + "…" : t);
+  const way = off.dir === "ccw" ? "counter-clockwise" : "clockwise";
+  const why = off.cause ? ` (${cut(off.cause, 220)})` : "";
+  $("offer-text").textContent = off.to === null
+    ? `θ_d = ${degText(off.th)} lies outside every range with a design: no θ_d ${way} has one for this part, pose and friction${why}.`
+    : `θ_d = ${degText(off.th)} lies outside every range with a design${why}. Ranges ${way}: ${off.ranges.join(", ")}; the nearest θ_d with a design is ${degText(off.to)}.`;
+  $("offer-go").hidden = off.to === null;
+  if (off.to !== null) {
+    $("offer-go").textContent = `Go to ${degText(off.to)} and design`;
+    $("offer-go").dataset.theta = String(off.to); $("offer-go").dataset.direction = off.dir;
+  }
+  $("offer").hidden = false;
+}
+async function goToOffer() {
+  const th = Number($("offer-go").dataset.theta), dir = $("offer-go").dataset.direction;
+  if (!Number.isFinite(th) || !state.info) return;
+  hideOffer(); pushUndo();
+  setRotationMagnitude(dir, th);
+  drawPart(); updatePermalink();
+  await design({ force: true });
+}
+// for tests: the request the page sends for a direction's map
+window.jawoptRotationRequest = (dir) => mapBody(dir);
 
 // ---------- undo ----------
 const SNAP_KEYS = ["mode", "vertices", "labelOffset", "com", "poses", "poseIndex", "info", "rotation", "snapped", "hull"];
@@ -714,9 +1003,11 @@ function onPointerMove(evt) {
     invalidateDesign(); drawPart(); comReadout();
   } else if (drag.kind === "rotate") {
     leaveDesign();  // dragging the part goes back to editing
-    clearMsg("rotation_deg", "design");
+    clearMsg("rotation_deg", "design"); hideOffer();
+    delete $("canvas").dataset.snappedFrom;
     const [deg, snapped] = rotationFromDrag(drag.start, p, evt.shiftKey);
     state.rotation = deg; state.snapped = snapped;
+    if (deg) state.mapDir = deg < 0 ? "cw" : "ccw";
     invalidateDesign(); drawPart();
   }
 }
@@ -739,6 +1030,7 @@ async function onPointerUp(evt) {
   try { $("canvas").releasePointerCapture(evt.pointerId); } catch (_) { /* already released */ }
   if (d.kind === "pan") { if (d.moved) suppressClick = true; return; }
   if (!d.moved) { state.undo.pop(); return; }
+  if (d.kind === "rotate") { snapToRange(evt.shiftKey); drawPart(); }
   if (state.mode === "closed" && (d.kind === "vertex" || d.kind === "com")) {
     // the stable poses depend on the outline and the centre of mass: ask again
     await placePart(state.labelOffset, { keepRotation: true, comMessage: d.stopped ? COM_STOPPED : null });
@@ -831,10 +1123,13 @@ function readyToDesign() {
   }
   return true;
 }
-async function design({ select = 0 } = {}) {
+async function design({ select = 0, force = false } = {}) {
   clearErrors();
   if (!readyToDesign()) return;
   if (state.rotation === 0) { showError("rotation_deg", "rotation_deg: expected a desired pose, got a rotation of 0°; drag the part to the pose it should be turned to first"); return; }
+  // outside every range of a known rotation map: say so and offer the nearest θ_d
+  const off = force ? null : offRange();
+  if (off) { showOffer(off); return; }
   let req;
   try { req = designRequest(); } catch (e) { showError(e.field, e.message); return; }
   $("busy").hidden = false; $("design").disabled = true;
@@ -1210,6 +1505,8 @@ function wire() {
     setPose((state.poseIndex + 1) % state.poses.length, true);
   });
   $("design").addEventListener("click", () => design());
+  $("offer-go").addEventListener("click", goToOffer);
+  $("offer-anyway").addEventListener("click", () => { hideOffer(); design({ force: true }); });
   $("edit-part").addEventListener("click", leaveDesign);
   $("edit-part-2").addEventListener("click", leaveDesign);
   $("prev").addEventListener("click", () => { if (state.designIndex > 0) { state.designIndex--; showResult(); updatePermalink(); } });
