@@ -161,6 +161,20 @@ def test_changing_the_part_aborts_the_map_and_the_server_stops(page, server):
     assert not solver.running
 
 
+def test_design_does_not_wait_for_a_map_still_computing(page, server):
+    """Design jaws while the pose's rotation map is still being computed: the map's request
+    is aborted (the server stops its batch) and the design comes back at once, instead of
+    queueing behind the map's batches in the solver processes."""
+    solver = server.server.config.app.state.solver
+    load_example(page, "decagon-irregular")  # a map of tens of seconds, a design of 0.1 s
+    wait_until(page, lambda: bool(solver.running), timeout=10)
+    assert page.get_attribute("#ranges", "data-state") == "computing"
+    t0 = time.monotonic()
+    page.click("#design")
+    page.wait_for_selector("#canvas[data-view=diagnosis]", timeout=20000)
+    assert time.monotonic() - t0 < 10.0
+
+
 def test_the_arc_follows_the_direction_dragged(page):
     load_example(page, "rectangle-1x4")
     wait_for_map(page)

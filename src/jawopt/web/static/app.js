@@ -1132,6 +1132,9 @@ async function design({ select = 0, force = false } = {}) {
   if (off) { showOffer(off); return; }
   let req;
   try { req = designRequest(); } catch (e) { showError(e.field, e.message); return; }
+  // a rotation map still computing holds the solver processes: the design goes first (the
+  // map is asked for again when the part is drawn next)
+  if (rmap.controller) { cancelMaps(); rmap.sig = ""; }
   $("busy").hidden = false; $("design").disabled = true;
   try {
     const res = await api("/api/design", req);
