@@ -57,8 +57,9 @@ def _problem(inst, backend="closed-form"):
     at=st.floats(0.05, 0.95),
 )
 def test_the_hand_over_only_adds_heights(n, seed, fraction, at):
-    """At every angle past 0 the hand-over's set holds the single edge's set, and at θ = 0
-    it is the single edge's (a height on another edge there is that edge's own pair)."""
+    """At every angle past 0 the hand-over's set holds the single edge's set within the
+    heights that start on e_j (the hand-over's sets are kept to them), and at θ = 0 it is
+    the single edge's (a height on another edge there is that edge's own pair)."""
     inst = random_instance(n, seed=seed, rotation_fraction=fraction)
     pb = _problem(inst)
     if not pb.tips:
@@ -69,6 +70,7 @@ def test_the_hand_over_only_adds_heights(n, seed, fraction, at):
         for th in (0.0, theta):
             args = (np.array([th]), np.array([z_ap]), np.array([q]))
             single, _ = pb.feasible_many(*args)[0]
+            single = single.intersect(pb.handover_many.start_range(q))
             chain, _ = pb.handover_many(*args)[0]
             assert chain.intersect(single).length == pytest.approx(single.length, abs=1e-9)
             if th == 0.0:

@@ -168,6 +168,16 @@ class Handover:
         self.many = at(pb.mu_s_max, self.tips)
         lows = sorted({pb.mu_s_min, 0.5 * (pb.mu_s_min + pb.mu_s_max)} - {pb.mu_s_max})
         self.low_many = [at(mu, self.tips) for mu in lows] if support else []
+        self._start: dict[int, Intervals] = {}
+
+    def start_range(self, q: int) -> Intervals:
+        """The heights on e_j, ε from its vertices, at θ = 0 (pair ``q`` of ``pb.tips``)."""
+        if q not in self._start:
+            _, lo, hi = edge_states(self.pb.part, self.pb.tips[q][1], [0.0], self.pb.epsilon)
+            self._start[q] = (
+                Intervals.of((float(lo[0]), float(hi[0]))) if hi[0] >= lo[0] else Intervals()
+            )
+        return self._start[q]
 
     def chain(self, i: int, j: int, theta: float) -> list[int]:
         """The edges the tip of pair (e_i, e_j) may touch at θ: e_j alone at θ = 0, then
@@ -256,6 +266,10 @@ class Handover:
                 for lo, hi in bands:
                     if union.contains(lo, tol) and union.contains(hi, tol):
                         union = union.union(Intervals.of((lo, hi)))
+            # only the heights that start on e_j matter (the θ = 0 set lies in e_j's ε
+            # range there): the set is kept to them, so that the zoom on the angles that
+            # bind its ends (refine) looks at the heights a tip of the pair can have
+            union = union.intersect(self.start_range(int(which[e])))
             if union.empty:
                 j = pb.tips[int(which[e])][1]
                 whys = [why for k, _, why in got if k == j and why is not None]
