@@ -143,6 +143,17 @@ def _load(path: Path) -> Instance:
     return inst
 
 
+def _add_closure_option(p: argparse.ArgumentParser) -> None:
+    """``--closure``: the form-closure backends (``closure.METHODS``, held equal by a test;
+    written out so that building the parser imports no solver)."""
+    p.add_argument(
+        "--closure",
+        choices=["lp", "hull", "lp-cvxpy", "lp-inradius"],
+        default="lp",
+        help="form-closure backend (default lp)",
+    )
+
+
 def _add_design_options(p: argparse.ArgumentParser) -> None:
     """The design options a command that designs takes (solve, render, export, simulate),
     so that each can design what `solve` designed."""

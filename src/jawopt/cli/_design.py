@@ -12,6 +12,7 @@ from typing import Any
 from jawopt.cli._common import (
     EXIT_FOUND_PROBLEM,
     EXIT_OK,
+    _add_closure_option,
     _add_design_options,
     _check_output,
     _design_options,
@@ -45,12 +46,7 @@ def add_solve(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg
     p.add_argument("file", metavar="FILE", help="instance file, or - for standard input")
     p.add_argument("--top", type=_positive_int, default=5, help="designs to keep (default 5)")
     p.add_argument("--json", action="store_true", help="print the JSON result")
-    p.add_argument(
-        "--closure",
-        choices=["lp", "hull", "lp-cvxpy", "lp-inradius"],
-        default="lp",
-        help="form-closure backend (default lp)",
-    )
+    _add_closure_option(p)
     _add_design_options(p)
     p.set_defaults(run=_cmd_solve)
 

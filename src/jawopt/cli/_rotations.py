@@ -9,6 +9,7 @@ from pathlib import Path
 
 from jawopt.cli._common import (
     EXIT_OK,
+    _add_closure_option,
     _add_design_options,
     _check_output,
     _design_options,
@@ -62,12 +63,7 @@ def add_rotations(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
         default=0.1,
         help="interval ends are bisected to this (default 0.1)",
     )
-    p.add_argument(
-        "--closure",
-        choices=["lp", "hull", "lp-cvxpy", "lp-inradius"],
-        default="lp",
-        help="form-closure backend (default lp)",
-    )
+    _add_closure_option(p)
     _add_design_options(p)
     p.set_defaults(run=_cmd_rotations)
 
