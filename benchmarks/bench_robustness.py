@@ -21,8 +21,8 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 
 
-def _one(job: tuple[int, int, float, bool, bool]) -> dict[str, object]:
-    n, seed, fraction, simulate, perturb = job
+def _one(job: tuple[int, int, float, bool, bool, str]) -> dict[str, object]:
+    n, seed, fraction, simulate, perturb, which = job
     from jawopt.design import design_jaws
     from jawopt.generate import random_instance
 
@@ -47,13 +47,14 @@ def _one(job: tuple[int, int, float, bool, bool]) -> dict[str, object]:
     out["ranged"] = d.table_range is not None
     out["notes"] = list(d.notes)
     out["lean"] = d.lean_friction
-    if simulate and out["accepted"]:
+    wanted = {"accepted": out["accepted"], "uncertified": not out["accepted"], "all": True}
+    if simulate and wanted[which]:
         from jawopt.simulate import simulate_corners, simulate_perturbed
 
         runs = [("", r) for r in simulate_corners(result, inst, 0)]
         out["corners_passed"] = all(r.passed for _, r in runs)
         low = [r for _, r in runs if r.corner.startswith("table low")]
-        out["low_mu"] = low[0].mu_s
+        out["low_mu"] = low[0].mu_s if low else None  # none: run at the friction it needs
         out["low_passed"] = all(r.passed for r in low)
         if perturb:
             runs += [(err.label, r) for err, rs in simulate_perturbed(result, inst, 0) for r in rs]
@@ -81,12 +82,20 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--perturb", action="store_true", help="also simulate under the making and placing errors"
     )
+    ap.add_argument(
+        "--designs",
+        choices=["accepted", "uncertified", "all"],
+        default="accepted",
+        help="which best designs to simulate: those certified for some of the table range "
+        "(default), those certified for none of it (run at the table friction they need), "
+        "or both",
+    )
     ap.add_argument("--json", help="write the rows to this file")
     args = ap.parse_args(argv)
     import jawopt
 
     jobs = [
-        (3 + k % 8, 1000 + k, f, not args.no_simulate, args.perturb)
+        (3 + k % 8, 1000 + k, f, not args.no_simulate, args.perturb, args.designs)
         for k in range(args.first, args.first + args.parts)
         for f in (0.25, 0.5, 0.75)
     ]
@@ -116,12 +125,22 @@ def report(rows: list[dict[str, object]], parts_count: int) -> None:
     print(f"best designs pushing on the pivot vertex (z_A′ = 0): {vertex} of {len(found)}")
     cpu = sorted(float(r["cpu"]) for r in rows)  # type: ignore[arg-type]
     print(f"CPU per design_jaws call: median {1e3 * cpu[len(cpu) // 2]:.0f} ms")
-    simulated = [r for r in accepted if "passed" in r]
+    for label, group in (
+        ("the accepted designs", accepted),
+        (
+            "the designs certified for none of the table range (at the friction they need)",
+            [r for r in found if not r.get("accepted")],
+        ),
+    ):
+        _report_simulated(label, [r for r in group if "passed" in r])
+
+
+def _report_simulated(label: str, simulated: list[dict[str, object]]) -> None:
     if simulated:
         corners = sum(bool(r["corners_passed"]) for r in simulated)
         passed = sum(bool(r["passed"]) for r in simulated)
         print(
-            f"simulation of the accepted designs: {corners} of {len(simulated)} pass at every "
+            f"simulation of {label}: {corners} of {len(simulated)} pass at every "
             f"corner of their certified ranges ({100 * corners / len(simulated):.0f} %); "
             f"{passed} ({100 * passed / len(simulated):.0f} %) with the errors too, if run"
         )
