@@ -559,3 +559,24 @@ def test_near_duplicate_designs_are_merged(page):
     other = {**base, "tips": {**base["tips"], "z_toppling": 15.0}}
     groups = page.evaluate("(d) => window.jawoptNearDuplicates(d, 20)", [base, extra, other])
     assert groups == [{"keep": 0, "merged": [1]}, {"keep": 2, "merged": []}]
+
+
+def test_design_pressed_while_the_part_is_still_loading_waits_for_it(page):
+    """Design jaws pressed right after loading an example, while the server is still
+    placing the part (its stable poses, then the document's rotation): the page waits for
+    the load and designs the part it becomes. Before, the click found the part half loaded
+    and did nothing ("still being placed", or a rotation of 0°) — the screenshot test lost
+    a design that way one run in two. The placement's answer is held back here for a
+    second, so that the click surely lands while it is in flight."""
+    import time
+
+    def slow(route):
+        time.sleep(1.0)
+        route.continue_()
+
+    page.route("**/api/part", slow)
+    page.select_option("#examples", "triangle-obtuse")
+    page.click("#load-example")
+    page.click("#design")  # at once: the placement is still being answered
+    page.wait_for_selector("#canvas[data-view=diagnosis]", timeout=20000)
+    assert "Thales" in page.inner_text("body")

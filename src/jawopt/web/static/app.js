@@ -18,6 +18,8 @@ const ANIM_MS = 350;
 
 const state = {
   mode: "draw",          // "draw" (placing vertices) or "closed"
+  loading: null,         // the instance load in flight (a promise), if any
+  placing: null,         // the /api/part placement in flight (a promise), if any
   vertices: [],          // draw mode: the clicked points; closed: the outline placed on its support edge
   labelOffset: 0,        // base label of placed vertex 0 (= the support edge's label)
   com: null,             // null = centroid; else in the frame of state.vertices
@@ -869,7 +871,14 @@ function lowestEdge() {
   return label(best);
 }
 
-async function placePart(edge, { fit = false, keepRotation = false, comMessage = null } = {}) {
+async function placePart(edge, options = {}) {
+  // the placement in flight, so that Design jaws pressed meanwhile waits for it
+  const p = placePartNow(edge, options);
+  const mine = p.catch(() => {});
+  state.placing = mine;
+  try { return await p; } finally { if (state.placing === mine) state.placing = null; }
+}
+async function placePartNow(edge, { fit = false, keepRotation = false, comMessage = null } = {}) {
   // ask the server for the part's stable poses (for this outline and COM); show the pose
   // resting on base edge `edge` (or the first stable one)
   clearErrors();
@@ -1124,6 +1133,8 @@ function readyToDesign() {
   return true;
 }
 async function design({ select = 0, force = false } = {}) {
+  // a part still loading or being placed: design what it becomes, not what it was
+  while (state.loading || state.placing) await (state.loading || state.placing);
   clearErrors();
   if (!readyToDesign()) return;
   if (state.rotation === 0) { showError("rotation_deg", "rotation_deg: expected a desired pose, got a rotation of 0°; drag the part to the pose it should be turned to first"); return; }
@@ -1335,7 +1346,15 @@ function structureProblem(doc) {
   if (bad >= 0) return `expected vertex ${bad} to be a pair of numbers [x, z], got ${JSON.stringify(v[bad]).slice(0, 40)}`;
   return null;
 }
-async function loadDoc(doc, { source = "instance", keepSettings = false, settings = null } = {}) {
+async function loadDoc(doc, options = {}) {
+  // the load in flight (its pose and rotation come after the placement), so that Design
+  // jaws pressed meanwhile waits for it instead of finding the part half loaded
+  const p = loadDocNow(doc, options);
+  const mine = p.catch(() => {});
+  state.loading = mine;
+  try { return await p; } finally { if (state.loading === mine) state.loading = null; }
+}
+async function loadDocNow(doc, { source = "instance", keepSettings = false, settings = null } = {}) {
   // show an instance document: outline, COM, friction, pose and rotation. A document that
   // cannot be loaded changes nothing on the page: the reason is shown next to its field.
   const problem = structureProblem(doc);
