@@ -153,21 +153,21 @@ class Handover:
         self.tips = tuple((i, k) for i in lefts for k in range(part.n) if k != i)
         self.index = {t: q for q, t in enumerate(self.tips)}
 
-        def at(mu_s: float, tips: tuple[tuple[int, int], ...]) -> Callable[..., Any]:
+        def at(mu_s: float) -> Callable[..., Any]:
             return functools.partial(
                 feasible_sets,
                 part,
-                tips,
+                self.tips,
                 pb.epsilon,
                 mu_s,
                 pb.mus,
                 pb.options,
-                setups=tip_setups(part, tips, mu_s, pb.mus),
+                setups=tip_setups(part, self.tips, mu_s, pb.mus),
             )
 
-        self.many = at(pb.mu_s_max, self.tips)
+        self.many = at(pb.mu_s_max)
         lows = sorted({pb.mu_s_min, 0.5 * (pb.mu_s_min + pb.mu_s_max)} - {pb.mu_s_max})
-        self.low_many = [at(mu, self.tips) for mu in lows] if support else []
+        self.low_many = [at(mu) for mu in lows] if support else []
         self._start: dict[int, Intervals] = {}
 
     def start_range(self, q: int) -> Intervals:
@@ -179,16 +179,16 @@ class Handover:
             )
         return self._start[q]
 
-    def chain(self, i: int, j: int, theta: float) -> list[int]:
-        """The edges the tip of pair (e_i, e_j) may touch at θ: e_j alone at θ = 0, then
-        e_j and every other edge facing the right jaw but e_i whose heights at θ meet e_j's
-        at θ = 0 (a height must lie on e_j at the start, so no other edge can hold it)."""
+    def chain(self, i: int, j: int, theta: float, z: NDArray[np.float64]) -> list[int]:
+        """The edges the tip of pair (e_i, e_j) may touch at θ (``z``: the part's vertex
+        heights there): e_j alone at θ = 0, then e_j and every other edge facing the right
+        jaw but e_i whose heights at θ meet e_j's at θ = 0 (a height must lie on e_j at the
+        start, so no other edge can hold it)."""
         if theta <= 0.0:
             return [j]
         part = self.pb.part
         z0 = part.vertices[[j, (j + 1) % part.n], 1]
         lo, hi = float(z0.min()), float(z0.max())
-        z = (part.vertices @ rotation_matrix(theta).T)[:, 1]
         return [
             k
             for k in right_chain(part, theta)
@@ -210,40 +210,34 @@ class Handover:
         pb = self.pb
         part, eps = pb.part, pb.epsilon
         thetas = np.asarray(thetas, dtype=float)
-        zs = np.asarray(zs, dtype=float)
-        owner, ext_t, ext_z, ext_q, rows = [], [], [], [], []
-        chains = []
-        for e, (th, z, q) in enumerate(zip(thetas, zs, which, strict=True)):
+        # the part's vertex heights at each entry's angle (the chain and the vertex bands)
+        heights = [(part.vertices @ rotation_matrix(float(th)).T)[:, 1] for th in thetas]
+        owner, ext_q, chains = [], [], []  # per expanded entry: its entry, its tip pair
+        for e, (th, q) in enumerate(zip(thetas, which, strict=True)):
             i, j = pb.tips[int(q)]
-            ks = self.chain(i, j, float(th))
+            ks = self.chain(i, j, float(th), heights[e])
             chains.append(ks)
-            for k in ks:
-                owner.append(e)
-                ext_t.append(th)
-                ext_z.append(z)
-                ext_q.append(self.index[(i, k)])
-                rows.append(e)
+            owner += [e] * len(ks)
+            ext_q += [self.index[(i, k)] for k in ks]
         out: list[tuple[Intervals, Reason | None]] = []
         if not owner:
             return [(Intervals(), None) for _ in thetas]
-        flat = self.many(
-            np.asarray(ext_t),
-            np.asarray(ext_z),
-            np.asarray(ext_q, dtype=np.intp),
-            None,
-            until=None if until is None else np.asarray(until)[np.asarray(rows)],
-        )
+        rows = np.asarray(owner)
+        ext_t, ext_z = thetas[rows], np.asarray(zs, dtype=float)[rows]
+        ext_w = np.asarray(ext_q, dtype=np.intp)
+        ext_until = None if until is None else np.asarray(until)[rows]
+        flat = self.many(ext_t, ext_z, ext_w, None, until=ext_until)
         on_support = [n for n, q in enumerate(ext_q) if self.tips[q][1] in self.support]
         if on_support and self.low_many:
             flat = list(flat)
             sel = np.asarray(on_support)
             for low in self.low_many:
                 more = low(
-                    np.asarray(ext_t)[sel],
-                    np.asarray(ext_z)[sel],
-                    np.asarray(ext_q, dtype=np.intp)[sel],
+                    ext_t[sel],
+                    ext_z[sel],
+                    ext_w[sel],
                     None,
-                    until=None if until is None else np.asarray(until)[np.asarray(rows)][sel],
+                    until=None if ext_until is None else ext_until[sel],
                 )
                 for n, (f, why) in zip(on_support, more, strict=True):
                     f0, why0 = flat[n]
@@ -253,15 +247,15 @@ class Handover:
         for e, q, (f, why) in zip(owner, ext_q, flat, strict=True):
             per.setdefault(e, []).append((self.tips[q][1], f, why))
         tol = 1e-9 * part.scale
-        for e, th in enumerate(thetas):
+        for e in range(len(thetas)):
             got = per.get(e, [])
             union = Intervals()
             for _, f, _ in got:
                 union = union.union(f)
             ks = set(chains[e])
             if len(ks) > 1:
-                heights = (part.vertices @ rotation_matrix(float(th)).T)[:, 1]
-                shared = [float(heights[(k + 1) % part.n]) for k in ks if (k + 1) % part.n in ks]
+                z = heights[e]
+                shared = [float(z[(k + 1) % part.n]) for k in ks if (k + 1) % part.n in ks]
                 bands = [(vz - eps, vz + eps) for vz in shared]
                 for lo, hi in bands:
                     if union.contains(lo, tol) and union.contains(hi, tol):
