@@ -410,13 +410,15 @@ class Close(SchedulePhase):
         target = view.final_separation - self.squeeze * view.size
         if view.separation > target:
             return (view.speed, view.speed)
-        # a gripper grips with a force, not at a separation: a jaw that has not met the
-        # part yet (one made or mounted a little off) closes on, up to ``reach``
-        if not {"left", "right"} <= view.touching and view.separation > target - (
-            self.reach * view.size
-        ):
+        if _short_of_grip(view, target - self.reach * view.size):
             return (view.speed, view.speed)
         return None
+
+
+def _short_of_grip(view: SimView, limit: float) -> bool:
+    """A gripper grips with a force, not at a separation: while a jaw does not touch the
+    part yet (one made or mounted a little off), the jaws close on, down to ``limit``."""
+    return not {"left", "right"} <= view.touching and view.separation > limit
 
 
 @dataclass(frozen=True)
@@ -439,9 +441,7 @@ class Hold(SchedulePhase):
     def control(self, view: SimView) -> Closing | None:
         if view.t >= view.since + self.seconds:
             return None
-        if not {"left", "right"} <= view.touching and view.separation > (
-            view.final_separation - self.reach * view.size
-        ):
+        if _short_of_grip(view, view.final_separation - self.reach * view.size):
             return (view.speed, view.speed)
         return (0.0, 0.0)
 
