@@ -85,19 +85,20 @@ def _legend(ax) -> list[str]:
     return [t.get_text() for t in legend.get_texts()] if legend else []
 
 
+def _plot_functions(inst, result, path):
+    """``render --functions`` of the best design's tip pair, at its tips' heights."""
+    d = result.designs[0]
+    plot_geometric_functions(
+        result.report, _pair(result), path, tips=(d.z_ap, d.z_a, d.tolerance), **_friction(inst)
+    )
+
+
 def test_the_functions_legend_lists_only_the_curves_drawn(tmp_path, hexagon, saved):
     """On the hexagon's tip pair no wedge exists at any height, so J_j(θ) = −∞ over the
     whole motion: there is no curve to draw, and the legend must not show one — the plot
     says in words that J is −∞ instead."""
     inst, result = hexagon
-    d = result.designs[0]
-    plot_geometric_functions(
-        result.report,
-        _pair(result),
-        tmp_path / "f.png",
-        tips=(d.z_ap, d.z_a, d.tolerance),
-        **_friction(inst),
-    )
+    _plot_functions(inst, result, tmp_path / "f.png")
     (fig,) = saved
     ax = fig.axes[0]
     drawn = {ln.get_label() for ln in ax.lines if np.isfinite(ln.get_ydata()).any()}
@@ -112,14 +113,7 @@ def test_the_functions_legend_keeps_j_where_it_is_drawn(tmp_path, saved):
     """Where a wedge exists (rectangle-1x2), J_j(θ) is drawn and listed."""
     inst = jawopt.load_instance(RECTANGLE)
     result = jawopt.design_jaws(inst, top=1)
-    d = result.designs[0]
-    plot_geometric_functions(
-        result.report,
-        _pair(result),
-        tmp_path / "f.png",
-        tips=(d.z_ap, d.z_a, d.tolerance),
-        **_friction(inst),
-    )
+    _plot_functions(inst, result, tmp_path / "f.png")
     ax = saved[0].axes[0]
     j = next(ln for ln in ax.lines if "J_j" in ln.get_label())
     assert np.isfinite(j.get_ydata()).any()

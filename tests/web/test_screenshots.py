@@ -26,9 +26,8 @@ def shoot(pg, name: str, full: bool):
         pg.screenshot(path=str(DOC_IMG / f"{name}.png"), full_page=full)
 
 
-@pytest.mark.parametrize("size", sorted(SIZES))
-def test_screenshots_of_the_page(browser, server, size):
-    width, height = SIZES[size]
+def _open(browser, server, width, height):
+    """A new page at this viewport, ready, with its console and page errors collected."""
     context = browser.new_context(viewport={"width": width, "height": height})
     pg = context.new_page()
     errors: list[str] = []
@@ -36,6 +35,13 @@ def test_screenshots_of_the_page(browser, server, size):
     pg.on("pageerror", lambda e: errors.append(str(e)))
     pg.goto(server.url + "/")
     pg.wait_for_selector("body[data-ready='1']")
+    return context, pg, errors
+
+
+@pytest.mark.parametrize("size", sorted(SIZES))
+def test_screenshots_of_the_page(browser, server, size):
+    width, height = SIZES[size]
+    context, pg, errors = _open(browser, server, width, height)
     mobile = width < 700
 
     def layout_ok():
@@ -73,13 +79,7 @@ def test_screenshot_of_the_rotation_ranges(browser, server):
     from .test_browser import drag_world, wait_until
 
     width, height = SIZES["1366"]
-    context = browser.new_context(viewport={"width": width, "height": height})
-    pg = context.new_page()
-    errors: list[str] = []
-    pg.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-    pg.on("pageerror", lambda e: errors.append(str(e)))
-    pg.goto(server.url + "/")
-    pg.wait_for_selector("body[data-ready='1']")
+    context, pg, errors = _open(browser, server, width, height)
     load_example(pg, "rectangle-1x4")
     wait_until(pg, lambda: pg.get_attribute("#ranges", "data-state") == "ready", 60)
 

@@ -148,9 +148,9 @@ def _free_fall(part: Part, motion: JawMotion) -> JawMotion | None:
 
     Such a part can leave the toppling tip as soon as θ_end (θ_f), while the jaws still
     drive on to the motion's stop (the schedule's overtravel): from θ_end on, the right
-    jaw is taken at the closest it comes, as if the whole closing left to the stop
-    (``x_right(θ_end) − x_right(θ_stop)`` of separation, the left jaw's share included)
-    were its own, at rest in the world against the falling part's fixed COM."""
+    jaw is taken at the closest it comes, as if the whole closing left to the stop (the
+    separation's drop from θ_end to θ_stop, the left jaw's share included) were its own,
+    at rest in the world against the falling part's fixed COM."""
     after = motion.thetas > motion.theta_end + 1e-12
     if not after.any():
         return None

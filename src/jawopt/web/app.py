@@ -328,22 +328,30 @@ def _design_options(raw: dict[str, Any]):
         ) from None
 
 
-# The toppling analysis's answers a solver process keeps across its solves: a solve goes
-# to the idle process that last solved the same instance (jawopt.web.solver), so a part
-# designed again with other options finds them; bounded, and the process is recycled.
+# The toppling analysis's answers a solver process keeps across its solves and rotation
+# maps: a solve goes to the idle process that last solved the same instance
+# (jawopt.web.solver), so a part designed again with other options, or at the θ_d of its
+# map, finds them. Bounded (large enough for a map's samples not to push out the pushing
+# phase's answers), and the process is recycled.
 _ANALYSIS_MEMO = None
 
 
-def _design_result(doc, top: int, closure: str, options):
+def _process_memo():
+    """This solver process's :class:`~jawopt.mechanics.memo.AnalysisMemo`."""
     global _ANALYSIS_MEMO
-    from jawopt.design import design_jaws
     from jawopt.mechanics.memo import AnalysisMemo
 
     if _ANALYSIS_MEMO is None:
-        _ANALYSIS_MEMO = AnalysisMemo()
+        _ANALYSIS_MEMO = AnalysisMemo(size=1 << 15)
+    return _ANALYSIS_MEMO
+
+
+def _design_result(doc, top: int, closure: str, options):
+    from jawopt.design import design_jaws
+
     inst = load_instance_text(json.dumps(doc), source="instance")
     return inst, design_jaws(
-        inst, top=top, closure=closure, options=_design_options(options), memo=_ANALYSIS_MEMO
+        inst, top=top, closure=closure, options=_design_options(options), memo=_process_memo()
     )
 
 

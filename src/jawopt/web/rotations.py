@@ -46,25 +46,18 @@ class RotationsRequest(BaseModel):
     )
 
 
-# the toppling analysis's answers a solver process keeps across its batches (bounded; the
-# process is recycled by the pool)
-_MEMO = None
-
-
 def _samples(doc: dict[str, Any], thetas: list[float], closure: str, options: dict[str, Any]):
-    """Runs in a solver process: the engine's answer at each θ_d (radians)."""
-    global _MEMO
+    """Runs in a solver process: the engine's answer at each θ_d (radians), with the
+    process's analysis memo (the one its designs use)."""
     from jawopt.io import load_instance_text
-    from jawopt.mechanics.memo import AnalysisMemo
     from jawopt.rotations import sample_rotation
-    from jawopt.web.app import _design_options
+    from jawopt.web.app import _design_options, _process_memo
 
-    if _MEMO is None:
-        _MEMO = AnalysisMemo(size=1 << 15)
     inst = load_instance_text(json.dumps(doc), source="instance")
     opts = _design_options(options)
+    memo = _process_memo()
     return [
-        sample_rotation(inst, t, top=1, closure=closure, options=opts, memo=_MEMO) for t in thetas
+        sample_rotation(inst, t, top=1, closure=closure, options=opts, memo=memo) for t in thetas
     ]
 
 
