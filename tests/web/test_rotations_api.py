@@ -75,12 +75,17 @@ def test_bad_requests_are_refused_naming_the_field(client, body, field):
 def test_a_client_that_goes_away_stops_the_map_in_every_lane():
     """Two solver processes, two lanes of batches: a client that hangs up mid-map frees
     both within a few seconds, and no further batch starts (the decagon's map takes tens
-    of seconds)."""
+    of seconds). The hang-up is ended quietly: no traceback in the server's log."""
+    import logging
     import socket
 
     from .conftest import _Server
 
+    logged: list[logging.LogRecord] = []
+    catch = logging.Handler(logging.ERROR)
+    catch.emit = logged.append  # type: ignore[method-assign]
     s = _Server(ServerConfig(workers=2, solve_timeout=60.0))
+    logging.getLogger("uvicorn.error").addHandler(catch)  # after uvicorn set its logging up
     try:
         solver = s.server.config.app.state.solver
         doc = json.loads(
@@ -106,5 +111,7 @@ def test_a_client_that_goes_away_stops_the_map_in_every_lane():
         time.sleep(1.0)
         assert not solver.running  # and no batch was started after the hang-up
         assert s.server.config.app.state.cache.stats()["entries"] == 0
+        assert not logged, [r.getMessage() for r in logged]
     finally:
         s.stop()
+        logging.getLogger("uvicorn.error").removeHandler(catch)

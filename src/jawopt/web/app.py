@@ -27,7 +27,14 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from jawopt.errors import InstanceFormatError, JawoptError
 from jawopt.io import load_instance_text
 from jawopt.web.cache import CachedResult, ResultCache, instance_key, request_key
-from jawopt.web.solver import SolverBusy, SolverDied, SolverFailed, SolverPool, SolverTimeout
+from jawopt.web.solver import (
+    ClientGone,
+    SolverBusy,
+    SolverDied,
+    SolverFailed,
+    SolverPool,
+    SolverTimeout,
+)
 
 __all__ = ["ServerConfig", "create_app"]
 
@@ -488,6 +495,12 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
     @app.exception_handler(ApiError)
     async def _api_error(request: Request, exc: ApiError):
         return _error(exc.status, exc.field, exc.message, exc.path)
+
+    @app.exception_handler(ClientGone)
+    async def _client_gone(request: Request, exc: ClientGone):
+        # the page moved on (a new pose aborts its rotation map): the work is stopped and
+        # nobody reads an answer; no traceback in the server's log for it
+        return Response(status_code=499)
 
     @app.exception_handler(RequestValidationError)
     async def _invalid_request(request: Request, exc: RequestValidationError):

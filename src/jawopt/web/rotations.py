@@ -25,6 +25,8 @@ from fastapi import APIRouter, Request
 from fastapi.responses import Response
 from pydantic import BaseModel, Field
 
+from jawopt.web.solver import ClientGone
+
 __all__ = ["RotationsRequest", "router"]
 
 BATCH = 3  # θ_d per solver call
@@ -95,7 +97,7 @@ def router(config, solve) -> APIRouter:
         todo = first = first_angles(theta_t(part), part.exterior_angle(0), step, resolution)
         while todo:
             if await request.is_disconnected():  # the page moved on: start no more rounds
-                raise asyncio.CancelledError("the client went away")
+                raise ClientGone("the client went away")
             samples += await _evaluate(request, solve, req, list(todo))
             todo = next_angles(samples, resolution, fine, first)
         m = rotation_map(
@@ -120,7 +122,7 @@ async def _evaluate(request: Request, solve, req: RotationsRequest, thetas: list
             # a batch in a process is cancelled by ``solve`` when the client goes away;
             # this stops the lanes from starting the next one (and killing its process)
             if await request.is_disconnected():
-                raise asyncio.CancelledError("the client went away")
+                raise ClientGone("the client went away")
             if not queue:  # another lane took the last batch while this one looked
                 return
             n, batch = queue.pop(0)

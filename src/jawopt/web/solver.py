@@ -24,9 +24,14 @@ import multiprocessing as mp
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["SolverBusy", "SolverDied", "SolverFailed", "SolverPool", "SolverTimeout"]
+__all__ = ["ClientGone", "SolverBusy", "SolverDied", "SolverFailed", "SolverPool", "SolverTimeout"]
 
 _PRELOAD = ["jawopt.web._preload", "jawopt.exports", "jawopt.io"]
+
+
+class ClientGone(Exception):
+    """The client went away before the answer: its solve was stopped (the app ends the
+    request quietly; nobody is left to read an answer)."""
 
 
 class SolverBusy(Exception):
@@ -185,7 +190,7 @@ class SolverPool:
                 except TimeoutError:
                     pass
                 if disconnected is not None and not ready.is_set() and await disconnected():
-                    raise asyncio.CancelledError("the client went away")
+                    raise ClientGone("the client went away")
             try:
                 ok, value = conn.recv()
             except (EOFError, OSError):
