@@ -112,7 +112,7 @@ class GraspCache:
     ):
         self.part, self.theta_d, self.friction, self.method = part, theta_d, friction, closure
         self.lean_safety = lean_safety
-        self._pushes: dict[tuple[Module, ...], Reason | None] = {}
+        self._pushes: dict[tuple[tuple[Module, ...], float], Reason | None] = {}
         self._leans: dict[tuple[Module, ...], bool] = {}
         self._faces: dict[tuple[Module, ...], tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
         self._columns: dict[tuple[Module, ...], NDArray[np.float64]] = {}
@@ -178,21 +178,24 @@ class GraspCache:
             ),
         )
 
-    def final_push(self, left: Profile) -> Reason | None:
-        """Why the left jaw's flush faces cannot make the final push (None when they can)."""
-        fr = self.friction
-        return _kept(
-            self._pushes,
-            left,
-            lambda: final_push(
+    def final_push(self, left: Profile, mu_s: float | None) -> Reason | None:
+        """Why the left jaw's flush faces cannot make the final push at table friction
+        ``mu_s`` (None when they can, and when ``mu_s`` is None: the part reaches θ_d on
+        both tips at every table friction, so nothing pushes it along the table alone)."""
+        if mu_s is None:
+            return None
+        key = (left.segments, mu_s)
+        if key not in self._pushes:
+            fr = self.friction
+            self._pushes[key] = final_push(
                 self.part,
                 self.theta_d,
                 *self.faces(left),
-                mu_s_max=fr.mu_s_max,
+                mu_s_max=mu_s,
                 mu_t_min=fr.mu_t_min,
                 mu_t_max=fr.mu_t_max,
-            ),
-        )
+            )
+        return self._pushes[key]
 
 
 _T = TypeVar("_T")

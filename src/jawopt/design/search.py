@@ -414,14 +414,22 @@ class PairSearch:
             motion, left_jaw = self.ctx.jaws.motion(self.pair, sample, z_a), None
         else:
             motion, left_jaw = prepared
-        self.lefts[sample.z_ap] = self.left_setup(motion, sample.z_ap, left_jaw)
+        self.lefts[sample.z_ap] = self.left_setup(
+            motion, sample.z_ap, left_jaw, sample.push_friction
+        )
 
     def left_setup(
-        self, motion: JawMotion, z_ap: float, left_jaw: JawCandidates | None = None
+        self,
+        motion: JawMotion,
+        z_ap: float,
+        left_jaw: JawCandidates | None = None,
+        push_friction: float | None = None,
     ) -> LeftJaw:
         """The left jaw's k best profiles that carry the pushing module and pass the final
-        push, or why there are none; with the part's vertices over the motion's angles.
-        ``left_jaw``: the left :class:`JawCandidates` of this motion, when already built."""
+        push (at the table friction ``push_friction``, the sample's: None when nothing
+        pushes the part along the table alone), or why there are none; with the part's
+        vertices over the motion's angles.  ``left_jaw``: the left :class:`JawCandidates`
+        of this motion, when already built."""
         ctx, pair, opts = self.ctx, self.pair, self.ctx.options
         part, theta_d, scale = ctx.part, ctx.theta_d, ctx.part.scale
         if left_jaw is None:
@@ -462,9 +470,12 @@ class PairSearch:
         profiles = self._profiles(lefts, a_mod)
         if not profiles:
             return LeftJaw(None, _NO_PROFILE, vertices)
-        passing = PassingProfiles(profiles, ctx.grasps.final_push)
+        def push(profile: Profile) -> Reason | None:
+            return ctx.grasps.final_push(profile, push_friction)
+
+        passing = PassingProfiles(profiles, push)
         if not passing.has(0):
-            return LeftJaw(None, ctx.grasps.final_push(profiles[0]), vertices)
+            return LeftJaw(None, push(profiles[0]), vertices)
         return LeftJaw(passing, None, vertices)
 
     def _profiles(self, segments: list[CandidateSegment], required: Module) -> list[Profile]:

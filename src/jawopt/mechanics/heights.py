@@ -98,6 +98,11 @@ class HeightSample:
     reason : Reason or None, why ``z_a`` is empty (None when it is not)
     handover : bool, the heights ``z_a`` hand over from e_j to the next edges of the right
         chain as the part turns (no height stays on e_j alone)
+    push_friction : float or None, the table friction at which the final push is checked:
+        the largest in the instance's range at which the part leaves the toppling tip
+        before θ_d (μ_s,max when it does there; docs/model.md §3.4); None when it reaches
+        θ_d on both tips at every table friction of the range, so that the right jaw
+        still touches it there and nothing pushes it along the table alone
     """
 
     z_ap: float
@@ -106,6 +111,7 @@ class HeightSample:
     theta_end: float
     reason: Reason | None = None
     handover: bool = False
+    push_friction: float | None = None
 
 
 @dataclass(frozen=True)

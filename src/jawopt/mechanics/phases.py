@@ -560,15 +560,17 @@ def final_push(
 
     * **sliding** — the part translating with the jaw (P sliding right, so its force is the
       cone edge n − μ_s t with the friction pointing left; the faces sticking, full cones)
-      balances gravity, at μ_s,max as for the push at θ = 0 (the most the jaw must
-      overcome) and at μ_t,min (the faces' cones only help).  The feasible μ_s form an
+      balances gravity, at ``mu_s_max`` — the largest table friction at which the push
+      happens: μ_s,max, or less where the part reaches θ_d on both tips above it (the
+      design search passes the height sample's ``push_friction``) — and at μ_t,min (the
+      faces' cones only help).  The feasible μ_s form an
       interval (a ratio of a convex cone's coordinates) that need not reach 0: a part
       leaning on the left jaw past θ_t has no quasi-static equilibrium on a frictionless
       table (nothing resists the lean's horizontal thrust) and slides ahead of the jaw
       dynamically — beyond what this model decides, left to the simulation;
     * **no jamming** — no non-negative forces at P and the faces with a unit face normal
       total balance without gravity (the push would be resisted by the table alone), at the
-      largest cones (μ_s,max, μ_t,max).
+      largest cones (``mu_s_max``, μ_t,max).
 
     Other modes (the part turning about P while pushed) are not excluded here; the
     rigid-body simulation checks the whole closing.

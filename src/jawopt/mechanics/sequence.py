@@ -309,12 +309,20 @@ class HeightState:
     running: Intervals = field(default_factory=lambda: Intervals.of((-math.inf, math.inf)))
     result: HeightSample | None = None
     handover: bool = False  # the toppling tip may hand over along the right chain
+    # the table friction the final push is checked at (Fall finds it; None: no push)
+    push_friction: float | None = None
 
     def decide(self, z_a: Intervals, reason: Reason | None) -> None:
         if self.theta_f is None or self.theta_end is None:
             raise AssertionError("a height was decided before its driven phase's end was set")
         self.result = HeightSample(
-            self.z_ap, z_a, self.theta_f, self.theta_end, reason, self.handover
+            self.z_ap,
+            z_a,
+            self.theta_f,
+            self.theta_end,
+            reason,
+            self.handover,
+            self.push_friction,
         )
 
 
@@ -516,7 +524,13 @@ class Fall:
     """Condition 4: θ_f, where the driven phase ends (N_A reaches 0; the largest over the
     friction corners and the sampled jaw frictions), and that the fall does not stop
     early: at every friction sampled whose own θ_f lies short of θ_d, no rest on {P, A′}
-    between its θ_f and θ_d."""
+    between its θ_f and θ_d.  It also finds the table friction at which the final push is
+    checked (``HeightState.push_friction``, docs/model.md §3.4): the largest at which the
+    part leaves the toppling tip before θ_d — μ_s,max when it does there, by bisection on
+    μ_s between the table corners when it does only at μ_s,min (θ_f grows with μ_s where
+    the rest windows nest), none when it never does."""
+
+    bisections: ClassVar[int] = 8  # steps: the friction to 1/256 of the table range
 
     phase: ClassVar[Phase] = Phase.FALL
 
@@ -535,6 +549,7 @@ class Fall:
         }
         jobs = [(corner_pairs[st.q, ms, mt], st.z_ap) for st in states for ms, mt in every]
         all_windows = _rest_windows(pb, jobs, min(limit, math.pi))
+        between: list[HeightState] = []  # falls at μ_s,min only: bisect
         for n, st in enumerate(states):
             mine = all_windows[n * len(every) : (n + 1) * len(every)]
             found = dict(zip(every, mine, strict=True))
@@ -560,6 +575,40 @@ class Fall:
                         heights=(st.z_ap, st.z_ap),
                     )
                     st.decide(Intervals(), why)
+                    continue
+            falls = {ms for (ms, _), w in found.items() if w.theta_f < theta_d}
+            if mu_s_max in falls:
+                st.push_friction = mu_s_max
+            elif falls:
+                between.append(st)
+        self._bisect(pb, between, limit)
+
+    def _bisect(self, pb: AnalysisProblem, states: list[HeightState], limit: float) -> None:
+        """``push_friction`` of the heights whose part leaves the toppling tip before θ_d
+        at μ_s,min but not at μ_s,max: the least table friction found at which it no longer
+        does, within 1/2^bisections of the range (the conservative side of the bisection:
+        the final push's conditions only get harder with friction)."""
+        if not states:
+            return
+        mts = sorted({pb.mus[0], pb.mus[-1]})
+        lo = [pb.mu_s_min] * len(states)
+        hi = [pb.mu_s_max] * len(states)
+        for _ in range(self.bisections):
+            mids = [0.5 * (a + b) for a, b in zip(lo, hi, strict=True)]
+            jobs = [
+                (TipPair(pb.part, *pb.tips[st.q], mid, mt), st.z_ap)
+                for st, mid in zip(states, mids, strict=True)
+                for mt in mts
+            ]
+            windows = _rest_windows(pb, jobs, min(limit, math.pi))
+            for n, mid in enumerate(mids):
+                mine = windows[n * len(mts) : (n + 1) * len(mts)]
+                if any(w.theta_f < pb.theta_d for w in mine):
+                    lo[n] = mid
+                else:
+                    hi[n] = mid
+        for st, h in zip(states, hi, strict=True):
+            st.push_friction = h
 
 
 def _rest_windows(
