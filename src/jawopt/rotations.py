@@ -12,11 +12,13 @@ and refines where the answer changes:
    whose answers differ in kind — the best design's tip pair, tip module or fall, or,
    without a design, which tip pairs fail in which phase for what — until they are
    ``fine_deg`` apart (where the engine's answer changes, a short interval or gap may
-   hide).
+   hide); and, once, the midpoint of two neighbouring first samples without a design
+   where some tip pair's final push jams (the engine names the failure of the heaviest
+   left-jaw profile only, and a lighter one may pass between them: :func:`next_angles`).
 
-Between two neighbouring samples that agree in kind nothing is evaluated: an interval or
-a gap narrower than ``step_deg`` whose neighbours agree is missed (docs/rotations.md
-says when that happens).  Every sample shares one :class:`~jawopt.mechanics.memo.AnalysisMemo`
+Between two neighbouring samples that agree in kind nothing else is evaluated: an
+interval or a gap narrower than ``step_deg`` whose neighbours agree is missed
+(docs/rotations.md says when that happens).  Every sample shares one :class:`~jawopt.mechanics.memo.AnalysisMemo`
 (the pushing phase's answers do not depend on θ_d; the fall's rest windows are shared by
 every θ_d ≤ θ_t), which changes no answer.
 
@@ -314,7 +316,15 @@ def next_angles(
     θ_d (:attr:`RotationSample.theta_fs`; a design whose toppling tip is still on e_j at
     θ_d exists only up to θ_f, so short intervals end there) and that has no sample within
     ``fine`` below it.  Only the first samples' θ_f are used: θ_f moves with θ_d, and the
-    θ_f of a sample placed below a θ_f would ask for another below it, and so on."""
+    θ_f of a sample placed below a θ_f would ask for another below it, and so on.
+
+    And the midpoint of each pair of neighbouring samples at ``first`` angles, more than
+    ``fine`` apart, that agree in kind without a design where some tip pair's final push
+    jams (:func:`_hides`): the engine names the failure of the heaviest left-jaw profile
+    of a tip choice only, and a lighter one — without the face that wedges the part — can
+    pass the final push over a short run of θ_d between them, where its own jam has
+    stopped and its sliding has not yet failed.  Once: the midpoint is not a first angle,
+    so the halves are not split again by this rule."""
     ordered = sorted(samples, key=lambda s: s.theta_d)
     at = [s.theta_d for s in ordered]
     grid = sorted(first)
@@ -337,7 +347,33 @@ def next_angles(
                 out.append(0.5 * (a.theta_d + b.theta_d))
         elif a.kind != b.kind and width > fine * (1 + 1e-6):
             out.append(0.5 * (a.theta_d + b.theta_d))
+        elif (
+            _hides(a)
+            and _hides(b)
+            and on_grid(a.theta_d)
+            and on_grid(b.theta_d)
+            and width > fine * (1 + 1e-6)
+        ):
+            out.append(0.5 * (a.theta_d + b.theta_d))
     return _distinct(out)
+
+
+def _hides(s: RotationSample) -> bool:
+    """Whether the engine's answer at ``s`` may hide designs close beside it although its
+    neighbours answer alike: no design, and some tip pair's final push jams.
+
+    A tip choice's left jaw is refused when its heaviest profile fails the final push
+    (:meth:`jawopt.design.search.PairSearch.left_setup` names that failure alone).  Both
+    conditions of the final push are cone tests (:func:`jawopt.mechanics.phases.final_push`):
+    more faces only widen the cones, so when the heaviest profile cannot slide the part,
+    no profile of a subset of its faces can, but when it jams, a lighter profile without
+    the wedging face may not — and it passes over a run of θ_d between its own jam and its
+    own failure to slide, unseen by samples on either side that both report the jam (the
+    generated 8-gon ``random_instance(8, seed=1029)``: designs over θ_d ≈ 4.3–5.9°, every
+    sample at 4° and at 6° jams)."""
+    if s.found or s.kind[:1] != ("none",):
+        return False
+    return any(phase is Phase.FINAL_PUSH and what == "jam" for _, phase, what in s.kind[1])
 
 
 def at_rotation(instance: Instance, theta: float) -> Instance:

@@ -145,7 +145,7 @@ def test_json_is_deterministic_and_versioned():
     b = result_to_json(design_jaws(inst, top=2), instance_name="p")
     assert a == b
     data = json.loads(a)
-    assert data["format"] == "jawopt-design-result" and data["version"] == 3
+    assert data["format"] == "jawopt-design-result" and data["version"] == 4
     assert data["vertex_clearance"] == pytest.approx(0.01 * inst.part.scale)
     assert data["status"] == "designs" and data["designs"][0]["rank"] == 1
 

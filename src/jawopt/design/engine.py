@@ -106,6 +106,12 @@ class Design:
     tip_setback : float, for a dedicated tip module: how far right of A its face's lower
         corner sits (the face runs from A down to (A_x + setback, A_z − height)), chosen so
         that the module clears the part over the whole motion and in the final grasp
+    push_friction : float or None, the table friction the final push was checked at: the
+        largest in the instance's range at which the part leaves the toppling tip before
+        θ_d (μ_s,max when it falls there; ``HeightSample.push_friction``); None when it
+        reaches θ_d on both tips at every table friction of the range — the right jaw
+        then still touches it, nothing pushes it along the table alone, and it never
+        leans on the left jaw
     """
 
     objective: float
@@ -131,6 +137,7 @@ class Design:
     push_rear_share: float = 0.0
     table_friction_needed: float = 0.0
     tip_shift_tolerance: float = math.inf
+    push_friction: float | None = None
 
     @property
     def tolerance(self) -> float:
@@ -465,6 +472,19 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
             + "; ".join(why for _, why in needs)
             + f". On a more slippery table the part can slide on past θ_d (the instance's "
             f"table friction starts at {f.mu_s_min:.3g})"
+        )
+    if d.push_friction is None:
+        notes.append(
+            "no final push: at every table friction of the instance's range the part reaches "
+            "θ_d on both tips (it never leaves the toppling tip before θ_d), so the right jaw "
+            "still touches it when the jaws close to the grasp"
+        )
+    elif d.push_friction < f.mu_s_max:
+        notes.append(
+            f"the part leaves the toppling tip before θ_d only on a table with μ_s < "
+            f"{d.push_friction:.3g}; the final push, where the left jaw pushes it along the "
+            "table alone, is checked there (above it the right jaw still touches the part "
+            "at θ_d)"
         )
     canonical = {ctx.report.label(k): k for k in range(ctx.part.n)}
     mus = mu_t_values(f.mu_t_min, f.mu_t_max, ctx.options.feasibility.mu_t_step)

@@ -10,6 +10,10 @@ and each design's ``push_rear_share`` (the pushing margin: the share of the weig
 rear support keeps while the part is pushed), ``table_friction_needed`` and
 ``tips.toppling_tolerance`` (the stated ± of the toppling tip: its feasible span capped by
 how far a dedicated tip module can move and clear the part in the final grasp).
+Version 4 adds each design's ``final_push_friction``: the table friction its final push
+was checked at (the largest at which the part leaves the toppling tip before θ_d), null
+when the part reaches θ_d on both tips at every table friction of the range and nothing
+pushes it along the table alone.
 """
 
 from __future__ import annotations
@@ -24,7 +28,7 @@ from jawopt.design.segments import Module
 __all__ = ["RESULT_FORMAT", "RESULT_VERSION", "result_to_dict", "result_to_json"]
 
 RESULT_FORMAT = "jawopt-design-result"
-RESULT_VERSION = 3
+RESULT_VERSION = 4
 
 
 def _num(x: float) -> float | None:
@@ -76,6 +80,7 @@ def _design(rank: int, d: Design) -> dict[str, Any]:
         "table_range": None if d.table_range is None else [_num(x) for x in d.table_range],
         "push_rear_share": _num(d.push_rear_share),
         "table_friction_needed": _num(d.table_friction_needed),
+        "final_push_friction": None if d.push_friction is None else _num(d.push_friction),
     }
 
 

@@ -311,10 +311,10 @@ def handover_words(report: Any, j: int, theta_end: float, z_a: float) -> str:
 
 def may_lean(design: Design, theta_t: float, theta_d: float) -> bool:
     """Whether the part may come to rest at θ_d leaning on the left jaw's faces: it falls
-    there at μ_s,max (θ_d > θ_f), or θ_d lies past θ_t, where at a low enough table
-    friction θ_f(μ_s) < θ_d (θ_f falls to θ_t at μ_s = 0 unless A′'s friction cone holds
-    the vertical) and the part may fall too; conservative in that last case."""
-    return design.falls or theta_d > theta_t + 1e-12
+    there at μ_s,max (θ_d > θ_f), or θ_d lies past θ_t and at some table friction of the
+    range θ_f(μ_s) < θ_d (θ_f falls to θ_t at μ_s = 0 unless A′'s friction cone holds
+    the vertical): the design's ``push_friction`` is not None."""
+    return design.falls or (theta_d > theta_t + 1e-12 and design.push_friction is not None)
 
 
 def _design(
@@ -338,6 +338,7 @@ def _design(
         x_final=st.x_final,
         theta_end=sample.theta_end,
         theta_f=sample.theta_f,
+        push_friction=sample.push_friction,
         tip_setback=math.nan,
         contacts=grasps.contacts(lp, rp),
         plates=(math.nan, math.nan),
