@@ -167,3 +167,52 @@ def test_the_hand_over_takes_no_design_away():
     assert [round(d.objective, 9) for d in handed.designs] == [
         round(d.objective, 9) for d in single.designs
     ]
+
+
+def test_the_flat_box_cannot_hand_its_tip_over_the_lower_right_corner():
+    """The 2 × 1 box (w = 2 wide, h = 1 tall, A′ on the left face e_3, A on the right face
+    e_1, canonical edges), hand-checked.  Below θ_t the rolling set on e_1 starts at the
+    rectangle's closed form H(θ) = z_A′ + w sin θ + μ_t w cos θ (docs/model.md §4.2), and
+    the lower right corner v_1 stands at w sin θ.  A tip at a fixed height z on e_1 rolls
+    the part only while z ≥ H(θ), and it reaches the corner only when w sin θ = z — where
+    z − H = −(z_A′ + μ_t w cos θ) < 0: it stops rolling *before* the corner comes up to it,
+    for any jaw friction and any z_A′ ≥ ε > 0, so the transit band of the hand-over is never
+    admitted and the tip cannot go on under the rising bottom face e_0 (whose own sets do
+    reach the corner).  With z ≤ h − ε on e_1 at θ = 0 the tip rolls the box at most to
+    the θ* where w sin θ* + μ_t w cos θ* = h − ε − z_A′.  (A part vertex on a jaw face does
+    better: v_1 riding a face whose inward normal is 20° above the horizontal rolls the box
+    from 5° to past θ_t in the rolling-mode LP, but it then rises past the toppling tip's
+    height, into the tip's module on a two-dimensional jaw — jawopt does not build such
+    faces; docs/model.md §3.2.)"""
+    from jawopt.mechanics.functions import TipPair, rolling_height
+    from jawopt.part import Part
+
+    w, h, mu = 2.0, 1.0, math.tan(math.radians(15))
+    box = Part.from_vertices([(0, 0), (w, 0), (w, h), (0, h)])
+    pair = TipPair(box, 3, 1, math.tan(math.radians(10)), mu)
+    eps, z_ap = 0.01 * box.scale, 0.01 * box.scale
+    for deg in (2.0, 6.0, 10.0, 14.0):
+        th = math.radians(deg)
+        closed = z_ap + w * math.sin(th) + mu * w * math.cos(th)
+        assert rolling_height(pair, th, z_ap) == pytest.approx(closed, abs=1e-9)
+        corner = w * math.sin(th)  # a tip at this height meets the corner now
+        assert closed - corner == pytest.approx(z_ap + mu * w * math.cos(th), abs=1e-12)
+        assert closed > corner + eps  # not even the transit band's upper end rolls
+    # the most the box turns on e_1, and the engine's diagnosis stops there
+    top = h - eps - z_ap
+    star = math.asin(top / math.hypot(w, mu * w)) - math.atan2(mu * w, w)
+    assert w * math.sin(star) + mu * w * math.cos(star) == pytest.approx(top, abs=1e-12)
+    from jawopt.instance import Friction, Instance
+
+    inst = Instance(  # the box at 20 × its size, the rotation of rectangle-2x1.json
+        vertices=np.asarray(box.vertices) * 20.0,
+        initial_edge=0,
+        rotation_deg=77.0,
+        epsilon=0.0,
+        friction=Friction.from_degrees(10.0, 15.0, 15.0),
+    )
+    result = design_jaws(inst, top=1)
+    assert not result.found
+    why = result.reasons[(3, 1)]
+    assert why.what == "no-common-height"
+    assert star - 1e-9 <= why.theta <= star + math.radians(2.5)
