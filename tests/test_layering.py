@@ -34,6 +34,7 @@ CORE = (
     "jawopt.io",
     "jawopt.generate",
     "jawopt.rotations",
+    "jawopt.suggest",
 )
 FRONT_ENDS = (
     "jawopt.cli",

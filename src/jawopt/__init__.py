@@ -9,7 +9,8 @@ The public API is the names below; everything else is an implementation detail.
 
 The design engine and form closure (``design_jaws``, ``DesignOptions``, ``Design``,
 ``DesignResult``, ``form_closure``, ``AnalysisMemo``) and the rotation map
-(``feasible_rotations``, ``RotationMap``) are imported on first use, so that
+(``feasible_rotations``, ``RotationMap``) and ``suggest_changes`` (what would give a part
+without a design one) are imported on first use, so that
 ``import jawopt`` stays quick for the commands that never design.
 """
 
@@ -43,6 +44,7 @@ _LAZY = {
     "design_jaws": "jawopt.design.engine",
     "feasible_rotations": "jawopt.rotations",
     "form_closure": "jawopt.closure",
+    "suggest_changes": "jawopt.suggest",
 }
 
 __all__ = [
@@ -79,6 +81,7 @@ __all__ = [
     "pose_on_edge",
     "save_instance",
     "stable_poses",
+    "suggest_changes",
 ]
 
 

@@ -46,9 +46,39 @@ def add_solve(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg
     p.add_argument("file", metavar="FILE", help="instance file, or - for standard input")
     p.add_argument("--top", type=_positive_int, default=5, help="designs to keep (default 5)")
     p.add_argument("--json", action="store_true", help="print the JSON result")
+    p.add_argument(
+        "--suggest",
+        action="store_true",
+        help="without a design, say how far the closing got and what would make it work "
+        "(another rotation, more table friction, other jaw friction: the engine asked again "
+        "with one change each; seconds to a minute)",
+    )
     _add_closure_option(p)
     _add_design_options(p)
     p.set_defaults(run=_cmd_solve)
+
+
+def _print_suggestions(inst: Any, result: Any, closure: str, options: Any) -> None:
+    from jawopt.mechanics.analysis import inside_thales
+    from jawopt.suggest import furthest, suggest_changes
+
+    closest = furthest(result)
+    if closest is not None:
+        print(
+            f"closest: e_{closest.pair[0]}/e_{closest.pair[1]} got as far as the "
+            f"{closest.phase.value} phase: {closest.words}"
+        )
+    found = suggest_changes(inst, closure=closure, options=options)
+    thales = inst.canonical.n == 3 and inside_thales(inst.canonical)
+    if thales:
+        print("no rotation or friction can change that (docs/model.md §8)")
+    elif not found:
+        print(
+            "no single change tried gives a design (another rotation, a table friction up "
+            "to 30°, the jaw friction halved or doubled)"
+        )
+    for s in found:
+        print(f"a design exists with {s.words}")
 
 
 def _cmd_solve(args: argparse.Namespace) -> int:
@@ -77,6 +107,10 @@ def _cmd_solve(args: argparse.Namespace) -> int:
     )
     if not result.found:
         print(f"no design: {result.diagnosis()}")
+        if args.suggest:
+            _print_suggestions(inst, result, args.closure, options)
+        else:
+            print("(--suggest says what would make it work)")
         return EXIT_OK
     certified = sum(d.certified for d in result.designs)
     n = len(result.designs)
