@@ -53,6 +53,10 @@ class JawMotion:
         (empty for a phase that turns the part through no angle)
     theta_stop : float, where the driven phase ends and the jaws stop: θ_end, or past it
         by the schedule's overtravel when a fall follows (:class:`~jawopt.design.schedule.Drive`)
+    left_contact : (int, float) or None, (e_i, z_A′) when the left jaw's tip holds A′ on
+        e_i at every angle of the motion (every phase of the schedule keeps it there), so
+        that its position between two samples is known exactly (:func:`left_track`) and
+        need not be interpolated
     """
 
     thetas: NDArray[np.float64]
@@ -63,6 +67,7 @@ class JawMotion:
     schedule: ClosingSchedule = DEFAULT_SCHEDULE
     spans: tuple[tuple[int, int], ...] = ()
     theta_stop: float = math.nan
+    left_contact: tuple[int, float] | None = None
 
 
 def jaw_motion(
@@ -139,15 +144,18 @@ def jaw_motion(
             float(k_left[end - 1]),
         )
         at = end
+    left = np.concatenate([t.x_left for t in tracks])
+    on_a = bool(np.allclose(left, x_left, rtol=0.0, atol=1e-12 * part.scale))
     return JawMotion(
         thetas,
-        np.concatenate([t.x_left for t in tracks]),
+        left,
         np.concatenate([t.x_right for t in tracks]),
         float(theta_end),
         np.concatenate([t.slide for t in tracks]),
         schedule,
         tuple(spans),
         float(theta_end if stop is None else stop),
+        (i, float(z_ap)) if on_a else None,
     )
 
 
@@ -203,3 +211,13 @@ def _tip_track(
     (ax, az), (bx, bz), (nx, nz) = (turned[:, q].T for q in range(3))
     x = ax + (z - az) / (bz - az) * (bx - ax)
     return x, z - x * nz / nx
+
+
+
+def left_track(part: Part, motion: JawMotion, thetas: NDArray[np.float64]) -> NDArray[np.float64]:
+    """X_L at ``thetas``: exact where the left jaw holds A′ on e_i all along
+    (``motion.left_contact``), otherwise interpolated linearly between the motion's samples."""
+    if motion.left_contact is not None:
+        i, z_ap = motion.left_contact
+        return _tip_track(part, i, np.asarray(thetas, dtype=float), z_ap)[0]
+    return np.interp(thetas, motion.thetas, motion.x_left)

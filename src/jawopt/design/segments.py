@@ -19,7 +19,7 @@ from typing import ClassVar, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from jawopt.design.motion import JawMotion
+from jawopt.design.motion import JawMotion, left_track
 from jawopt.design.slices import rotated_vertices
 from jawopt.mechanics.contacts import edges_at
 from jawopt.mechanics.intervals import Intervals
@@ -466,7 +466,11 @@ def vertex_tracks(
     vertices: NDArray[np.float64] | None = None,
 ) -> Tracks:
     """The part's vertices and the jaw's position on a grid ``refine`` times finer than the
-    motion's samples (the jaw interpolated linearly between samples).
+    motion's samples: the left jaw exactly where it holds A′ on e_i all along
+    (:func:`jawopt.design.motion.left_track`; interpolating it put the pushing module's
+    own contact a hair inside the part, 1e-6 to 5e-4 of the size above z_A′, and refused
+    every θ_d of the bundled isosceles triangle), the right jaw interpolated linearly
+    between samples.
 
     ``vertices`` may pass the rotated vertices of an earlier call on a motion with the
     same angles (they depend on the angles only).
@@ -476,13 +480,13 @@ def vertex_tracks(
     thetas : (P,) float; jaw : (P,) float; vertices : (P, n, 2) float
     """
     th = motion.thetas
-    jaw_x = motion.x_left if side < 0 else motion.x_right
     frac = np.linspace(0.0, 1.0, refine, endpoint=False)
     fine = (th[:-1, None] + frac[None, :] * np.diff(th)[:, None]).ravel()
     fine = np.concatenate([fine, th[-1:]])
     if vertices is None or len(vertices) != len(fine):
         vertices = rotated_vertices(part, fine)
-    return fine, np.interp(fine, th, jaw_x), vertices
+    jaw = left_track(part, motion, fine) if side < 0 else np.interp(fine, th, motion.x_right)
+    return fine, jaw, vertices
 
 
 def candidate_segments(
