@@ -48,3 +48,22 @@ def test_the_isosceles_triangle_gets_a_design(isosceles):
     # the pushing module starts at A′ exactly
     push = next(m for m in d.left if m.edge == 2)
     assert push.z_lo == pytest.approx(d.z_ap, abs=1e-9 * result.report.part.scale)
+
+
+def test_the_right_jaw_is_exact_while_it_holds_the_toppling_tip(isosceles):
+    """Up to θ_hi of ``right_contact`` (the drive) the right jaw's refined positions are the
+    tip's track on e_j; after it (the dwell) they are interpolated between samples."""
+    from jawopt.design.motion import right_track
+
+    part = isosceles.canonical
+    motion = jaw_motion(part, 2, 1, 3.0, 40.0, np.radians(52.0), isosceles.theta_d)
+    j, z_a, handover, hi = motion.right_contact
+    assert (j, z_a, handover) == (1, 40.0, False) and hi >= np.radians(52.0) - 1e-12
+    fine, jaw, _ = vertex_tracks(part, motion, +1)
+    held = fine <= hi
+    exact = [edge_at(part, 1, float(th)).point_at_height(40.0)[0] for th in fine[held][1::9]]
+    assert np.allclose(jaw[held][1::9], exact, atol=1e-12 * part.scale)
+    after = ~held
+    assert after.any()
+    assert np.allclose(jaw[after], np.interp(fine[after], motion.thetas, motion.x_right))
+    assert np.allclose(right_track(part, motion, fine), jaw)

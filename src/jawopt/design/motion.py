@@ -57,6 +57,10 @@ class JawMotion:
         e_i at every angle of the motion (every phase of the schedule keeps it there), so
         that its position between two samples is known exactly (:func:`left_track`) and
         need not be interpolated
+    right_contact : (int, float, bool, float) or None, (e_j, z_A, hand-over, θ_hi) when the
+        right jaw's tip holds A — on e_j, or along the right chain with the hand-over — at
+        every sample up to θ_hi (the drive), so that its position between two samples up
+        to there is known exactly (:func:`right_track`)
     """
 
     thetas: NDArray[np.float64]
@@ -68,6 +72,7 @@ class JawMotion:
     spans: tuple[tuple[int, int], ...] = ()
     theta_stop: float = math.nan
     left_contact: tuple[int, float] | None = None
+    right_contact: tuple[int, float, bool, float] | None = None
 
 
 def jaw_motion(
@@ -146,6 +151,9 @@ def jaw_motion(
         at = end
     left = np.concatenate([t.x_left for t in tracks])
     on_a = bool(np.allclose(left, x_left, rtol=0.0, atol=1e-12 * part.scale))
+    right = np.concatenate([t.x_right for t in tracks])
+    held = np.isclose(right, right_on_edge(thetas)[0], rtol=0.0, atol=1e-12 * part.scale)
+    held_to = int(np.argmin(held)) if not held.all() else len(held)  # samples [0, held_to)
     return JawMotion(
         thetas,
         left,
@@ -156,6 +164,7 @@ def jaw_motion(
         tuple(spans),
         float(theta_end if stop is None else stop),
         (i, float(z_ap)) if on_a else None,
+        (j, float(z_a), handover, float(thetas[held_to - 1])) if held_to > 1 else None,
     )
 
 
@@ -213,7 +222,6 @@ def _tip_track(
     return x, z - x * nz / nx
 
 
-
 def left_track(part: Part, motion: JawMotion, thetas: NDArray[np.float64]) -> NDArray[np.float64]:
     """X_L at ``thetas``: exact where the left jaw holds A′ on e_i all along
     (``motion.left_contact``), otherwise interpolated linearly between the motion's samples."""
@@ -221,3 +229,17 @@ def left_track(part: Part, motion: JawMotion, thetas: NDArray[np.float64]) -> ND
         i, z_ap = motion.left_contact
         return _tip_track(part, i, np.asarray(thetas, dtype=float), z_ap)[0]
     return np.interp(thetas, motion.thetas, motion.x_left)
+
+
+def right_track(part: Part, motion: JawMotion, thetas: NDArray[np.float64]) -> NDArray[np.float64]:
+    """X_R at ``thetas``: exact up to where the right jaw holds the toppling tip on the part
+    (``motion.right_contact``), interpolated linearly between the motion's samples after."""
+    thetas = np.asarray(thetas, dtype=float)
+    out = np.interp(thetas, motion.thetas, motion.x_right)
+    if motion.right_contact is not None:
+        j, z_a, handover, hi = motion.right_contact
+        held = thetas <= hi
+        if held.any():
+            track = chain_track if handover else _tip_track
+            out[held] = track(part, j, thetas[held], z_a)[0]
+    return out

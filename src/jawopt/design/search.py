@@ -161,7 +161,10 @@ def _free_fall(part: Part, motion: JawMotion) -> JawMotion | None:
     com_x = rotate_many(np.asarray(part.com, dtype=float), motion.thetas)[:, 0]
     x_right = motion.x_right.copy()
     x_right[after] = motion.x_right[start] - closing + (com_x[after] - com_x[start])
-    return dataclasses.replace(motion, x_right=x_right)
+    held = motion.right_contact
+    if held is not None:  # the right jaw holds the tip only up to θ_end here
+        held = (*held[:3], min(held[3], float(motion.thetas[start])))
+    return dataclasses.replace(motion, x_right=x_right, right_contact=held)
 
 
 @dataclass(frozen=True)
@@ -470,6 +473,7 @@ class PairSearch:
         profiles = self._profiles(lefts, a_mod)
         if not profiles:
             return LeftJaw(None, _NO_PROFILE, vertices)
+
         def push(profile: Profile) -> Reason | None:
             return ctx.grasps.final_push(profile, push_friction)
 

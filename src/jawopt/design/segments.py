@@ -19,7 +19,7 @@ from typing import ClassVar, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from jawopt.design.motion import JawMotion, left_track
+from jawopt.design.motion import JawMotion, left_track, right_track
 from jawopt.design.slices import rotated_vertices
 from jawopt.mechanics.contacts import edges_at
 from jawopt.mechanics.intervals import Intervals
@@ -469,8 +469,9 @@ def vertex_tracks(
     motion's samples: the left jaw exactly where it holds A′ on e_i all along
     (:func:`jawopt.design.motion.left_track`; interpolating it put the pushing module's
     own contact a hair inside the part, 1e-6 to 5e-4 of the size above z_A′, and refused
-    every θ_d of the bundled isosceles triangle), the right jaw interpolated linearly
-    between samples.
+    every θ_d of the bundled isosceles triangle), the right jaw exactly while it holds the
+    toppling tip on the part (:func:`jawopt.design.motion.right_track`) and interpolated
+    linearly between samples after.
 
     ``vertices`` may pass the rotated vertices of an earlier call on a motion with the
     same angles (they depend on the angles only).
@@ -485,7 +486,7 @@ def vertex_tracks(
     fine = np.concatenate([fine, th[-1:]])
     if vertices is None or len(vertices) != len(fine):
         vertices = rotated_vertices(part, fine)
-    jaw = left_track(part, motion, fine) if side < 0 else np.interp(fine, th, motion.x_right)
+    jaw = left_track(part, motion, fine) if side < 0 else right_track(part, motion, fine)
     return fine, jaw, vertices
 
 
