@@ -91,7 +91,7 @@ def best_profiles(
     best: dict[int, list[tuple[float, tuple[int, ...]]]] = {}
     for v in nx.topological_sort(g):
         w = g.nodes[v]["weight"]
-        cands = [(w, (v,))]
+        cands: list[tuple[float, tuple[int, ...]]] = [(w, (v,))]
         for u in g.predecessors(v):
             cands += [
                 (length + w, (*path, v)) for length, path in best.get(u, []) if len(path) < limit
