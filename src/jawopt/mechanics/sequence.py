@@ -33,6 +33,7 @@ candidate still alive, and a candidate that fails is evaluated no further.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from collections.abc import Callable, Sequence
@@ -311,6 +312,7 @@ class HeightState:
     handover: bool = False  # the toppling tip may hand over along the right chain
     # the table friction the final push is checked at (Fall finds it; None: no push)
     push_friction: float | None = None
+    push_between: bool = False  # it falls at μ_s,min only: Fall.finish bisects
 
     def decide(self, z_a: Intervals, reason: Reason | None) -> None:
         if self.theta_f is None or self.theta_end is None:
@@ -528,7 +530,8 @@ class Fall:
     checked (``HeightState.push_friction``, docs/model.md §3.4): the largest at which the
     part leaves the toppling tip before θ_d — μ_s,max when it does there, by bisection on
     μ_s between the table corners when it does only at μ_s,min (θ_f grows with μ_s where
-    the rest windows nest), none when it never does."""
+    the rest windows nest; in :meth:`finish`, for the heights that come through every
+    phase: the others have no final push), none when it never does."""
 
     bisections: ClassVar[int] = 8  # steps: the friction to 1/256 of the table range
 
@@ -549,7 +552,6 @@ class Fall:
         }
         jobs = [(corner_pairs[st.q, ms, mt], st.z_ap) for st in states for ms, mt in every]
         all_windows = _rest_windows(pb, jobs, min(limit, math.pi))
-        between: list[HeightState] = []  # falls at μ_s,min only: bisect
         for n, st in enumerate(states):
             mine = all_windows[n * len(every) : (n + 1) * len(every)]
             found = dict(zip(every, mine, strict=True))
@@ -580,8 +582,21 @@ class Fall:
             if mu_s_max in falls:
                 st.push_friction = mu_s_max
             elif falls:
-                between.append(st)
-        self._bisect(pb, between, limit)
+                st.push_friction, st.push_between = mu_s_max, True
+
+    def finish(self, pb: AnalysisProblem, states: list[HeightState]) -> None:
+        """``push_friction`` by bisection for the decided heights with toppling-tip
+        heights whose part leaves the toppling tip before θ_d only at μ_s,min."""
+        todo = [
+            st
+            for st in states
+            if st.push_between and st.result is not None and not st.result.z_a.empty
+        ]
+        limit = max(pb.theta_d, pb.theta_t) + math.radians(1)
+        self._bisect(pb, todo, limit)
+        for st in todo:
+            if st.result is not None:
+                st.result = dataclasses.replace(st.result, push_friction=st.push_friction)
 
     def _bisect(self, pb: AnalysisProblem, states: list[HeightState], limit: float) -> None:
         """``push_friction`` of the heights whose part leaves the toppling tip before θ_d
@@ -853,6 +868,10 @@ class PhaseSequence:
         """The height phases for (index into ``pb.tips``, z_A′) ``items``, in lockstep."""
         states = [HeightState(q, z) for q, z in items]
         _walk(self.height_phases, pb, states)
+        for phase in self.height_phases:  # what a phase finds for the heights that came through
+            finish = getattr(phase, "finish", None)
+            if finish is not None:
+                finish(pb, states)
         missing = [st for st in states if st.result is None]
         if missing:
             raise AssertionError(f"the height phases left {len(missing)} heights undecided")
