@@ -63,25 +63,21 @@ def test_at_the_top_of_the_table_range_the_old_check_refused_the_design(heptagon
     part, theta_d = result.report.part, result.report.theta_d
     f = inst.friction
     points, normals = GraspCache(part, theta_d, f, "lp").faces(_left_profile(result, d))
-    at_max = final_push(
-        part,
-        theta_d,
-        points,
-        normals,
-        mu_s_max=f.mu_s_max,
-        mu_t_min=f.mu_t_min,
-        mu_t_max=f.mu_t_max,
-    )
+
+    def push(mu_s):
+        return final_push(
+            part,
+            theta_d,
+            points,
+            normals,
+            mu_s_max=mu_s,
+            mu_t_min=f.mu_t_min,
+            mu_t_max=f.mu_t_max,
+        )
+
+    at_max = push(f.mu_s_max)
     assert at_max is not None and at_max.what == "no-sliding"
-    at_fall = final_push(
-        part,
-        theta_d,
-        points,
-        normals,
-        mu_s_max=d.push_friction,
-        mu_t_min=f.mu_t_min,
-        mu_t_max=f.mu_t_max,
-    )
+    at_fall = push(d.push_friction)
     assert at_fall is None
 
 
