@@ -8,13 +8,17 @@ intervals, none outside.  The instances: the bundled ones (instances/) and ``--g
 random ones, ``random_instance(3 + k % 8, seed=1000 + k)``.
 
     .venv/bin/python scripts/check_rotations.py [--per 50] [--generated 30] [--json OUT]
+        [--only NAME ...] [--no-bundled] [--jobs 2]
 
 Prints one line per instance and every disagreement; exit status 1 when there is one.
+``--jobs N`` checks N instances at a time in worker processes (the lines still come in
+the instances' order; the times are each worker's own, wall clock).
 """
 
 from __future__ import annotations
 
 import argparse
+import concurrent.futures
 import json
 import math
 import sys
@@ -32,12 +36,21 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def instances(generated: int, bundled: bool = True) -> list[tuple[str, jawopt.Instance]]:
+    return [(name, make(source)) for name, source in sources(generated, bundled)]
+
+
+def sources(generated: int, bundled: bool = True) -> list[tuple[str, Path | int]]:
+    """(name, where it comes from: a bundled file, or k of the k-th generated instance)."""
     paths = sorted((ROOT / "instances").glob("*.json")) if bundled else []
-    out = [(p.stem, jawopt.load_instance(p)) for p in paths]
-    for k in range(generated):
-        inst = random_instance(3 + k % 8, seed=1000 + k)
-        out.append((inst.name, inst))
+    out: list[tuple[str, Path | int]] = [(p.stem, p) for p in paths]
+    out += [(make(k).name, k) for k in range(generated)]
     return out
+
+
+def make(source: Path | int) -> jawopt.Instance:
+    if isinstance(source, Path):
+        return jawopt.load_instance(source)
+    return random_instance(3 + source % 8, seed=1000 + source)
 
 
 def check(name: str, inst: jawopt.Instance, per: int, band_deg: float, seed: int) -> dict:
@@ -72,6 +85,12 @@ def check(name: str, inst: jawopt.Instance, per: int, band_deg: float, seed: int
     }
 
 
+def _check_one(job: tuple[str, Path | int, int, float, int]) -> dict:
+    name, source, per, band, seed = job
+    warnings.simplefilter("ignore", RuntimeWarning)
+    return check(name, make(source), per, band, seed)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--per", type=int, default=50, help="random θ_d per instance (default 50)")
@@ -81,14 +100,23 @@ def main() -> int:
     ap.add_argument("--only", nargs="*", default=None, help="instance names to check")
     ap.add_argument("--json", type=Path, default=None, help="write the results here")
     ap.add_argument("--no-bundled", action="store_true", help="the generated instances only")
+    ap.add_argument("--jobs", type=int, default=1, help="instances checked at a time (default 1)")
     args = ap.parse_args()
     warnings.simplefilter("ignore", RuntimeWarning)
     rows, bad = [], 0
-    for name, inst in instances(args.generated, bundled=not args.no_bundled):
-        if args.only and name not in args.only:
-            continue
-        row = check(name, inst, args.per, args.band, args.seed)
+    jobs = [
+        (name, source, args.per, args.band, args.seed)
+        for name, source in sources(args.generated, bundled=not args.no_bundled)
+        if not args.only or name in args.only
+    ]
+    if args.jobs > 1:
+        pool = concurrent.futures.ProcessPoolExecutor(args.jobs)
+        results = pool.map(_check_one, jobs)
+    else:
+        pool, results = None, map(_check_one, jobs)
+    for row in results:
         rows.append(row)
+        name = row["instance"]
         bad += len(row["disagreements"])
         print(
             f"{name:34s} map {row['map_s']:6.2f} s ({row['samples']:3d} θ_d)  "
@@ -98,6 +126,8 @@ def main() -> int:
         )
         if args.json is not None:
             args.json.write_text(json.dumps(rows, indent=1), encoding="utf-8")
+    if pool is not None:
+        pool.shutdown()
     total = sum(r["checked"] for r in rows)
     print(f"\n{len(rows)} instances, {total} θ_d checked, {bad} disagreements")
     return 1 if bad else 0

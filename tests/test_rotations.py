@@ -88,6 +88,46 @@ def test_next_angles_bisect_ends_to_the_resolution_and_kinds_to_fine():
     assert len(next_angles([_no(10), _no(12, Phase.FALL, "fall-stops")], res, fine)) == 1
 
 
+def test_next_angles_split_first_samples_between_which_a_final_push_jam_may_hide_designs():
+    """Two neighbouring first samples whose answers agree — no design, some tip pair's final
+    push jams — are split once: the engine names only the heaviest left-jaw profile's jam,
+    and a lighter profile may pass between them (random_instance(8, seed=1029) had designs
+    over 4.4–5.9° with two tip pairs jamming at 4° and at 6°, on the engine of e87a923)."""
+    res, fine, first = RAD(0.1), RAD(0.25), (RAD(0.1), RAD(2), RAD(4), RAD(6))
+    jam = [_no(4, Phase.FINAL_PUSH, "jam"), _no(6, Phase.FINAL_PUSH, "jam")]
+    assert np.degrees(next_angles(jam, res, fine, first)) == pytest.approx([5])
+    # once: the midpoint is no first sample, so its halves are not split by the rule
+    assert next_angles([*jam, _no(5, Phase.FINAL_PUSH, "jam")], res, fine, first) == ()
+    # only first samples: without them (or between refinement samples) nothing is split
+    assert next_angles(jam, res, fine) == ()
+    assert next_angles(jam, res, fine, (RAD(4),)) == ()
+    # nor when they are fine apart already
+    close = [_no(4, Phase.FINAL_PUSH, "jam"), _no(4.25, Phase.FINAL_PUSH, "jam")]
+    assert next_angles(close, res, fine, (RAD(4), RAD(4.25))) == ()
+    # a push that cannot slide the part hides nothing (a subset of its faces cannot slide
+    # it either), nor does a failure of another phase
+    for phase, what in [(Phase.FINAL_PUSH, "no-sliding"), (Phase.GRASP, "not-closed")]:
+        same = [_no(4, phase, what), _no(6, phase, what)]
+        assert next_angles(same, res, fine, first) == ()
+    # samples with a design are not split by it
+    assert next_angles([_yes(4), _yes(6)], res, fine, first) == ()
+
+
+@pytest.mark.slow
+def test_the_map_of_the_generated_8_gon_has_the_designs_near_5_degrees():
+    """random_instance(8, seed=1029), the check's one miss on the engine of e87a923: designs
+    over θ_d ≈ 4.4–5.9° between first samples at 4° and 6° that both jammed.  Since the
+    final push is checked only where the part falls before θ_d (c3a3617) the designs there
+    reach down to 0.1°; the map and single design_jaws calls must still agree (~15 s)."""
+    from jawopt.generate import random_instance
+
+    inst = random_instance(8, seed=1029)
+    m = feasible_rotations(inst)
+    for deg in (4.6, 5.0, 5.4):
+        found = jawopt.design_jaws(at_rotation(inst, RAD(deg))).found
+        assert m.feasible(RAD(deg)) == found, deg
+
+
 def test_rotation_map_assembles_intervals_and_gaps_with_their_causes():
     inst = jawopt.load_instance(PENTAGON)
     samples = [
@@ -164,9 +204,9 @@ def test_the_map_agrees_with_single_design_jaws_calls(path, count):
         k = by_theta.index(i.hi)
         if k + 1 < len(by_theta):
             assert by_theta[k + 1] - i.hi <= RAD(0.1) * (1 + 1e-6)
-    if path == PENTAGON:  # designs between θ_t and θ_max, none before
-        assert m.found and all(i.lo > m.theta_t for i in m.intervals)
-        assert m.feasible(inst.theta_d)
+    if path == PENTAGON:  # the instance's own θ_d has a design (since c3a3617, which checks
+        # the final push only where the part falls before θ_d, so do the θ_d below θ_t)
+        assert m.found and m.feasible(inst.theta_d)
 
 
 def test_json_is_versioned_and_in_degrees():

@@ -18,9 +18,9 @@ and refines where the answer changes:
 
 Between two neighbouring samples that agree in kind nothing else is evaluated: an
 interval or a gap narrower than ``step_deg`` whose neighbours agree is missed
-(docs/rotations.md says when that happens).  Every sample shares one :class:`~jawopt.mechanics.memo.AnalysisMemo`
-(the pushing phase's answers do not depend on θ_d; the fall's rest windows are shared by
-every θ_d ≤ θ_t), which changes no answer.
+(docs/rotations.md says when that happens).  Every sample shares one
+:class:`~jawopt.mechanics.memo.AnalysisMemo` (the pushing phase's answers do not depend on
+θ_d; the fall's rest windows are shared by every θ_d ≤ θ_t), which changes no answer.
 
 The map is in the canonical frame: θ_d is the rotation's magnitude, in the instance's
 direction (:attr:`RotationMap.clockwise`); degrees appear only in the JSON
@@ -30,7 +30,7 @@ direction (:attr:`RotationMap.clockwise`); degrees appear only in the JSON
 >>> inst = jawopt.load_instance("instances/pentagon-regular.json")  # doctest: +SKIP
 >>> m = jawopt.feasible_rotations(inst)  # doctest: +SKIP
 >>> [(round(i.lo_deg, 1), round(i.hi_deg, 1)) for i in m.intervals]  # doctest: +SKIP
-[(36.3, 36.3), (37.2, 37.7), (40.9, 65.9)]
+[(0.1, 37.7), (40.4, 65.9)]
 """
 
 from __future__ import annotations
@@ -368,9 +368,10 @@ def _hides(s: RotationSample) -> bool:
     more faces only widen the cones, so when the heaviest profile cannot slide the part,
     no profile of a subset of its faces can, but when it jams, a lighter profile without
     the wedging face may not — and it passes over a run of θ_d between its own jam and its
-    own failure to slide, unseen by samples on either side that both report the jam (the
-    generated 8-gon ``random_instance(8, seed=1029)``: designs over θ_d ≈ 4.3–5.9°, every
-    sample at 4° and at 6° jams)."""
+    own failure to slide, unseen by samples on either side that both report the jam (on the
+    engine of e87a923, the generated 8-gon ``random_instance(8, seed=1029)``: designs over
+    θ_d ≈ 4.4–5.9°, while the final push of e_0/e_2 and of e_6/e_2 jammed at 4° and at
+    6°)."""
     if s.found or s.kind[:1] != ("none",):
         return False
     return any(phase is Phase.FINAL_PUSH and what == "jam" for _, phase, what in s.kind[1])
