@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from jawopt.design.engine import DesignOptions, DesignResult, design_jaws
 from jawopt.instance import Friction, Instance
 from jawopt.mechanics.analysis import inside_thales
+from jawopt.mechanics.memo import AnalysisMemo
 from jawopt.mechanics.reasons import Phase, Reason
 
 __all__ = ["Closest", "Suggestion", "furthest", "suggest_changes"]
@@ -136,45 +137,44 @@ def suggest_changes(
     part = instance.canonical
     if part.n == 3 and inside_thales(part):  # no rotation or friction can (§8, any contact)
         return ()
+    # one memo for the map and every call: the map's θ_d-independent answers serve the
+    # re-solve at its nearest θ_d; another friction is another key
+    memo = AnalysisMemo(size=1 << 16)
+
+    def solved(what: str, words: str, changed: Instance) -> Suggestion | None:
+        result = design_jaws(changed, top=1, closure=closure, options=opts, memo=memo)
+        if not result.found:
+            return None
+        d = result.designs[0]
+        return Suggestion(
+            what,
+            f"{words}: contact length {d.objective:.4g}"
+            + ("" if d.certified else ", not certified for all of that range"),
+            changed,
+            float(d.objective),
+            bool(d.certified),
+        )
+
     out: list[Suggestion] = []
     if rotations:
         from jawopt.rotations import at_rotation, feasible_rotations
 
-        rmap = feasible_rotations(instance, closure=closure, options=opts)
+        rmap = feasible_rotations(instance, closure=closure, options=opts, memo=memo)
         theta = rmap.nearest(instance.theta_d)
         if theta is not None:
-            changed = at_rotation(instance, theta)
-            result = design_jaws(changed, top=1, closure=closure, options=opts)
-            if result.found:
-                d = result.designs[0]
-                out.append(
-                    Suggestion(
-                        "rotation",
-                        f"a rotation of {math.degrees(theta):.1f}° instead of "
-                        f"{math.degrees(instance.theta_d):.1f}° (the nearest with a design; "
-                        f"contact length {d.objective:.4g})",
-                        changed,
-                        float(d.objective),
-                        bool(d.certified),
-                    )
-                )
-    tried_table = False
-    for what, words, changed in _variants(instance):
-        if what == "table friction" and tried_table:
-            continue
-        result = design_jaws(changed, top=1, closure=closure, options=opts)
-        if not result.found:
-            continue
-        tried_table = tried_table or what == "table friction"
-        d = result.designs[0]
-        out.append(
-            Suggestion(
-                what,
-                f"{words}: contact length {d.objective:.4g}"
-                + ("" if d.certified else ", not certified for all of that range"),
-                changed,
-                float(d.objective),
-                bool(d.certified),
+            got = solved(
+                "rotation",
+                f"a rotation of {math.degrees(theta):.1f}° instead of "
+                f"{math.degrees(instance.theta_d):.1f}° (the nearest with a design)",
+                at_rotation(instance, theta),
             )
-        )
+            out += [got] if got is not None else []
+    found_table = False  # the table frictions go up: the first that gives a design
+    for what, words, changed in _variants(instance):
+        if what == "table friction" and found_table:
+            continue
+        got = solved(what, words, changed)
+        if got is not None:
+            found_table = found_table or what == "table friction"
+            out.append(got)
     return tuple(out)

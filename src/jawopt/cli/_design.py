@@ -68,11 +68,11 @@ def _print_suggestions(inst: Any, result: Any, closure: str, options: Any) -> No
             f"closest: e_{closest.pair[0]}/e_{closest.pair[1]} got as far as the "
             f"{closest.phase.value} phase: {closest.words}"
         )
-    found = suggest_changes(inst, closure=closure, options=options)
-    thales = inst.canonical.n == 3 and inside_thales(inst.canonical)
-    if thales:
+    if inst.canonical.n == 3 and inside_thales(inst.canonical):
         print("no rotation or friction can change that (docs/model.md §8)")
-    elif not found:
+        return
+    found = suggest_changes(inst, closure=closure, options=options)
+    if not found:
         print(
             "no single change tried gives a design (another rotation, a table friction up "
             "to 30°, the jaw friction halved or doubled)"

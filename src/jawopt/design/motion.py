@@ -157,7 +157,7 @@ def jaw_motion(
     return JawMotion(
         thetas,
         left,
-        np.concatenate([t.x_right for t in tracks]),
+        right,
         float(theta_end),
         np.concatenate([t.slide for t in tracks]),
         schedule,

@@ -544,7 +544,7 @@ class Fall:
         # (Toppling's rolling sets bind each one up to there)
         own = [(mu_s_max, mt) for mt in mus] if len(mus) > 1 else []
         every = corners + [c for c in own if c not in corners]
-        limit = max(theta_d, pb.theta_t) + math.radians(1)
+        limit = self._limit(pb)
         corner_pairs = {
             (q, ms, mt): TipPair(part, *tips[q], ms, mt)
             for q in {st.q for st in states}
@@ -584,6 +584,12 @@ class Fall:
             elif falls:
                 st.push_friction, st.push_between = mu_s_max, True
 
+    @staticmethod
+    def _limit(pb: AnalysisProblem) -> float:
+        """How far the rest windows are scanned: 1° past max(θ_d, θ_t) (part of the memo's
+        key, so the corners' scans and the bisection's share it)."""
+        return max(pb.theta_d, pb.theta_t) + math.radians(1)
+
     def finish(self, pb: AnalysisProblem, states: list[HeightState]) -> None:
         """``push_friction`` by bisection for the decided heights with toppling-tip
         heights whose part leaves the toppling tip before θ_d only at μ_s,min."""
@@ -592,8 +598,7 @@ class Fall:
             for st in states
             if st.push_between and st.result is not None and not st.result.z_a.empty
         ]
-        limit = max(pb.theta_d, pb.theta_t) + math.radians(1)
-        self._bisect(pb, todo, limit)
+        self._bisect(pb, todo, self._limit(pb))
         for st in todo:
             if st.result is not None:
                 st.result = dataclasses.replace(st.result, push_friction=st.push_friction)
