@@ -159,7 +159,7 @@ def simulate_design(
     speed = options.speed if options.speed is not None else schedule.speed * size
     g = options.gravity if options.gravity is not None else 50.0 * size
     target = math.degrees(result.report.theta_d)
-    view = _View(scene, speed, size, d.motion.theta_stop)
+    view = _View(scene, speed, size, d.motion.theta_stop, _lowering(part, d.motion))
 
     space = pymunk.Space()
     space.gravity = (0.0, -g)
@@ -230,6 +230,7 @@ def simulate_design(
     traj = []
     t = 0.0
     t_limit = 4 * (abs(jaws["right"][0].position.x - jaws["left"][0].position.x) / speed) + 10
+    t_limit += 4 * view.lowering / speed  # a landing: the jaws open, then close as far again
     reason = ""
     step = 0
     # who touched the part in each of the last steps: a resting contact flickers in and out
@@ -306,14 +307,33 @@ def simulate_design(
     )
 
 
+def _lowering(part: Any, motion: Any) -> float:
+    """How far the left jaw moves back from the drive's stop until A′ passes the landing
+    edge's far vertex (pivot frame; 0 without a landing): schedule.Lower's distance."""
+    if motion.slide_off is None:
+        return 0.0
+    from jawopt.design.motion import left_track
+
+    at = left_track(part, motion, np.array([motion.theta_stop, motion.slide_off]))
+    return max(0.0, float(at[0] - at[1]))
+
+
 _FRAMES = 400  # the scene's motion frames the simulation reads the design's separations from
 
 
 class _View:
     """What the schedule's phases see of a running simulation (schedule.SimView)."""
 
-    def __init__(self, scene: DesignScene, speed: float, size: float, theta_stop: float):
+    def __init__(
+        self,
+        scene: DesignScene,
+        speed: float,
+        size: float,
+        theta_stop: float,
+        lowering: float = 0.0,
+    ):
         self.t = self.since = 0.0
+        self.lowering = lowering
         self.separation = math.inf
         self.touching: frozenset[str] = frozenset()
         self.speed, self.size, self.theta_stop = speed, size, theta_stop

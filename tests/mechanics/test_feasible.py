@@ -130,11 +130,15 @@ def test_friction_samples_nest_when_the_range_widens():
     assert mu_t_values(MU, MU, 0.1) == [MU]
 
 
-def test_pushing_edge_must_face_left_at_theta_d():
+def test_the_landing_edge_at_theta_max_is_not_refused_for_no_longer_facing_the_left_jaw():
+    # e_4 of the square lies on the table at θ_max = 90°: it no longer faces the left jaw
+    # there, which refused the target until the landing (docs/model.md §3.5) — its tip
+    # slides off the far vertex and the jaws lower the part onto that face
     r = feasible_tip_heights(
         SQUARE, 3, 1, math.radians(90), mu_s_max=MU, mu_t_min=MU, mu_t_max=MU, options=COARSE
     )
-    assert not r.feasible and "no longer faces the left jaw" in r.reason.text()
+    assert r.reason is None or "no longer faces the left jaw" not in r.reason.text()
+    assert r.samples and all(s.reason is None or s.reason.what != "fall-stops" for s in r.samples)
 
 
 def test_options_are_validated():

@@ -120,6 +120,21 @@ def test_design_returns_ranked_designs_with_drawings(client):
     assert scene["frames"][-1]["right"] == pytest.approx(scene["right"]["final"])
 
 
+def test_a_triangle_onto_its_next_face_is_held_with_the_table_as_a_fixture(client):
+    doc = json.loads((ROOT / "instances" / "triangle-isosceles.json").read_text(encoding="utf-8"))
+    doc = {k: v for k, v in doc.items() if k not in ("rotation_deg", "expected")}
+    doc["target_edge"] = 2  # the neighbour it tips onto (counter-clockwise)
+    alone = client.post("/api/design", json={"instance": doc, "top": 1}).json()["result"]
+    assert alone["status"] == "no design" and "form closure" in alone["diagnosis"]
+    body = client.post(
+        "/api/design", json={"instance": doc, "top": 1, "options": {"table_fixture": True}}
+    ).json()
+    design = body["result"]["designs"][0]
+    assert design["landing"]["table_fixture"] is True
+    assert {f["phase"] for f in body["scenes"][0]["frames"]} >= {"topple", "fall", "close"}
+    assert [m["kind"] for m in body["scenes"][0]["left"]["modules"]].count("tip") == 1
+
+
 def test_design_without_solution_gives_the_reason(client):
     doc = json.loads((ROOT / "instances" / "triangle-obtuse.json").read_text(encoding="utf-8"))
     body = client.post("/api/design", json={"instance": doc}).json()
@@ -304,6 +319,7 @@ def test_design_error_field_is_the_exceptions_field(client, change, field):
         ({"top": 0}, "top"),
         ({"options": {"tip_margin": "x"}}, "options"),
         ({"options": {"tip_margin": -1}}, "options"),
+        ({"options": {"table_fixture": "yes"}}, "options"),
         ({"instance": "square"}, "instance"),
     ],
 )

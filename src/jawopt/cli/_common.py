@@ -193,6 +193,14 @@ def _add_design_options(p: argparse.ArgumentParser) -> None:
         "paper's condition)",
     )
     p.add_argument(
+        "--table-fixture",
+        action="store_true",
+        help="for a target on the next face (target_edge, θ_d = θ_max): count the table "
+        "under the landed face as contacts of the final grasp — a fixture that holds the "
+        "part on the table, not a grasp that lifts it (a triangle on its face needs it: "
+        "the jaws alone touch it along two directions only)",
+    )
+    p.add_argument(
         "--schedule",
         choices=["dwell", "closing-fall"],
         default="dwell",
@@ -222,6 +230,7 @@ def _design_options(args: argparse.Namespace) -> Any:
         min_clearance=args.min_clearance,
         module_clearance=args.module_clearance,
         feasibility=feasibility,
+        table_fixture=bool(getattr(args, "table_fixture", False)),
     )
 
 

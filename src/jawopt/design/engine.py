@@ -112,6 +112,15 @@ class Design:
         reaches θ_d on both tips at every table friction of the range — the right jaw
         then still touches it, nothing pushes it along the table alone, and it never
         leans on the left jaw
+    lands : bool, whether θ_d is the next stable pose: the part ends resting on its next
+        face (θ_max, docs/model.md §3.5); with the pushing tip on the landing edge the jaws
+        open after the fall to lower it there (``motion.slide_off``)
+    table_fixture : bool, whether the final grasp counts the table under the landed face
+        as contacts (``DesignOptions.table_fixture``): it holds the part on the table, it
+        cannot lift it
+    left_tip_setback : float, for a dedicated pushing-tip module (a landing): how far left
+        of A′ its face's upper corner sits (the face runs from A′ up to (A′_x − setback,
+        A′_z + height)); 0 otherwise
     """
 
     objective: float
@@ -138,6 +147,9 @@ class Design:
     table_friction_needed: float = 0.0
     tip_shift_tolerance: float = math.inf
     push_friction: float | None = None
+    lands: bool = False
+    table_fixture: bool = False
+    left_tip_setback: float = 0.0
 
     @property
     def tolerance(self) -> float:
@@ -425,7 +437,7 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
     its toppling-tip tolerance is below the tip margin or when its lean after the fall
     needs more table friction than the instance's range starts at."""
     d = c.design
-    tip_setback, plates = c.finish()
+    tip_setback, plates, left_setback = c.finish()
     notes = list(d.notes)
     f, theta_d = ctx.instance.friction, ctx.theta_d
     lean, certified = 0.0, c.certified
@@ -522,4 +534,5 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design:
         table_friction_needed=low,
         tip_shift_tolerance=shift,
         notes=tuple(notes),
+        left_tip_setback=left_setback,
     )

@@ -81,6 +81,15 @@ def _design(rank: int, d: Design) -> dict[str, Any]:
         "push_rear_share": _num(d.push_rear_share),
         "table_friction_needed": _num(d.table_friction_needed),
         "final_push_friction": None if d.push_friction is None else _num(d.push_friction),
+        "landing": None
+        if not d.lands
+        else {
+            "slide_off_deg": None
+            if d.motion.slide_off is None
+            else _num(math.degrees(d.motion.slide_off)),
+            "table_fixture": d.table_fixture,
+            "pushing_tip_setback": _num(d.left_tip_setback),
+        },
     }
 
 

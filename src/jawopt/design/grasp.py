@@ -32,9 +32,10 @@ from jawopt.closure import (
 from jawopt.design.graph import Profile
 from jawopt.design.motion import JawMotion
 from jawopt.design.segments import REFINE, CandidateSegment, Module, vertex_tracks
-from jawopt.design.slices import part_right_extent, rotated_vertices
+from jawopt.design.slices import part_right_extent, part_slices, rotated_vertices
 from jawopt.instance import Friction
 from jawopt.mechanics.contacts import edges_at
+from jawopt.mechanics.landing import is_landing, landing_supports
 from jawopt.mechanics.phases import final_push, lean_holds
 from jawopt.mechanics.reasons import Phase, Reason
 from jawopt.part import Part
@@ -109,9 +110,16 @@ class GraspCache:
         friction: Friction,
         closure: str,
         lean_safety: float = 2.0,
+        table_fixture: bool = False,
     ):
         self.part, self.theta_d, self.friction, self.method = part, theta_d, friction, closure
         self.lean_safety = lean_safety
+        # where the part stands on the table at θ_d (both ends of the landed edge at θ_max)
+        self.supports = landing_supports(part, theta_d)
+        # the table under a landed part as contacts of the grasp (a fixture, on request)
+        self.fixture = bool(table_fixture and len(self.supports) > 1)
+        up = np.tile([0.0, 1.0], (len(self.supports), 1))
+        self._table = (self.supports, up) if self.fixture else (np.zeros((0, 2)), up[:0])
         self._pushes: dict[tuple[tuple[Module, ...], float], Reason | None] = {}
         self._leans: dict[tuple[Module, ...], bool] = {}
         self._faces: dict[tuple[Module, ...], tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
@@ -132,7 +140,8 @@ class GraspCache:
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """:func:`grasp_contacts` of a pair of profiles, from each jaw's faces."""
         (pl, nl), (pr, nr) = self.faces(left), self.faces(right)
-        return np.concatenate([pl, pr]), np.concatenate([nl, nr])
+        (pt, nt) = self._table
+        return np.concatenate([pl, pr, pt]), np.concatenate([nl, nr, nt])
 
     def closure(self, left: Profile, right: Profile) -> ClosureResult:
         """Form closure of a pair of profiles, from each jaw's wrench columns (a contact's
@@ -140,7 +149,7 @@ class GraspCache:
         wl, wr = self._wrenches(left), self._wrenches(right)
         if wl.shape[1] + wr.shape[1] == 0:
             return closure_of(self.part, self.contacts(left, right), self.method)
-        w = np.hstack([wl, wr])
+        w = np.hstack([wl, wr, self._table_wrenches])
         if self.method == "lp":
             refuted = lp_not_closed_by(w, self._directions)
             if refuted is not None:
@@ -150,6 +159,14 @@ class GraspCache:
             last = self._directions[len(_AXES) :][-7:]
             self._directions = np.vstack([_AXES, last, np.asarray(result.direction)])
         return result
+
+    @functools.cached_property
+    def _table_wrenches(self) -> NDArray[np.float64]:
+        """The table's columns in the grasp (none unless it is a fixture)."""
+        points, normals = self._table
+        if not len(points):
+            return np.zeros((3, 0))
+        return wrench_matrix(points, normals, center=(0.0, 0.0), length=self.part.scale)
 
     def _wrenches(self, profile: Profile) -> NDArray[np.float64]:
         def columns() -> NDArray[np.float64]:
@@ -194,6 +211,7 @@ class GraspCache:
                 mu_s_max=mu_s,
                 mu_t_min=fr.mu_t_min,
                 mu_t_max=fr.mu_t_max,
+                supports=self.supports,
             )
         return self._pushes[key]
 
@@ -215,7 +233,7 @@ class Candidate(NamedTuple):
     (on 16 generated 10-gons ~27 a call for at most 5 returned)."""
 
     design: Design
-    finish: Callable[[], tuple[float, tuple[float, float]]]
+    finish: Callable[[], tuple[float, tuple[float, float], float]]
     left_faces: tuple[NDArray[np.float64], NDArray[np.float64]]  # contacts, inward normals
     certified: bool  # its lean after the fall (if any) holds down to the instance's μ_s,min
 
@@ -233,8 +251,10 @@ class _Finisher:
         self.z_a, self.tip_z_lo, self.gap = st.z_a, st.tip_z_lo, st.plate_gap
         self.clearance = st.module_clearance
         self.dedicated = st.tip_kind == "dedicated"
+        self.z_ap = st.sample.z_ap
         self.vertices: NDArray[np.float64] | None = None
         self._setback: float | None = None
+        self._left_setback: float | None = None
 
     def keep_vertices(self, st: TipSetup) -> None:
         """Copy the vertices at the motion's samples (once, at the first design found)."""
@@ -258,7 +278,25 @@ class _Finisher:
             )
         return self._setback
 
-    def __call__(self, lp: Profile, rp: Profile) -> tuple[float, tuple[float, float]]:
+    def left_setback(self, lp: Profile) -> float:
+        """The setback of the left jaw's dedicated pushing-tip module (a landing), 0 when
+        A′ is a flush module's corner."""
+        tip = next((m for m in lp.segments if m.is_tip), None)
+        if tip is None:
+            return 0.0
+        if self._left_setback is None:
+            self._left_setback = left_tip_setback(
+                self.part,
+                self.motion,
+                self.x_final[0],
+                self.theta_d,
+                tip.z_lo,
+                tip.z_hi,
+                clearance=self.clearance,
+            )
+        return self._left_setback
+
+    def __call__(self, lp: Profile, rp: Profile) -> tuple[float, tuple[float, float], float]:
         jaws = plates(
             self.part,
             self.motion,
@@ -269,14 +307,27 @@ class _Finisher:
             self.setback(),
             self.gap,
             vertices=self.vertices,
+            left_setback=self.left_setback(lp),
         )
-        return self.setback(), jaws
+        return self.setback(), jaws, self.left_setback(lp)
 
 
-def _notes(st: TipSetup) -> tuple[str, ...]:
+def _notes(st: TipSetup, grasps: GraspCache) -> tuple[str, ...]:
     """Cautions about every design of a tip choice, and what it does that a reader of the
     tips' edges would not expect, in words."""
     notes = []
+    off = st.motion.slide_off
+    if off is not None:
+        notes.append(
+            "a landing on the next face: after the fall the jaws open until the pushing tip "
+            f"slides off the landing edge's far vertex (at θ = {math.degrees(off):.1f}°), "
+            "and the part drops onto its face; then they close to the grasp"
+        )
+    if grasps.fixture:
+        notes.append(
+            "the final grasp counts the table under the landed face as contacts (a "
+            "fixture): it holds the part on the table and cannot lift it"
+        )
     if st.sample.z_ap <= 1e-9 * st.report.part.scale:
         notes.append(
             "the pushing tip sits on the pivot vertex (z_A′ = 0, allowed by ε = 0): the "
@@ -313,7 +364,10 @@ def may_lean(design: Design, theta_t: float, theta_d: float) -> bool:
     """Whether the part may come to rest at θ_d leaning on the left jaw's faces: it falls
     there at μ_s,max (θ_d > θ_f), or θ_d lies past θ_t and at some table friction of the
     range θ_f(μ_s) < θ_d (θ_f falls to θ_t at μ_s = 0 unless A′'s friction cone holds
-    the vertical): the design's ``push_friction`` is not None."""
+    the vertical): the design's ``push_friction`` is not None.  Never for a landing: the
+    part ends resting on its next face."""
+    if design.lands:
+        return False
     return design.falls or (theta_d > theta_t + 1e-12 and design.push_friction is not None)
 
 
@@ -343,7 +397,9 @@ def _design(
         contacts=grasps.contacts(lp, rp),
         plates=(math.nan, math.nan),
         motion=st.motion,
-        notes=_notes(st),
+        notes=_notes(st, grasps),
+        lands=is_landing(report.part, report.theta_d),
+        table_fixture=grasps.fixture,
     )
 
 
@@ -447,6 +503,43 @@ def tip_setback(
     return float(least + clearance) if clearance > 0 else float(least)
 
 
+def left_tip_setback(
+    part: Part,
+    motion: JawMotion,
+    x_final: float,
+    theta_d: float,
+    z_lo: float,
+    z_hi: float,
+    clearance: float = 0.0,
+) -> float:
+    """:func:`tip_setback` for a dedicated pushing-tip module on the left jaw (a landing,
+    docs/model.md §3.5): its corner is A′ at ``z_lo``, its face runs up and back to
+    (−s, z_hi) in the jaw frame; the least s >= 0 that keeps it outside the part over the
+    motion and in the final grasp, plus ``clearance``: x >= X_L(θ) − s (z − z_lo)/h for the
+    part's slices on a height grid at every sampled angle and every vertex on the 16×
+    finer grid of angles."""
+    if z_hi - z_lo <= 0:
+        return 0.0
+    h = z_hi - z_lo
+    zs = np.linspace(z_lo, z_hi, 41)[1:]
+    thetas = np.concatenate([motion.thetas, [theta_d]])
+    jaw = np.concatenate([motion.x_left, [x_final]])
+    x_min, _ = part_slices(part, thetas, zs)  # (T, Z), +inf where the height misses
+    need = [((jaw[:, None] - x_min) * h / (zs - z_lo)[None, :]).ravel()]
+    _, jaw_fine, verts = vertex_tracks(part, motion, -1)
+    final = rotated_vertices(part, [theta_d])
+    for vv, jj in ((verts, jaw_fine[:, None]), (final, np.array([[x_final]]))):
+        z = vv[..., 1]
+        mask = (z > z_lo) & (z <= z_hi)
+        need.append(
+            np.where(mask, (jj - vv[..., 0]) * h / np.where(mask, z - z_lo, 1.0), -np.inf).ravel()
+        )
+    flat = np.concatenate(need)
+    flat = flat[np.isfinite(flat)]
+    least = max(0.0, flat.max() if flat.size else 0.0) * (1 + 1e-6) + 1e-9 * part.scale
+    return float(least + clearance) if clearance > 0 else float(least)
+
+
 def plates(
     part: Part,
     motion: JawMotion,
@@ -457,6 +550,7 @@ def plates(
     setback: float,
     gap: float,
     vertices: NDArray[np.float64] | None = None,
+    left_setback: float = 0.0,
 ) -> tuple[float, float]:
     """Plate positions (jaw frames): behind every module face and ``gap`` clear of the part.
 
@@ -488,6 +582,7 @@ def plates(
         for z in (s.z_lo, s.z_hi)
     ]
     faces_r += [0.0, setback]  # the toppling tip and its module's set-back corner
+    faces_l.append(-left_setback)  # a dedicated pushing-tip module's set-back corner
     plate_l = min([left_room - gap, *faces_l, 0.0])
     plate_r = max([right_room + gap, *faces_r])
     return (plate_l, plate_r)

@@ -61,6 +61,10 @@ class JawMotion:
         right jaw's tip holds A — on e_j, or along the right chain with the hand-over — at
         every sample up to θ_hi (the drive), so that its position between two samples up
         to there is known exactly (:func:`right_track`)
+    slide_off : float or None, θ_off for a pushing tip on the landing edge (the part's far
+        vertex of that edge sinks past A′ there and the part drops onto its face): the left
+        jaw holds A′ on the edge up to there, and stays where it was in the pivot frame
+        after (the jaws have opened to lower the part, P at rest) — docs/model.md §3.5
     """
 
     thetas: NDArray[np.float64]
@@ -73,6 +77,7 @@ class JawMotion:
     theta_stop: float = math.nan
     left_contact: tuple[int, float] | None = None
     right_contact: tuple[int, float, bool, float] | None = None
+    slide_off: float | None = None
 
 
 def jaw_motion(
@@ -87,6 +92,7 @@ def jaw_motion(
     *,
     schedule: ClosingSchedule = DEFAULT_SCHEDULE,
     handover: bool = False,
+    slide_off: tuple[float, float, float] | None = None,
 ) -> JawMotion:
     """Sample the jaws' motion for tips at heights z_A′ on e_i and z_A on e_j.
 
@@ -99,12 +105,22 @@ def jaw_motion(
     part closes onto the flush faces, keeps what a module could hide between samples below
     1e-8 of the part's area (checked with shapely on a 4× finer grid); at a uniform 1° a
     vertex sweeping across a face just before θ_d hid 1e-6.
+
+    ``slide_off`` = (θ_on, θ_off, clearance) for a pushing tip on the landing edge
+    (:func:`~jawopt.mechanics.landing.slide_off_angles`): the drive stops by θ_on (its
+    overtravel at most half the way there), the left jaw holds A′ on the edge up to θ_off
+    and rests in the pivot frame after (:attr:`JawMotion.slide_off`) — where A′ was at
+    θ_off, or further back, ``clearance`` clear of the part's side at z_A′ as it drops
+    onto its face, when that side comes further left.
     """
     samples: dict[int, NDArray[np.float64]] = {}  # phase index -> its samples
     after: float | None = None
     stop: float | None = None  # where the first phase that turns the part ends
+    # L on A′, wherever a phase needs it (thetas below)
     for p, phase in enumerate(schedule.phases):
-        interval = phase.theta_interval(theta_end, theta_d, after)
+        # the first phase (the drive) stops short of where A′ leaves the landing edge
+        upto = theta_d if slide_off is None or stop is not None else min(theta_d, slide_off[0])
+        interval = phase.theta_interval(theta_end, upto, after)
         if interval is not None:
             lo, hi = interval
             grid = np.linspace(lo, hi, max(2, math.ceil((hi - lo) / step) + 1))
@@ -120,7 +136,11 @@ def jaw_motion(
     near = near[near > (samples[last][0] if len(samples) > 1 else samples[last][-1])]
     samples[last] = np.unique(np.concatenate([samples[last], near]))
     thetas = np.concatenate(list(samples.values()))
-    x_left, k_left = _tip_track(part, i, thetas, z_ap)  # L on A′, wherever a phase needs it
+    off = None if slide_off is None else float(slide_off[1])
+    if slide_off is not None:  # past θ_off the left jaw rests in the pivot frame
+        x_left, k_left = _landed(part, i, thetas, z_ap, slide_off[1], slide_off[2])
+    else:
+        x_left, k_left = _tip_track(part, i, thetas, z_ap)
 
     def right_on_edge(
         angles: NDArray[np.float64],
@@ -165,7 +185,26 @@ def jaw_motion(
         float(theta_end if stop is None else stop),
         (i, float(z_ap)) if on_a else None,
         (j, float(z_a), handover, float(thetas[held_to - 1])) if held_to > 1 else None,
+        off,
     )
+
+
+def _landed(
+    part: Part, i: int, thetas: NDArray[np.float64], z_ap: float, off: float, clearance: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """A′'s track on e_i up to θ_off, and past it the left jaw at rest in the pivot frame
+    (k = 0: the left jaw no longer slides P): where A′ was at θ_off, or ``clearance`` clear
+    of the part's side at z_A′ over the drop to θ_d when that comes further left."""
+    from jawopt.design.slices import part_slices
+
+    x_left, k_left = _tip_track(part, i, np.minimum(thetas, off), z_ap)
+    past = thetas > off
+    if not past.any():
+        return x_left, k_left
+    x_off = float(_tip_track(part, i, np.array([off]), z_ap)[0][0])
+    side = part_slices(part, thetas[past], [z_ap])[0][:, 0]
+    rest = min(x_off, float(np.min(side)) - clearance)
+    return np.where(past, rest, x_left), np.where(past, 0.0, k_left)
 
 
 def chain_track(
@@ -218,8 +257,11 @@ def _tip_track(
     a0, b0 = part.vertices[k], part.vertices[(k + 1) % part.n]
     turned = rotate_many(np.stack([a0, b0, part.inward_normals[k]]), thetas)  # (T, 3, 2)
     (ax, az), (bx, bz), (nx, nz) = (turned[:, q].T for q in range(3))
-    x = ax + (z - az) / (bz - az) * (bx - ax)
-    return x, z - x * nz / nx
+    # an edge turned horizontal (at θ_max the landing's right edge can be) has no point at
+    # a height: inf there, which no track uses
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = ax + (z - az) / (bz - az) * (bx - ax)
+        return x, z - x * nz / nx
 
 
 def left_track(part: Part, motion: JawMotion, thetas: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -227,7 +269,12 @@ def left_track(part: Part, motion: JawMotion, thetas: NDArray[np.float64]) -> ND
     (``motion.left_contact``), otherwise interpolated linearly between the motion's samples."""
     if motion.left_contact is not None:
         i, z_ap = motion.left_contact
-        return _tip_track(part, i, np.asarray(thetas, dtype=float), z_ap)[0]
+        thetas = np.asarray(thetas, dtype=float)
+        if motion.slide_off is None:
+            return _tip_track(part, i, thetas, z_ap)[0]
+        # on e_i up to θ_off, at rest in the pivot frame past it (the motion's last)
+        on = _tip_track(part, i, np.minimum(thetas, motion.slide_off), z_ap)[0]
+        return np.where(thetas > motion.slide_off, motion.x_left[-1], on)
     return np.interp(thetas, motion.thetas, motion.x_left)
 
 

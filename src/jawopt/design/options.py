@@ -93,6 +93,10 @@ class DesignOptions:
         tip all along), and the toppling tip itself. A module cut exactly at the part's
         swept outline is grazed by the part's corner and, on a jaw mounted a hair off, hit
         by it. 0 cuts the segments at the swept outline itself
+    table_fixture : bool, for a target on the next face (θ_d = θ_max): count the table
+        under the landed edge (both its ends, frictionless) as contacts of the final grasp
+        — a fixture that holds the part on the table, not a grasp to lift it (default
+        False: the jaws alone must hold it in form closure). Ignored for other targets
     feasibility : FeasibilityOptions, the toppling analysis' sampling
     """
 
@@ -111,6 +115,7 @@ class DesignOptions:
     lean_safety: float = 2.0
     module_clearance: float | None = None
     landing_friction: float = 3.0
+    table_fixture: bool = False
 
     def __post_init__(self) -> None:
         for name in _LENGTHS:
@@ -136,6 +141,11 @@ class DesignOptions:
             raise InvalidArgumentError(
                 f"landing_friction: expected a factor >= 0, got {self.landing_friction!r}",
                 field="landing_friction",
+            )
+        if not isinstance(self.table_fixture, bool):
+            raise InvalidArgumentError(
+                f"table_fixture: expected true or false, got {self.table_fixture!r}",
+                field="table_fixture",
             )
         if not isinstance(self.feasibility, FeasibilityOptions):
             raise InvalidArgumentError(
@@ -173,3 +183,4 @@ class ResolvedOptions:
     lean_safety: float
     module_clearance: float
     landing_friction: float
+    table_fixture: bool = False

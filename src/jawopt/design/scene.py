@@ -293,6 +293,15 @@ def design_scene(result: DesignResult, k: int, *, frames: int | None = None) -> 
     ) -> tuple[ModuleShape, ...]:
         out = []
         for s in segments:
+            if s.is_tip and s.jaw == "L":  # a pushing-tip module: face from A′ up and back
+                poly = [
+                    (plate, s.z_lo),
+                    (0.0, s.z_lo),
+                    (-d.left_tip_setback, s.z_hi),
+                    (plate, s.z_hi),
+                ]
+                out.append(ModuleShape("tip", None, (_r(s.z_lo), _r(s.z_hi)), _pts(poly)))
+                continue
             if s.is_tip:  # the dedicated tip module: face from A down to the set-back corner
                 poly = [
                     (plate, s.z_lo),

@@ -62,6 +62,7 @@ __all__ = [
     "Dwell",
     "FrameSpec",
     "Hold",
+    "Lower",
     "MotionState",
     "SCHEDULES",
     "SceneView",
@@ -177,7 +178,9 @@ class SimView(Protocol):
     ``speed`` (the closing speed, instance units per s), ``size`` (the
     part's size), ``theta_stop`` (radians: where the motion's driven phase ends,
     :attr:`JawMotion.theta_stop`), ``final_separation`` (the design's x_R − x_L in
-    the final grasp); ``separation_at(θ)`` is the design's separation at the motion frame
+    the final grasp), ``lowering`` (for a landing, how far the left jaw must move back from
+    where the drive stopped for A′ to pass the landing edge's far vertex, in the pivot
+    frame; 0 otherwise); ``separation_at(θ)`` is the design's separation at the motion frame
     nearest θ (radians), ``first_frame()`` the jaws' design positions at θ = 0.
     """
 
@@ -189,6 +192,7 @@ class SimView(Protocol):
     size: float
     theta_stop: float
     final_separation: float
+    lowering: float
 
     def separation_at(self, theta: float) -> float: ...
 
@@ -400,9 +404,9 @@ class Close(SchedulePhase):
 
     def scene_frames(self, view: SceneView) -> list[FrameSpec]:
         x_l, x_r = view.final
-        x_from = view.motion.x_right[-1]
+        l_from, x_from = view.motion.x_left[-1], view.motion.x_right[-1]
         return [
-            FrameSpec(view.theta_d, x_l, (1 - a) * x_from + a * x_r, "close")
+            FrameSpec(view.theta_d, (1 - a) * l_from + a * x_l, (1 - a) * x_from + a * x_r, "close")
             for a in np.linspace(0.0, 1.0, self.frames)[1:]
         ]
 
@@ -412,6 +416,45 @@ class Close(SchedulePhase):
             return (view.speed, view.speed)
         if _short_of_grip(view, target - self.reach * view.size):
             return (view.speed, view.speed)
+        return None
+
+
+@dataclass(frozen=True)
+class Lower(SchedulePhase):
+    """The landing on the next face (docs/model.md §3.5): after the fall the part may rest
+    on P and the pushing tip A′, which lies under the landing edge; the jaws open
+    (symmetrically, at the closing speed) until the left jaw has moved back ``lowering``
+    (the design's: from the drive's stop to where A′ passes the edge's far vertex) and
+    ``margin`` of the part's size more, and wait ``settle`` seconds while the part, following
+    A′ down, drops onto its face.  In the jaw motion (pivot frame) the left jaw keeps A′ on
+    the edge up to there as in the fall — relative to the part it makes no difference
+    whether the jaw moves back or P slides — so the phase turns the part through no angle
+    of its own; a phase with nothing to lower (``lowering`` 0) is over at once.
+
+    Attributes
+    ----------
+    margin : float, how much further than needed the left jaw moves back (part sizes)
+    settle : float, seconds the jaws rest once open
+    speedup : float, how much faster than they close the jaws open (a gripper opens at
+        its full speed; the part follows the left jaw down by gravity or drops ahead of it)
+    """
+
+    margin: float = 0.02
+    settle: float = 1.0
+    speedup: float = 4.0
+
+    sim_stages = (("lower", None),)
+
+    def control(self, view: SimView) -> Closing | None:
+        if view.lowering <= 0:
+            return None
+        # each jaw moves back at the closing speed for as long as the distance takes
+        fast = self.speedup * view.speed
+        opening = (view.lowering + self.margin * view.size) / fast
+        if view.t < view.since + opening:
+            return (-fast, -fast)
+        if view.t < view.since + opening + self.settle:
+            return (0.0, 0.0)
         return None
 
 
@@ -478,6 +521,14 @@ class ClosingSchedule:
                 f"motion_frames: expected a whole number >= 2, got {self.motion_frames!r}",
                 field="motion_frames",
             )
+
+    def landing(self) -> ClosingSchedule:
+        """This schedule for a landing on the next face: with a :class:`Lower` phase before
+        its :class:`Close` (unchanged when it has one)."""
+        if any(isinstance(p, Lower) for p in self.phases):
+            return self
+        at = next((k for k, p in enumerate(self.phases) if isinstance(p, Close)), len(self.phases))
+        return dataclasses.replace(self, phases=(*self.phases[:at], Lower(), *self.phases[at:]))
 
     def override(self, **values: Any) -> ClosingSchedule:
         """This schedule with parameters replaced by name — the schedule's own (``speed``,

@@ -30,13 +30,20 @@ from jawopt.design.grasp import Candidate, GraspCache, pair_profiles
 from jawopt.design.motion import JawMotion, jaw_motion
 from jawopt.design.options import ResolvedOptions
 from jawopt.design.schedule import DEFAULT_SCHEDULE, ClosingSchedule
-from jawopt.design.segments import CandidateSegment, JawCandidates, Module, TipModule
-from jawopt.design.slices import part_right_extent
+from jawopt.design.segments import (
+    CandidateSegment,
+    JawCandidates,
+    Module,
+    TipModule,
+    vertex_tracks,
+)
+from jawopt.design.slices import part_right_extent, part_slices
 from jawopt.geometry.transforms import rotate_many
 from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport
 from jawopt.mechanics.contacts import edge_at
 from jawopt.mechanics.feasible import HeightSample, PairFeasibility
+from jawopt.mechanics.landing import is_landing, landing_edge, slide_off_angles
 from jawopt.mechanics.reasons import Edge, Phase, Reason
 from jawopt.part import Part
 
@@ -89,9 +96,15 @@ class JawCache:
     """The jaws' motions and the part's vertex tracks, kept for one design_jaws call."""
 
     def __init__(
-        self, part: Part, theta_d: float, schedule: ClosingSchedule = DEFAULT_SCHEDULE
+        self,
+        part: Part,
+        theta_d: float,
+        schedule: ClosingSchedule = DEFAULT_SCHEDULE,
+        epsilon: float = 0.0,
+        clearance: float = 0.0,
     ) -> None:
         self.part, self.theta_d, self.schedule = part, theta_d, schedule
+        self.epsilon, self.clearance = epsilon, clearance
         self._motions: dict[tuple[Any, ...], JawMotion] = {}
         self._vertices: dict[bytes, NDArray[np.float64]] = {}
 
@@ -100,6 +113,9 @@ class JawCache:
         choice ask for the same one; 708 asks on 16 generated 10-gons, 475 distinct)."""
         key = (pair.i, pair.j, sample.z_ap, z_a, sample.theta_end, sample.handover)
         if key not in self._motions:
+            # a pushing tip on the landing edge slides off it, and the jaws open to lower
+            # the part onto its face (docs/model.md §3.5)
+            off = self.slide_off(pair.i, sample.z_ap)
             self._motions[key] = jaw_motion(
                 self.part,
                 pair.i,
@@ -108,10 +124,18 @@ class JawCache:
                 z_a,
                 sample.theta_end,
                 self.theta_d,
-                schedule=self.schedule,
+                schedule=self.schedule if off is None else self.schedule.landing(),
                 handover=sample.handover,
+                slide_off=off,
             )
         return self._motions[key]
+
+    def slide_off(self, i: int, z_ap: float) -> tuple[float, float, float] | None:
+        """(θ_on, θ_off, clearance) when a pushing tip at z_A′ on e_i slides off the
+        landing edge (θ_d = θ_max and e_i that edge), else None (:func:`jaw_motion`)."""
+        if not (is_landing(self.part, self.theta_d) and i == landing_edge(self.part)):
+            return None
+        return (*slide_off_angles(self.part, z_ap, self.epsilon), self.clearance)
 
     def vertices(self, motion: JawMotion) -> NDArray[np.float64] | None:
         """The part's vertices over the refined angles of a motion with these angles
@@ -121,11 +145,16 @@ class JawCache:
         return self._vertices.get(motion.thetas.tobytes())
 
     def left_jaw(
-        self, motion: JawMotion, epsilon: float, min_h: float, clearance: float = 0.0
+        self,
+        motion: JawMotion,
+        epsilon: float,
+        min_h: float,
+        clearance: float = 0.0,
+        x_final: float | None = None,
     ) -> JawCandidates:
-        """The left :class:`JawCandidates` of a motion (in its final position, the motion's
-        last), on the vertex tracks kept for its angles."""
-        x_left = float(motion.x_left[-1])
+        """The left :class:`JawCandidates` of a motion (in its final position ``x_final``,
+        by default the motion's last), on the vertex tracks kept for its angles."""
+        x_left = float(motion.x_left[-1]) if x_final is None else x_final
         jaw = JawCandidates(
             self.part,
             motion,
@@ -194,8 +223,15 @@ class SearchContext:
             report,
             options,
             top,
-            JawCache(part, theta_d, schedule),
-            GraspCache(part, theta_d, instance.friction, closure, options.lean_safety),
+            JawCache(part, theta_d, schedule, instance.epsilon, options.clearance),
+            GraspCache(
+                part,
+                theta_d,
+                instance.friction,
+                closure,
+                options.lean_safety,
+                options.table_fixture,
+            ),
         )
 
     @property
@@ -396,13 +432,58 @@ class PairSearch:
         total length of the left candidate segments clear at the motion's samples."""
         ctx = self.ctx
         motion = ctx.jaws.motion(self.pair, sample, z_a)
+        x_final = self._left_final(motion, sample.z_ap)
+        if isinstance(x_final, Reason):
+            return math.inf, (motion, None)
         left_jaw = ctx.jaws.left_jaw(
             motion,
             ctx.instance.epsilon,
             ctx.options.min_module_height,
             ctx.options.module_clearance,
+            x_final,
         )
+        if motion.slide_off is not None:  # the required module is a tip module, no face
+            bound = math.fsum(s.length for s in left_jaw.at_samples()) * (1 + 1e-9)
+            return bound + 1e-6 * ctx.part.scale, (motion, left_jaw)
         return _segments_bound(left_jaw, ctx.part, self.pair.i, ctx.theta_d), (motion, left_jaw)
+
+    def _left_final(self, motion: JawMotion, z_ap: float) -> float | Reason | None:
+        """The left jaw's position in the final grasp: None for the motion's last (the
+        pushing module closes onto e_i at θ_d); for a pushing tip that slides off the
+        landing edge, its dedicated module standing the clearance off the landed part at
+        z_A′ — or why the landing fails there: the part's side, dropping past the tip,
+        would run into it, or the tip ends inside the clearance (docs/model.md §3.5)."""
+        if motion.slide_off is None:
+            return None
+        ctx = self.ctx
+        part, scale = ctx.part, ctx.part.scale
+        past = motion.thetas > motion.slide_off
+        thetas = np.concatenate([motion.thetas[past], [ctx.theta_d]])
+        x_min, _ = part_slices(part, thetas, [z_ap])
+        jaw = np.concatenate([motion.x_left[past], [motion.x_left[-1]]])
+        if np.any(x_min[:, 0] < jaw - 1e-9 * scale):
+            k = int(np.flatnonzero(x_min[:, 0] < jaw - 1e-9 * scale)[0])
+            return Reason.of(
+                Phase.JAWS,
+                "lands-on-tip",
+                "the part's side runs into the pushing tip as the part drops onto its face "
+                f"(θ = {math.degrees(float(thetas[k])):.2f}°)",
+                edges=(self.pair.i,),
+                theta=float(thetas[k]),
+                heights=(z_ap, z_ap),
+            )
+        x_final = float(x_min[-1, 0]) - ctx.options.clearance
+        if x_final < float(motion.x_left[-1]) - 1e-12 * scale:
+            return Reason.of(
+                Phase.JAWS,
+                "tip-in-clearance",
+                "the pushing tip ends inside the clearance of the landed part in the final "
+                "grasp (the left jaw would have to back away)",
+                edges=(self.pair.i,),
+                theta=ctx.theta_d,
+                heights=(z_ap, z_ap),
+            )
+        return x_final
 
     def set_left(
         self,
@@ -435,11 +516,24 @@ class PairSearch:
         of this motion, when already built."""
         ctx, pair, opts = self.ctx, self.pair, self.ctx.options
         part, theta_d, scale = ctx.part, ctx.theta_d, ctx.part.scale
+        x_final = self._left_final(motion, z_ap)
+        if isinstance(x_final, Reason):
+            vertices = ctx.jaws.vertices(motion)
+            if vertices is None:
+                vertices = vertex_tracks(part, motion, -1)[2]
+            return LeftJaw(None, x_final, vertices)
         if left_jaw is None:
             left_jaw = ctx.jaws.left_jaw(
-                motion, ctx.instance.epsilon, opts.min_module_height, opts.module_clearance
+                motion,
+                ctx.instance.epsilon,
+                opts.min_module_height,
+                opts.module_clearance,
+                x_final,
             )
         vertices = left_jaw.vertices
+        if motion.slide_off is not None:  # a dedicated pushing-tip module: A′ its corner
+            tip = TipModule("L", z_ap, z_ap + opts.tip_module_height)
+            return self._left_profiles(left_jaw.refined(), tip, push_friction, vertices)
 
         def pushing_module(segments: list[CandidateSegment]) -> CandidateSegment | None:
             return next(
@@ -470,6 +564,18 @@ class PairSearch:
             return LeftJaw(None, why, vertices)
         sin_i = abs(edge_at(part, pair.i, theta_d).direction[1])
         a_mod = CandidateSegment("L", pair.i, z_ap, a_mod.z_hi, (a_mod.z_hi - z_ap) / sin_i)
+        return self._left_profiles(lefts, a_mod, push_friction, vertices)
+
+    def _left_profiles(
+        self,
+        lefts: list[CandidateSegment],
+        a_mod: Module,
+        push_friction: float | None,
+        vertices: NDArray[np.float64],
+    ) -> LeftJaw:
+        """The left jaw's k best profiles carrying the pushing module ``a_mod`` that pass
+        the final push (:meth:`left_setup`)."""
+        ctx = self.ctx
         profiles = self._profiles(lefts, a_mod)
         if not profiles:
             return LeftJaw(None, _NO_PROFILE, vertices)

@@ -500,14 +500,16 @@ def _faces_hold(
     points: NDArray[np.float64],
     normals: NDArray[np.float64],
     mu_t: float,
+    where: NDArray[np.float64] | None = None,
 ) -> bool:
-    """Whether forces ``at_p`` (rows, at P) and the faces' cones (μ_t) — each with a
-    non-negative weight — balance gravity at θ_d: the contacts supply (0, 1, x_c / s)."""
+    """Whether forces ``at_p`` (rows, at P, or at the rows of ``where``) and the faces'
+    cones (μ_t) — each with a non-negative weight — balance gravity at θ_d: the contacts
+    supply (0, 1, x_c / s)."""
     scale = part.scale
     c, s = math.cos(theta_d), math.sin(theta_d)
     com_x = c * part.com[0] - s * part.com[1]
     b = np.array([[0.0, 1.0, com_x / scale]])
-    p_cols = wrench(at_p, np.zeros((len(at_p), 2)), scale)
+    p_cols = wrench(at_p, np.zeros((len(at_p), 2)) if where is None else where, scale)
     cols = np.concatenate([p_cols, *_face_cols(points, normals, mu_t, scale)], axis=0).T[None]
     return bool(in_cone(b, cols)[0])
 
@@ -550,9 +552,15 @@ def final_push(
     mu_s_max: float,
     mu_t_min: float,
     mu_t_max: float,
+    supports: NDArray[np.float64] | None = None,
 ) -> Reason | None:
     """Whether the left jaw's flush faces can push the part along the table at θ_d (the
     fixturing phase, docs/model.md §3.4); None when they can, otherwise why not.
+
+    ``supports`` are the part's points on the table, relative to P (default P alone; a
+    part landed on its next face stands on both ends of that edge, docs/model.md §3.5):
+    each slides right with its friction pointing left, and each has its full cone in the
+    jam test.
 
     The part stands on P only (the pivot; nothing else touches the table at θ_d < θ_max)
     and touches the left jaw at ``points`` (both ends of every flush face, inward normals
@@ -584,7 +592,8 @@ def final_push(
             "the left jaw has no flush face to push with",
             theta=theta_d,
         )
-    if _final_push_jams(part, points, normals, mu_s_max, mu_t_max):
+    table_at = np.zeros((1, 2)) if supports is None else np.asarray(supports, float).reshape(-1, 2)
+    if _final_push_jams(part, points, normals, mu_s_max, mu_t_max, table_at):
         return Reason.of(
             Phase.FINAL_PUSH,
             "jam",
@@ -592,7 +601,7 @@ def final_push(
             theta=theta_d,
             friction=mu_t_max,
         )
-    if not _final_push_slides(part, theta_d, points, normals, mu_s_max, mu_t_min):
+    if not _final_push_slides(part, theta_d, points, normals, mu_s_max, mu_t_min, table_at):
         return Reason.of(
             Phase.FINAL_PUSH,
             "no-sliding",
@@ -622,18 +631,20 @@ def _final_push_jams(
     normals: NDArray[np.float64],
     mu_s_max: float,
     mu_t_max: float,
+    supports: NDArray[np.float64] | None = None,
 ) -> bool:
-    """Whether P and the faces (full cones, μ_s,max, μ_t,max) can balance without gravity
-    with a unit face normal force in total (:func:`final_push`'s jam)."""
+    """Whether the table at ``supports`` (default P) and the faces (full cones, μ_s,max,
+    μ_t,max) can balance without gravity with a unit face normal force in total
+    (:func:`final_push`'s jam)."""
     scale = part.scale
-    zeros = np.zeros((1, 2))
+    at = np.zeros((1, 2)) if supports is None else supports
     up = np.array([[0.0, 1.0]])
     table = [up - mu_s_max * tangent(up), up + mu_s_max * tangent(up)]
-    p_cols = [wrench(e, zeros, scale) for e in table]
+    p_cols = [wrench(np.repeat(e, len(at), axis=0), at, scale) for e in table]
     faces = _face_cols(points, normals, mu_t_max, scale)
     cols = np.concatenate(
         [
-            np.concatenate([np.concatenate(p_cols, axis=0), np.zeros((2, 1))], axis=1),
+            np.concatenate([np.concatenate(p_cols, axis=0), np.zeros((2 * len(at), 1))], axis=1),
             *(np.concatenate([f, np.ones((len(f), 1))], axis=1) for f in faces),
         ],
         axis=0,
@@ -653,8 +664,10 @@ def _final_push_slides(
     normals: NDArray[np.float64],
     mu_s_max: float,
     mu_t_min: float,
+    supports: NDArray[np.float64] | None = None,
 ) -> bool:
-    """Whether P sliding right (μ_s,max) and the faces sticking (μ_t,min) balance gravity at
-    θ_d (:func:`final_push`'s sliding)."""
-    sliding = np.array([[-mu_s_max, 1.0]])  # (−μ_s N, N) at P
-    return _faces_hold(part, theta_d, sliding, points, normals, mu_t_min)
+    """Whether the table contacts (P, or ``supports``) sliding right (μ_s,max) and the faces
+    sticking (μ_t,min) balance gravity at θ_d (:func:`final_push`'s sliding)."""
+    at = np.zeros((1, 2)) if supports is None else supports
+    sliding = np.repeat(np.array([[-mu_s_max, 1.0]]), len(at), axis=0)  # (−μ_s N, N) each
+    return _faces_hold(part, theta_d, sliding, points, normals, mu_t_min, at)

@@ -50,6 +50,7 @@ from jawopt.mechanics.functions import TipPair
 from jawopt.mechanics.height_sets import edge_states, feasible_sets, refine, tip_setups
 from jawopt.mechanics.heights import FeasibilityOptions, HeightSample, PairFeasibility
 from jawopt.mechanics.intervals import Intervals
+from jawopt.mechanics.landing import is_landing, landing_edge, slide_off_angles
 from jawopt.mechanics.memo import AnalysisMemo
 from jawopt.mechanics.phases import RestWindows, rest_windows_many
 from jawopt.mechanics.reasons import Edge, Phase, Reason
@@ -111,6 +112,24 @@ class AnalysisProblem:
             setups=setups,
         )
         object.__setattr__(self, "feasible_many", many)
+
+    @functools.cached_property
+    def landing(self) -> bool:
+        """Whether θ_d is the next stable pose (θ_max: the part lands on edge n − 1)."""
+        return is_landing(self.part, self.theta_d)
+
+    def lands_off(self, q: int) -> bool:
+        """Whether pair ``q``'s pushing tip rides the landing edge: it must slide off the
+        edge's far vertex before the part lands (docs/model.md §3.5)."""
+        return self.landing and self.tips[q][0] == landing_edge(self.part)
+
+    def fall_target(self, q: int, z_ap: float) -> float:
+        """Where the part must get without coming to rest on {P, A′}: θ_d, or for a tip
+        that slides off the landing edge the angle where its edge contact ends (ε from the
+        vertex; :func:`~jawopt.mechanics.landing.slide_off_angles`)."""
+        if not self.lands_off(q):
+            return self.theta_d
+        return slide_off_angles(self.part, z_ap, self.epsilon)[0]
 
     @functools.cached_property
     def handover_many(self) -> Handover:
@@ -377,10 +396,13 @@ class Setup:
     @staticmethod
     def _why(pb: AnalysisProblem, i: int, j: int) -> Reason | Intervals:
         part, theta_d = pb.part, pb.theta_d
+        # a tip on the landing edge slides off it before θ_max (docs/model.md §3.5): it
+        # must stay on the edge through θ_t, past which the Fall phase follows it
+        slides_off = pb.landing and i == landing_edge(part)
         if not _facing(part, i, 0.0, +1):
             words = " does not face the left jaw at θ = 0"
             return Reason.of_edge(Phase.SETUP, "not-facing", i, words, theta=0.0)
-        if not _facing(part, i, theta_d, +1):
+        if not slides_off and not _facing(part, i, theta_d, +1):
             words = (
                 f" no longer faces the left jaw at θ_d = {math.degrees(theta_d):.2f}° "
                 "(θ_d ≥ θ_max of the pushing edge)"
@@ -389,8 +411,11 @@ class Setup:
         if not _facing(part, j, 0.0, -1):
             words = " does not face the right jaw at θ = 0"
             return Reason.of_edge(Phase.SETUP, "not-facing", j, words, theta=0.0)
-        n_theta = max(2, math.ceil(theta_d / (pb.options.theta_step / 4)) + 1)
-        on_edge = _edge_height_range(part, i, np.linspace(0.0, theta_d, n_theta), pb.epsilon)
+        up_to = min(pb.theta_t, theta_d) if slides_off else theta_d
+        n_theta = max(2, math.ceil(up_to / (pb.options.theta_step / 4)) + 1)
+        on_edge = _edge_height_range(part, i, np.linspace(0.0, up_to, n_theta), pb.epsilon)
+        if slides_off:  # above the table: the tip slides off the corner, not along the table
+            on_edge = on_edge.intersect(Intervals.of((1e-6 * part.scale, math.inf)))
         if on_edge.empty:
             return Reason.of(
                 Phase.SETUP,
@@ -398,7 +423,8 @@ class Setup:
                 "no height of ",
                 Edge(i),
                 f" stays on the edge (ε = {pb.epsilon:g} from its vertices) "
-                f"while the part turns to θ_d = {math.degrees(theta_d):.2f}°",
+                f"while the part turns to {'θ_t' if slides_off else 'θ_d'} = "
+                f"{math.degrees(up_to):.2f}°",
                 edges=(i,),
                 theta=theta_d,
             )
@@ -538,35 +564,69 @@ class Fall:
     phase: ClassVar[Phase] = Phase.FALL
 
     def narrow(self, pb: AnalysisProblem, states: list[HeightState]) -> None:
-        part, tips, theta_d, mu_s_max, mus = pb.part, pb.tips, pb.theta_d, pb.mu_s_max, pb.mus
+        part, tips, mu_s_max, mus = pb.part, pb.tips, pb.mu_s_max, pb.mus
         corners = sorted({(ms, mt) for ms in (pb.mu_s_min, mu_s_max) for mt in (mus[0], mus[-1])})
         # and each sampled jaw friction at μ_s,max: where its own driven phase ends
         # (Toppling's rolling sets bind each one up to there)
         own = [(mu_s_max, mt) for mt in mus] if len(mus) > 1 else []
         every = corners + [c for c in own if c not in corners]
-        limit = self._limit(pb)
+        limit = min(self._limit(pb), math.pi)
         corner_pairs = {
             (q, ms, mt): TipPair(part, *tips[q], ms, mt)
             for q in {st.q for st in states}
             for ms, mt in every
         }
-        jobs = [(corner_pairs[st.q, ms, mt], st.z_ap) for st in states for ms, mt in every]
-        all_windows = _rest_windows(pb, jobs, min(limit, math.pi))
+        # where each height's part must get without resting on {P, A′}: θ_d, or the end
+        # of the landing edge's contact for a tip that slides off it (its own scan limit:
+        # past there A′ is off the edge)
+        targets = [pb.fall_target(st.q, st.z_ap) for st in states]
+        windows: list[list[RestWindows]] = [[] for _ in states]
+        by_limit: dict[float, list[int]] = {}
         for n, st in enumerate(states):
-            mine = all_windows[n * len(every) : (n + 1) * len(every)]
-            found = dict(zip(every, mine, strict=True))
+            if pb.lands_off(st.q):
+                if targets[n] <= pb.theta_t:
+                    st.theta_f = st.theta_end = pb.theta_t
+                    st.decide(Intervals(), self._slides_off_early(pb, st, targets[n]))
+                    continue
+                by_limit.setdefault(targets[n], []).append(n)
+            else:
+                by_limit.setdefault(limit, []).append(n)
+        for hi, members in by_limit.items():
+            jobs = [
+                (corner_pairs[states[n].q, ms, mt], states[n].z_ap)
+                for n in members
+                for ms, mt in every
+            ]
+            got = _rest_windows(pb, jobs, hi)
+            for m, n in enumerate(members):
+                windows[n] = got[m * len(every) : (m + 1) * len(every)]
+        for n, st in enumerate(states):
+            if st.result is not None:
+                continue
+            target = targets[n]
+            landing = pb.lands_off(st.q)
+            found = dict(zip(every, windows[n], strict=True))
             if own:
                 st.theta_f_mu = tuple(found[c].theta_f for c in own)
             st.theta_f = max(w.theta_f for w in found.values())
-            st.theta_end = min(st.theta_f, theta_d)
-            # at every friction sampled whose θ_f lies short of θ_d the part falls from
-            # there (while the jaws still drive, where θ_f < θ_end): the fall must not stop
-            # at a rest window before θ_d
-            falling = [w for w in found.values() if w.theta_f < theta_d]
+            st.theta_end = min(st.theta_f, target)
+            # at every friction sampled whose θ_f lies short of the target the part falls
+            # from there (while the jaws still drive, where θ_f < θ_end): the fall must not
+            # stop at a rest window before it (for a landing: driven to the end of the
+            # edge, θ_f reaches the scan's end, the target)
+            if landing:
+                # the part may come to rest on {P, A′} anywhere on the way (a second rest
+                # window opens near the face): the jaws then open and the left jaw lowers
+                # it onto its face (docs/model.md §3.5), so no rest window stops it; it
+                # ends on its face at every table friction and the left jaw then pushes it
+                # along the table: the push is checked at μ_s,max, its worst
+                st.push_friction = mu_s_max
+                continue
+            falling = [w for w in found.values() if w.theta_f < target]
             if falling:
                 early = min(w.next_rest for w in falling)
                 start = min(w.theta_f for w in falling)
-                if early < theta_d:
+                if early < target:
                     why = Reason.of(
                         Phase.FALL,
                         "fall-stops",
@@ -578,11 +638,26 @@ class Fall:
                     )
                     st.decide(Intervals(), why)
                     continue
-            falls = {ms for (ms, _), w in found.items() if w.theta_f < theta_d}
+            falls = {ms for (ms, _), w in found.items() if w.theta_f < target}
             if mu_s_max in falls:
                 st.push_friction = mu_s_max
             elif falls:
                 st.push_friction, st.push_between = mu_s_max, True
+
+    @staticmethod
+    def _slides_off_early(pb: AnalysisProblem, st: HeightState, theta: float) -> Reason:
+        i, j = pb.tips[st.q]
+        return Reason.of(
+            Phase.FALL,
+            "slides-off-early",
+            "the pushing tip leaves ",
+            Edge(i),
+            f" over its far vertex at θ = {math.degrees(theta):.2f}°, before the centre of "
+            f"mass passes over P (θ_t = {math.degrees(pb.theta_t):.2f}°)",
+            edges=(i, j),
+            theta=max(theta, 0.0),
+            heights=(st.z_ap, st.z_ap),
+        )
 
     @staticmethod
     def _limit(pb: AnalysisProblem) -> float:

@@ -21,7 +21,7 @@ from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, Field, StrictBool
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from jawopt.errors import InstanceFormatError, JawoptError
@@ -78,9 +78,11 @@ class DesignRequest(BaseModel):
     instance: dict[str, Any] = Field(..., description="a jawopt-instance document")
     top: int = Field(5, ge=1, description="designs to return")
     closure: str = Field("lp", pattern="^(lp|hull)$", description="form-closure backend")
-    options: dict[str, float | int] = Field(
+    options: dict[str, StrictBool | float | int] = Field(
         default_factory=dict,
-        description="manufacturing options: min_module_height, min_gap, max_modules, tip_margin",
+        description="manufacturing options: min_module_height, min_gap, max_modules, "
+        "tip_margin (lengths), table_fixture (true: the table counts as contacts of the "
+        "grasp of a part landed on its next face)",
     )
 
 
@@ -308,7 +310,7 @@ def _export_file(name, units, result, rank: int, fmt: str) -> bytes | str:
 
 
 _ROTATION_FIELDS = ("rotation_deg", "target_edge", "target_direction")
-_OPTIONS = ("min_module_height", "min_gap", "max_modules", "tip_margin")
+_OPTIONS = ("min_module_height", "min_gap", "max_modules", "tip_margin", "table_fixture")
 
 
 def _design_options(raw: dict[str, Any]):
@@ -325,7 +327,25 @@ def _design_options(raw: dict[str, Any]):
             "options",
             f"options.max_modules: expected a whole number, got {raw['max_modules']}",
         )
-    values = {k: (int(v) if k == "max_modules" else float(v)) for k, v in raw.items()}
+    flags = [k for k, v in raw.items() if isinstance(v, bool) and k != "table_fixture"]
+    if flags:
+        raise ApiError(
+            422,
+            "options",
+            f"options.{flags[0]}: expected a number, got {raw[flags[0]]!r}",
+            f"options.{flags[0]}",
+        )
+    if "table_fixture" in raw and not isinstance(raw["table_fixture"], bool):
+        raise ApiError(
+            422,
+            "options",
+            f"options.table_fixture: expected true or false, got {raw['table_fixture']!r}",
+            "options.table_fixture",
+        )
+    values = {
+        k: (v if k == "table_fixture" else int(v) if k == "max_modules" else float(v))
+        for k, v in raw.items()
+    }
     try:
         return DesignOptions(**values)
     except ValueError as exc:
