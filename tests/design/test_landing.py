@@ -21,6 +21,7 @@ from jawopt.design.scene import design_scene
 from jawopt.io.instances import load_instance
 from jawopt.mechanics.analysis import analyse_toppling
 from jawopt.mechanics.contacts import edges_at
+from jawopt.mechanics.heights import FeasibilityOptions
 from jawopt.mechanics.landing import (
     is_landing,
     landing_edge,
@@ -31,6 +32,7 @@ from jawopt.mechanics.phases import final_push
 from jawopt.part import Part
 
 INSTANCES = "instances"
+LANDING = FeasibilityOptions(landing=True)  # the experimental mode is off by default
 
 
 def _onto_next_face(name: str):
@@ -137,13 +139,17 @@ def test_a_box_on_its_face_is_not_in_form_closure_even_with_the_table(name):
     normals.append(np.array([0.0, 1.0]))
     v = _free_translation(np.array(normals))
     assert v is not None and v[1] > 0.99
-    result = design_jaws(_onto_next_face(name), options=DesignOptions(table_fixture=True))
+    result = design_jaws(
+        _onto_next_face(name), options=DesignOptions(table_fixture=True, feasibility=LANDING)
+    )
     assert not result.designs
 
 
 def test_the_pushing_tip_on_the_landing_edge_is_allowed_and_lowered_not_refused():
     inst = _onto_next_face("square")
-    report = analyse_toppling(inst)
+    off = analyse_toppling(inst).pairs[0]
+    assert off.reason is not None and "--landing" in off.reason.text()  # off by default
+    report = analyse_toppling(inst, LANDING)
     (pair,) = report.pairs
     assert pair.reason is None or pair.reason.what != "stops-facing"
     passed = [s for s in pair.samples if s.reason is None or s.reason.phase.value != "fall"]
@@ -159,11 +165,13 @@ def test_the_pushing_tip_on_the_landing_edge_is_allowed_and_lowered_not_refused(
 @pytest.fixture(scope="module")
 def isosceles():
     inst = _onto_next_face("triangle-isosceles")
-    return inst, design_jaws(inst, options=DesignOptions(table_fixture=True))
+    return inst, design_jaws(inst, options=DesignOptions(table_fixture=True, feasibility=LANDING))
 
 
 def test_an_acute_triangle_without_the_table_has_no_design_and_says_why():
-    result = design_jaws(_onto_next_face("triangle-isosceles"))
+    result = design_jaws(
+        _onto_next_face("triangle-isosceles"), options=DesignOptions(feasibility=LANDING)
+    )
     assert not result.designs
     assert "form closure" in result.diagnosis()
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -136,6 +137,12 @@ def test_the_landing_edge_at_theta_max_is_not_refused_for_no_longer_facing_the_l
     # slides off the far vertex and the jaws lower the part onto that face
     r = feasible_tip_heights(
         SQUARE, 3, 1, math.radians(90), mu_s_max=MU, mu_t_min=MU, mu_t_max=MU, options=COARSE
+    )  # without the (experimental) landing mode it is refused, and the words say so
+    assert not r.feasible and "no longer faces the left jaw" in r.reason.text()
+    assert "--landing" in r.reason.text()
+    landing = dataclasses.replace(COARSE, landing=True)
+    r = feasible_tip_heights(
+        SQUARE, 3, 1, math.radians(90), mu_s_max=MU, mu_t_min=MU, mu_t_max=MU, options=landing
     )
     assert r.reason is None or "no longer faces the left jaw" not in r.reason.text()
     assert r.samples and all(s.reason is None or s.reason.what != "fall-stops" for s in r.samples)

@@ -120,19 +120,11 @@ def test_design_returns_ranked_designs_with_drawings(client):
     assert scene["frames"][-1]["right"] == pytest.approx(scene["right"]["final"])
 
 
-def test_a_triangle_onto_its_next_face_is_held_with_the_table_as_a_fixture(client):
-    doc = json.loads((ROOT / "instances" / "triangle-isosceles.json").read_text(encoding="utf-8"))
-    doc = {k: v for k, v in doc.items() if k not in ("rotation_deg", "expected")}
-    doc["target_edge"] = 2  # the neighbour it tips onto (counter-clockwise)
-    alone = client.post("/api/design", json={"instance": doc, "top": 1}).json()["result"]
-    assert alone["status"] == "no design" and "form closure" in alone["diagnosis"]
-    body = client.post(
-        "/api/design", json={"instance": doc, "top": 1, "options": {"table_fixture": True}}
-    ).json()
-    design = body["result"]["designs"][0]
-    assert design["landing"]["table_fixture"] is True
-    assert {f["phase"] for f in body["scenes"][0]["frames"]} >= {"topple", "fall", "close"}
-    assert [m["kind"] for m in body["scenes"][0]["left"]["modules"]].count("tip") == 1
+def test_the_table_fixture_option_is_a_flag(client):
+    r = client.post("/api/design", json={"instance": SQUARE, "options": {"table_fixture": True}})
+    assert r.status_code == 200, r.text
+    r = client.post("/api/design", json={"instance": SQUARE, "options": {"tip_margin": True}})
+    assert r.status_code == 422 and err(r)["path"] == "options.tip_margin"
 
 
 def test_design_without_solution_gives_the_reason(client):

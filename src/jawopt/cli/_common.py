@@ -193,6 +193,14 @@ def _add_design_options(p: argparse.ArgumentParser) -> None:
         "paper's condition)",
     )
     p.add_argument(
+        "--landing",
+        action="store_true",
+        help="experimental: for a target on the next face (target_edge), let the pushing tip "
+        "slide off the landing edge while the jaws open to lower the part onto its face "
+        "(docs/model.md §3.5; most such designs still fail the simulation — check them with "
+        "jawopt simulate)",
+    )
+    p.add_argument(
         "--table-fixture",
         action="store_true",
         help="for a target on the next face (target_edge, θ_d = θ_max): count the table "
@@ -225,6 +233,8 @@ def _design_options(args: argparse.Namespace) -> Any:
     feasibility = DEFAULT_OPTIONS
     if args.push_margin is not None:
         feasibility = dataclasses.replace(DEFAULT_OPTIONS, push_rear_share=args.push_margin)
+    if getattr(args, "landing", False):
+        feasibility = dataclasses.replace(feasibility, landing=True)
     return DesignOptions(
         tip_margin=args.tip_margin,
         min_clearance=args.min_clearance,

@@ -319,9 +319,11 @@ def _notes(st: TipSetup, grasps: GraspCache) -> tuple[str, ...]:
     off = st.motion.slide_off
     if off is not None:
         notes.append(
-            "a landing on the next face: after the fall the jaws open until the pushing tip "
-            f"slides off the landing edge's far vertex (at θ = {math.degrees(off):.1f}°), "
-            "and the part drops onto its face; then they close to the grasp"
+            "a landing on the next face (experimental, --landing): after the fall the jaws "
+            "open until the pushing tip slides off the landing edge's far vertex (at θ = "
+            f"{math.degrees(off):.1f}°), and the part drops onto its face; then they close "
+            "to the grasp. The analysis does not model the jaws' closing while the part rests "
+            "near its face (it can turn the part back): check the design in the simulation"
         )
     if grasps.fixture:
         notes.append(

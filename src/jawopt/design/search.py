@@ -427,13 +427,13 @@ class PairSearch:
 
     def left_bound(
         self, sample: HeightSample, z_a: float
-    ) -> tuple[float, tuple[JawMotion, JawCandidates]]:
+    ) -> tuple[float, tuple[JawMotion, JawCandidates | None]]:
         """(An upper bound on the sample's best left profile, (motion, left jaw)): the
         total length of the left candidate segments clear at the motion's samples."""
         ctx = self.ctx
         motion = ctx.jaws.motion(self.pair, sample, z_a)
         x_final = self._left_final(motion, sample.z_ap)
-        if isinstance(x_final, Reason):
+        if isinstance(x_final, Reason):  # left_setup says why
             return math.inf, (motion, None)
         left_jaw = ctx.jaws.left_jaw(
             motion,
@@ -472,7 +472,10 @@ class PairSearch:
                 theta=float(thetas[k]),
                 heights=(z_ap, z_ap),
             )
-        x_final = float(x_min[-1, 0]) - ctx.options.clearance
+        side = float(x_min[-1, 0])
+        if not math.isfinite(side):  # A′ above the landed part: its leftmost point
+            side = float(rotate_many(part.vertices, [ctx.theta_d])[0][:, 0].min())
+        x_final = side - ctx.options.clearance
         if x_final < float(motion.x_left[-1]) - 1e-12 * scale:
             return Reason.of(
                 Phase.JAWS,

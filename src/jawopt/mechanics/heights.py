@@ -43,6 +43,10 @@ class FeasibilityOptions:
     handover : bool, let the toppling tip hand over from e_j across a vertex to the next
         edge of the right chain when no height stays on e_j alone (default True;
         docs/model.md §3.2, "Hand-over")
+    landing : bool, for a target on the next face (θ_d = θ_max): let the pushing tip ride the
+        landing edge and slide off it, the jaws opening to lower the part onto its face
+        (docs/model.md §3.5). Experimental, off by default: the simulation passes the
+        bundled isosceles triangle's designs but only 2 of 12 generated triangles'
     """
 
     theta_step: float = math.radians(2.0)
@@ -53,6 +57,7 @@ class FeasibilityOptions:
     backend: str = "closed-form"
     push_rear_share: float = 0.1
     handover: bool = True
+    landing: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.backend, str) or self.backend not in BACKENDS:

@@ -115,8 +115,9 @@ class AnalysisProblem:
 
     @functools.cached_property
     def landing(self) -> bool:
-        """Whether θ_d is the next stable pose (θ_max: the part lands on edge n − 1)."""
-        return is_landing(self.part, self.theta_d)
+        """Whether θ_d is the next stable pose (θ_max: the part lands on edge n − 1) and
+        the landing mode is on (``FeasibilityOptions.landing``)."""
+        return self.options.landing and is_landing(self.part, self.theta_d)
 
     def lands_off(self, q: int) -> bool:
         """Whether pair ``q``'s pushing tip rides the landing edge: it must slide off the
@@ -405,7 +406,12 @@ class Setup:
         if not slides_off and not _facing(part, i, theta_d, +1):
             words = (
                 f" no longer faces the left jaw at θ_d = {math.degrees(theta_d):.2f}° "
-                "(θ_d ≥ θ_max of the pushing edge)"
+                "(θ_d ≥ θ_max of the pushing edge"
+                + (
+                    "; the experimental landing mode, --landing, lets the tip slide off it)"
+                    if is_landing(part, theta_d) and i == landing_edge(part)
+                    else ")"
+                )
             )
             return Reason.of_edge(Phase.SETUP, "stops-facing", i, words, theta=theta_d)
         if not _facing(part, j, 0.0, -1):
