@@ -228,9 +228,10 @@ def _kept(store: dict[tuple[Module, ...], _T], profile: Profile, make: Callable[
 
 
 class Candidate(NamedTuple):
-    """A design found, and how to finish it — ``finish()`` gives its tip setback and
-    plates — for when it is among the designs returned: most designs found are ranked out
-    (on 16 generated 10-gons ~27 a call for at most 5 returned)."""
+    """A design found, and how to finish it — ``finish()`` gives its tip setback, plates
+    and pushing-tip setback (a landing's) — for when it is among the designs returned:
+    most designs found are ranked out (on 16 generated 10-gons ~27 a call for at most 5
+    returned)."""
 
     design: Design
     finish: Callable[[], tuple[float, tuple[float, float], float]]
@@ -251,7 +252,6 @@ class _Finisher:
         self.z_a, self.tip_z_lo, self.gap = st.z_a, st.tip_z_lo, st.plate_gap
         self.clearance = st.module_clearance
         self.dedicated = st.tip_kind == "dedicated"
-        self.z_ap = st.sample.z_ap
         self.vertices: NDArray[np.float64] | None = None
         self._setback: float | None = None
         self._left_setback: float | None = None

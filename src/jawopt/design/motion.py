@@ -116,7 +116,6 @@ def jaw_motion(
     samples: dict[int, NDArray[np.float64]] = {}  # phase index -> its samples
     after: float | None = None
     stop: float | None = None  # where the first phase that turns the part ends
-    # L on A′, wherever a phase needs it (thetas below)
     for p, phase in enumerate(schedule.phases):
         # the first phase (the drive) stops short of where A′ leaves the landing edge
         upto = theta_d if slide_off is None or stop is not None else min(theta_d, slide_off[0])
@@ -136,11 +135,12 @@ def jaw_motion(
     near = near[near > (samples[last][0] if len(samples) > 1 else samples[last][-1])]
     samples[last] = np.unique(np.concatenate([samples[last], near]))
     thetas = np.concatenate(list(samples.values()))
+    # L on A′, wherever a phase needs it (past θ_off of a landing: at rest in the pivot frame)
     off = None if slide_off is None else float(slide_off[1])
-    if slide_off is not None:  # past θ_off the left jaw rests in the pivot frame
-        x_left, k_left = _landed(part, i, thetas, z_ap, slide_off[1], slide_off[2])
-    else:
+    if slide_off is None:
         x_left, k_left = _tip_track(part, i, thetas, z_ap)
+    else:
+        x_left, k_left = _landed(part, i, thetas, z_ap, slide_off[1], slide_off[2])
 
     def right_on_edge(
         angles: NDArray[np.float64],
@@ -201,7 +201,7 @@ def _landed(
     past = thetas > off
     if not past.any():
         return x_left, k_left
-    x_off = float(_tip_track(part, i, np.array([off]), z_ap)[0][0])
+    x_off = float(x_left[past][0])  # the angles past θ_off were taken at θ_off
     side = part_slices(part, thetas[past], [z_ap])[0][:, 0]
     rest = min(x_off, float(np.min(side)) - clearance)
     return np.where(past, rest, x_left), np.where(past, 0.0, k_left)

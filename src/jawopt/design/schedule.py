@@ -423,7 +423,8 @@ class Close(SchedulePhase):
 class Lower(SchedulePhase):
     """The landing on the next face (docs/model.md §3.5): after the fall the part may rest
     on P and the pushing tip A′, which lies under the landing edge; the jaws open
-    (symmetrically, at the closing speed) until the left jaw has moved back ``lowering``
+    (symmetrically, ``speedup`` times the closing speed) until the left jaw has moved back
+    ``lowering``
     (the design's: from the drive's stop to where A′ passes the edge's far vertex) and
     ``margin`` of the part's size more, and wait ``settle`` seconds while the part, following
     A′ down, drops onto its face.  In the jaw motion (pivot frame) the left jaw keeps A′ on
@@ -448,7 +449,7 @@ class Lower(SchedulePhase):
     def control(self, view: SimView) -> Closing | None:
         if view.lowering <= 0:
             return None
-        # each jaw moves back at the closing speed for as long as the distance takes
+        # each jaw moves back at the opening speed for as long as the distance takes
         fast = self.speedup * view.speed
         opening = (view.lowering + self.margin * view.size) / fast
         if view.t < view.since + opening:

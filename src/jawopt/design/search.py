@@ -102,9 +102,12 @@ class JawCache:
         schedule: ClosingSchedule = DEFAULT_SCHEDULE,
         epsilon: float = 0.0,
         clearance: float = 0.0,
+        landing: bool = False,
     ) -> None:
         self.part, self.theta_d, self.schedule = part, theta_d, schedule
         self.epsilon, self.clearance = epsilon, clearance
+        # the landing mode (FeasibilityOptions.landing) at the next stable pose
+        self.landing = landing and is_landing(part, theta_d)
         self._motions: dict[tuple[Any, ...], JawMotion] = {}
         self._vertices: dict[bytes, NDArray[np.float64]] = {}
 
@@ -132,8 +135,9 @@ class JawCache:
 
     def slide_off(self, i: int, z_ap: float) -> tuple[float, float, float] | None:
         """(θ_on, θ_off, clearance) when a pushing tip at z_A′ on e_i slides off the
-        landing edge (θ_d = θ_max and e_i that edge), else None (:func:`jaw_motion`)."""
-        if not (is_landing(self.part, self.theta_d) and i == landing_edge(self.part)):
+        landing edge (the landing mode at θ_d = θ_max, e_i that edge), else None
+        (:func:`jaw_motion`)."""
+        if not (self.landing and i == landing_edge(self.part)):
             return None
         return (*slide_off_angles(self.part, z_ap, self.epsilon), self.clearance)
 
@@ -223,7 +227,14 @@ class SearchContext:
             report,
             options,
             top,
-            JawCache(part, theta_d, schedule, instance.epsilon, options.clearance),
+            JawCache(
+                part,
+                theta_d,
+                schedule,
+                instance.epsilon,
+                options.clearance,
+                options.feasibility.landing,
+            ),
             GraspCache(
                 part,
                 theta_d,
@@ -519,13 +530,13 @@ class PairSearch:
         of this motion, when already built."""
         ctx, pair, opts = self.ctx, self.pair, self.ctx.options
         part, theta_d, scale = ctx.part, ctx.theta_d, ctx.part.scale
-        x_final = self._left_final(motion, z_ap)
-        if isinstance(x_final, Reason):
-            vertices = ctx.jaws.vertices(motion)
-            if vertices is None:
-                vertices = vertex_tracks(part, motion, -1)[2]
-            return LeftJaw(None, x_final, vertices)
-        if left_jaw is None:
+        if left_jaw is None:  # (one passed in was built at its valid final position)
+            x_final = self._left_final(motion, z_ap)
+            if isinstance(x_final, Reason):
+                vertices = ctx.jaws.vertices(motion)
+                if vertices is None:
+                    vertices = vertex_tracks(part, motion, -1)[2]
+                return LeftJaw(None, x_final, vertices)
             left_jaw = ctx.jaws.left_jaw(
                 motion,
                 ctx.instance.epsilon,

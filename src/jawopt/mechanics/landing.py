@@ -46,8 +46,8 @@ def is_landing(part: Part, theta_d: float) -> bool:
 def slide_off_angles(part: Part, z: float, epsilon: float = 0.0) -> tuple[float, float]:
     """(θ_on, θ_off) for a pushing tip at height ``z`` on the landing edge: up to θ_on the
     tip touches the edge at least ε from v_{n−1}; at θ_off v_{n−1} sinks to the tip's height
-    and the tip is past the corner.  Both are ≤ 0 when the tip is not on the edge (ε from
-    v_{n−1}) on the way down at all (z at or above the edge's reach)."""
+    and the tip is past the corner.  Each is −inf when the tip is not on the edge (ε from
+    v_{n−1}, or at v_{n−1}) on the way down at all (z at or above the edge's reach)."""
     v = part.vertices[part.n - 1]
     r = float(math.hypot(v[0], v[1]))
     beta = math.atan2(float(v[1]), float(v[0]))

@@ -399,7 +399,8 @@ class Setup:
         part, theta_d = pb.part, pb.theta_d
         # a tip on the landing edge slides off it before θ_max (docs/model.md §3.5): it
         # must stay on the edge through θ_t, past which the Fall phase follows it
-        slides_off = pb.landing and i == landing_edge(part)
+        on_landing_edge = is_landing(part, theta_d) and i == landing_edge(part)
+        slides_off = on_landing_edge and pb.options.landing
         if not _facing(part, i, 0.0, +1):
             words = " does not face the left jaw at θ = 0"
             return Reason.of_edge(Phase.SETUP, "not-facing", i, words, theta=0.0)
@@ -409,7 +410,7 @@ class Setup:
                 "(θ_d ≥ θ_max of the pushing edge"
                 + (
                     "; the experimental landing mode, --landing, lets the tip slide off it)"
-                    if is_landing(part, theta_d) and i == landing_edge(part)
+                    if on_landing_edge
                     else ")"
                 )
             )
@@ -616,10 +617,6 @@ class Fall:
                 st.theta_f_mu = tuple(found[c].theta_f for c in own)
             st.theta_f = max(w.theta_f for w in found.values())
             st.theta_end = min(st.theta_f, target)
-            # at every friction sampled whose θ_f lies short of the target the part falls
-            # from there (while the jaws still drive, where θ_f < θ_end): the fall must not
-            # stop at a rest window before it (for a landing: driven to the end of the
-            # edge, θ_f reaches the scan's end, the target)
             if landing:
                 # the part may come to rest on {P, A′} anywhere on the way (a second rest
                 # window opens near the face): the jaws then open and the left jaw lowers
@@ -628,6 +625,9 @@ class Fall:
                 # along the table: the push is checked at μ_s,max, its worst
                 st.push_friction = mu_s_max
                 continue
+            # at every friction sampled whose θ_f lies short of θ_d the part falls from
+            # there (while the jaws still drive, where θ_f < θ_end): the fall must not stop
+            # at a rest window before θ_d
             falling = [w for w in found.values() if w.theta_f < target]
             if falling:
                 early = min(w.next_rest for w in falling)
