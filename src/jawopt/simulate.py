@@ -16,8 +16,11 @@ the two shapes' values, so table–part contacts get μ_s and jaw–part contact
 
 A run passes when the part ends within ``tolerance_deg`` of θ_d, touching both jaws,
 without having turned back (below its running maximum) or past θ_d by more than the
-tolerance on the way.  Reported: the final angle, the peak penetration, when each phase
-began.  Everything is in the engine's canonical frame (pivot P at the origin at t = 0).
+tolerance on the way — except where the schedule lets the part tumble under gravity alone
+(a landing on the next face, after the drive): there it may rebound but must not come back
+past θ_t (``SchedulePhase.rebound_floor``; the largest rebound is reported). Reported:
+the final angle, the peak penetration, when each phase began.  Everything is in the
+engine's canonical frame (pivot P at the origin at t = 0).
 """
 
 from __future__ import annotations
@@ -121,6 +124,8 @@ class SimulationResult:
     trajectory : tuple of (t, θ_deg, x_P, z_P, x_L, x_R), empty unless asked for
     corner : str, which corner of the friction ranges this run is (set by
         :func:`simulate_corners`, e.g. "table low, jaw max"; "" for a single run)
+    rebound_deg : float, the largest turn back of the part where the schedule allows one
+        (a landing's tumble onto its face: not past θ_t), 0 elsewhere
     """
 
     passed: bool
@@ -133,6 +138,7 @@ class SimulationResult:
     mu_t: float
     trajectory: tuple[tuple[float, ...], ...] = field(default=(), repr=False)
     corner: str = ""
+    rebound_deg: float = 0.0
 
 
 def simulate_design(
@@ -159,7 +165,15 @@ def simulate_design(
     speed = options.speed if options.speed is not None else schedule.speed * size
     g = options.gravity if options.gravity is not None else 50.0 * size
     target = math.degrees(result.report.theta_d)
-    view = _View(scene, speed, size, d.motion.theta_stop, _lowering(part, d.motion))
+    landing = d.motion.slide_off is not None  # the part tumbles onto its next face
+    view = _View(
+        scene,
+        speed,
+        size,
+        d.motion.theta_stop,
+        _lowering(part, d.motion),
+        result.report.theta_t if landing else None,
+    )
 
     space = pymunk.Space()
     space.gravity = (0.0, -g)
@@ -226,6 +240,7 @@ def simulate_design(
     current, stage = 0, 0  # the phase running and its stage (sim_stages)
     phase, times = phases[0].sim_stages[0][0], {}
     theta_max = 0.0
+    rebound = 0.0  # the largest turn back where the schedule allows one (a landing)
     penetration = 0.0
     traj = []
     t = 0.0
@@ -264,11 +279,20 @@ def simulate_design(
             phase = stages[stage][0]
             times[phase] = t
         theta_max = max(theta_max, theta)
-        if not reason and theta < theta_max - options.tolerance_deg:
-            reason = (
-                f"the part turned back from {theta_max:.2f}° to {theta:.2f}° at "
-                f"t = {t:.2f} s ({phase})"
-            )
+        floor = phases[current].rebound_floor(view)
+        if floor is None:
+            if not reason and theta < theta_max - options.tolerance_deg:
+                reason = (
+                    f"the part turned back from {theta_max:.2f}° to {theta:.2f}° at "
+                    f"t = {t:.2f} s ({phase})"
+                )
+        else:  # a landing's tumble: a rebound is allowed, a fall back past θ_t is not
+            rebound = max(rebound, theta_max - theta)
+            if not reason and theta < math.degrees(floor):
+                reason = (
+                    f"the part fell back past θ_t = {math.degrees(floor):.2f}° while it "
+                    f"tumbled onto its face (to {theta:.2f}° at t = {t:.2f} s, {phase})"
+                )
         if not reason and theta > target + options.tolerance_deg:
             reason = f"the part overshot θ_d: {theta:.2f}° > {target:.2f}° at t = {t:.2f} s"
         if options.trajectory and step % 10 == 0:
@@ -304,6 +328,7 @@ def simulate_design(
         mu_s=mu_s,
         mu_t=mu_t,
         trajectory=tuple(traj),
+        rebound_deg=rebound,
     )
 
 
@@ -331,9 +356,10 @@ class _View:
         size: float,
         theta_stop: float,
         lowering: float = 0.0,
+        fall_floor: float | None = None,
     ):
         self.t = self.since = 0.0
-        self.lowering = lowering
+        self.lowering, self.fall_floor = lowering, fall_floor
         self.separation = math.inf
         self.touching: frozenset[str] = frozenset()
         self.speed, self.size, self.theta_stop = speed, size, theta_stop

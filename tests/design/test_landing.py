@@ -13,11 +13,14 @@ import math
 
 import numpy as np
 import pytest
+from shapely import affinity
+from shapely.geometry import Polygon
 
 from jawopt.design import DesignOptions, design_jaws
 from jawopt.design.export import result_to_dict
 from jawopt.design.motion import left_track
 from jawopt.design.scene import design_scene
+from jawopt.instance import Friction, Instance
 from jawopt.io.instances import load_instance
 from jawopt.mechanics.analysis import analyse_toppling
 from jawopt.mechanics.contacts import edges_at
@@ -157,8 +160,10 @@ def test_the_pushing_tip_on_the_landing_edge_is_allowed_and_lowered_not_refused(
     part = inst.canonical
     for s in pair.samples:
         if not s.z_a.empty:
-            off = slide_off_angles(part, s.z_ap)[0]
-            assert s.theta_end <= off + 1e-12
+            # the drive ends at θ_t (the jaws then lower the part from wherever it rests),
+            # and the tip rides the landing edge past it
+            assert s.theta_end == s.theta_f == report.theta_t
+            assert slide_off_angles(part, s.z_ap)[0] > report.theta_t
             assert s.push_friction == pytest.approx(inst.friction.mu_s_max)
 
 
@@ -209,6 +214,77 @@ def test_the_isosceles_triangle_lands_on_its_next_face_held_with_the_table(isosc
     assert doc["landing"]["slide_off_deg"] == pytest.approx(math.degrees(m.slide_off))
 
 
+# generated triangles (benchmarks/bench_landing.py, seed 2026): k = 6, whose left jaw's
+# flush module was once cut for one final position and placed at another, 16 mm into the
+# part at θ = 0; k = 16, a wide one that tumbles far onto its face
+TRIANGLES = {"k6": (37.228372, 63.927586), "k16": (51.771608, 54.436129)}
+
+
+def _triangle(apex):
+    return Instance(
+        vertices=((0.0, 0.0), (50.0, 0.0), apex),
+        initial_edge=0,
+        target_edge=2,
+        friction=Friction(table_max=10, jaw_min=10, jaw_max=10),
+    )
+
+
+@pytest.fixture(scope="module", params=sorted(TRIANGLES))
+def triangle(request):
+    inst = _triangle(TRIANGLES[request.param])
+    opts = DesignOptions(table_fixture=True, feasibility=LANDING)
+    return inst, design_jaws(inst, options=opts, top=1)
+
+
+def test_the_landing_jaws_clear_the_part_over_the_whole_motion(isosceles, triangle):
+    # the modules, placed as the scene (and so the simulation and the exports) place them,
+    # never cut into the part at a frame of the motion: each jaw's final position is the
+    # one its candidate segments were cut for
+    for _, result in (isosceles, triangle):
+        assert result.designs
+        part = result.report.part
+        body0 = Polygon(part.vertices)
+        scene = design_scene(result, 0)
+        for f in scene.motion_frames:
+            body = affinity.rotate(body0, f.theta_deg, origin=(0.0, 0.0))
+            for jaw, at in ((scene.left, f.left), (scene.right, f.right)):
+                for mod in jaw.modules:
+                    poly = affinity.translate(Polygon(mod.polygon), at, 0.0)
+                    assert poly.intersection(body).area <= 1e-9 * part.scale**2, (f, mod)
+        d = result.designs[0]
+        assert d.x_final[0] == pytest.approx(scene.left.final)
+        assert d.x_final[0] >= d.motion.x_left[-1] - 1e-12  # it closes onto the landed part
+
+
+def test_a_landing_tumble_may_rebound_but_not_fall_back_past_theta_t():
+    from jawopt.design.schedule import Close, Drive, Dwell, Hold, Lower
+
+    class View:
+        fall_floor = 0.9
+
+    class Plain:
+        fall_floor = None
+
+    for phase in (Drive(), Close(), Hold()):  # they drive, push or hold: no turning back
+        assert phase.rebound_floor(View()) is None
+    for phase in (Dwell(), Lower()):  # the part falls under gravity alone
+        assert phase.rebound_floor(View()) == 0.9
+        assert phase.rebound_floor(Plain()) is None  # not a landing: the usual rule
+
+
+@pytest.mark.slow
+def test_a_wide_triangle_tumbles_onto_its_face_and_passes_every_corner(triangle):
+    pytest.importorskip("pymunk")
+    from jawopt.simulate import simulate_corners
+
+    inst, result = triangle
+    runs = simulate_corners(result, inst, 0)
+    assert len(runs) == 2  # one jaw friction: the table's two ends
+    for r in runs:
+        assert r.passed, r.reason
+        assert r.final_angle_deg == pytest.approx(math.degrees(result.report.theta_d), abs=2.0)
+
+
 @pytest.mark.slow
 def test_the_isosceles_landing_passes_the_simulation_at_every_corner(isosceles):
     pytest.importorskip("pymunk")
@@ -220,3 +296,77 @@ def test_the_isosceles_landing_passes_the_simulation_at_every_corner(isosceles):
     for r in runs:
         assert r.passed, r.reason
         assert r.final_angle_deg == pytest.approx(math.degrees(result.report.theta_d), abs=0.5)
+
+
+@pytest.mark.slow
+def test_the_landing_analysis_agrees_between_the_closed_forms_and_the_lps():
+    """The landing adds no contact-mode condition of its own — the drive to θ_t is the
+    rolling, jamming and pushing of §3.1–3.2 with A′ on the landing edge, and the tip must
+    ride that edge past θ_t (a closed form, tested above) — so the reference LPs give the
+    same toppling-tip heights, drive end and verdicts, height by height (generated triangle
+    k6; coarse sampling, to keep the LPs affordable).
+
+    Except at the bottom sample, z_A′ = 1e-6 of the size, where A′ and P nearly coincide:
+    there the LPs find no rolling while the closed forms give the set they give at every
+    height up to 2.9 (and, off the landing mode, at z_A′ = 0 both agree on it). The design
+    keeps its tips 1 % of the size off the vertices (``min_clearance``), so no design rests
+    on that sample; the degenerate LP is noted, not mended here."""
+    inst = _triangle(TRIANGLES["k6"])
+    coarse = dict(landing=True, theta_step=math.radians(10), z_ap_samples=5, refine=False)
+    fast = analyse_toppling(inst, FeasibilityOptions(**coarse))
+    slow = analyse_toppling(inst, FeasibilityOptions(backend="lp", **coarse))
+    scale = fast.part.scale
+    compared = feasible = 0
+    for a, b in zip(fast.pairs, slow.pairs, strict=True):
+        assert (a.i, a.j) == (b.i, b.j) and len(a.samples) == len(b.samples)
+        for sa, sb in zip(a.samples, b.samples, strict=True):
+            assert sa.z_ap == sb.z_ap
+            if sa.z_ap < 1e-3 * scale:  # A′ on P: the degenerate case above
+                continue
+            compared += a.i == landing_edge(fast.part)
+            feasible += not sa.z_a.empty
+            assert sa.theta_end == pytest.approx(sb.theta_end, abs=1e-9)
+            assert (sa.reason is None) == (sb.reason is None), (sa, sb)
+            assert len(sa.z_a) == len(sb.z_a)
+            for (lo_a, hi_a), (lo_b, hi_b) in zip(sa.z_a, sb.z_a, strict=True):
+                assert lo_a == pytest.approx(lo_b, abs=1e-6 * scale)
+                assert hi_a == pytest.approx(hi_b, abs=1e-6 * scale)
+    assert compared >= 4 and feasible >= 2
+
+
+def test_no_tip_module_clears_a_vertex_rising_through_the_tips_height_beside_it():
+    """Generated triangle k43 (apex (24.2, 54.1) on a base of 50) falls from θ_t = 53.9°
+    onto its face at 114.1°; its base's right vertex v_1 = (50, 0) swings up to z = 50 at
+    90°, right of the toppling tip. A tip at z_A = 49.13 < 50 is passed through: v_1
+    crosses z_A right of A, through the tip module's level top face, so no setback clears
+    it (math.inf; it was once a finite 112 000 — 2600 part sizes — from the vertices
+    sampled just below z_A, and the simulation's part caught on the near-level face). A
+    tip above 50 is passed under: a finite setback."""
+    from jawopt.design.grasp import tip_setback
+    from jawopt.design.motion import jaw_motion
+    from jawopt.design.schedule import DEFAULT_SCHEDULE
+    from jawopt.mechanics.contacts import theta_t as contact_theta_t
+
+    inst = _triangle((24.2335, 54.089838))
+    part = inst.canonical
+    theta_t, theta_d = contact_theta_t(part), part.exterior_angle(0)
+    assert math.degrees(theta_t) == pytest.approx(53.92, abs=0.01)
+    i, j = landing_edge(part), 1
+    z_ap = 13.051989225805173
+    off = (*slide_off_angles(part, z_ap), 0.2)
+    h = 0.05 * part.scale
+    for z_a, crossed in ((49.125949264390734, True), (50.47316472547068, False)):
+        motion = jaw_motion(
+            part,
+            i,
+            j,
+            z_ap,
+            z_a,
+            theta_t,
+            theta_d,
+            schedule=DEFAULT_SCHEDULE.landing(),
+            slide_off=off,
+        )
+        x_final = float(motion.x_right[-1])
+        s = tip_setback(part, motion, x_final, theta_d, z_a - h, z_a)
+        assert math.isinf(s) == crossed, s

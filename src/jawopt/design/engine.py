@@ -48,7 +48,7 @@ from jawopt.mechanics.feasible import mu_t_values
 from jawopt.mechanics.functions import TipPair
 from jawopt.mechanics.memo import AnalysisMemo
 from jawopt.mechanics.phases import lean_friction, rear_share
-from jawopt.mechanics.reasons import Reason
+from jawopt.mechanics.reasons import Phase, Reason
 from jawopt.part import Part
 
 __all__ = ["Design", "DesignOptions", "DesignResult", "design_jaws"]
@@ -279,7 +279,19 @@ def design_jaws(
             found, _ = PairSearch(ctx, report.pairs[n]).designs()
             first[n] += found
     candidates = [c for found in first.values() for c in found]
-    designs = [_finished(c, ctx) for c in _ranked(candidates, ctx)[:top]]
+    designs: list[Design] = []
+    lost: dict[tuple[int, int], Reason] = {}  # pairs whose every candidate failed to finish
+    for c in _ranked(candidates, ctx):
+        d = _finished(c, ctx)
+        if isinstance(d, Reason):
+            lost.setdefault(c.design.pair, d)
+            continue
+        designs.append(d)
+        if len(designs) == top:
+            break
+    for key, why in lost.items():
+        if not any(d.pair == key for d in designs) and key not in reasons:
+            reasons[key] = why
     if instance is not given:
         note = (
             f"the tips and module faces keep {instance.epsilon:.3g} off every vertex of the "
@@ -432,12 +444,24 @@ def tip_shift_tolerance(
     return min(side(z_a - span[0], -1.0), side(span[1] - z_a, 1.0))
 
 
-def _finished(c: Candidate, ctx: SearchContext) -> Design:
+def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
     """A returned design with its tip setback, plates and lean friction, and notes when
     its toppling-tip tolerance is below the tip margin or when its lean after the fall
-    needs more table friction than the instance's range starts at."""
+    needs more table friction than the instance's range starts at — or why it cannot be
+    made: no dedicated toppling-tip module clears the part (the part passes the tip's
+    height right of A, :func:`~jawopt.design.grasp.tip_setback`)."""
     d = c.design
     tip_setback, plates, left_setback = c.finish()
+    if not math.isfinite(tip_setback):
+        canon = {ctx.report.label(k): k for k in range(ctx.part.n)}
+        return Reason.of(
+            Phase.JAWS,
+            "tip-module-crossed",
+            "the part passes the toppling tip's height beside it (a vertex rising through "
+            "it as the part falls): no dedicated tip module clears the part",
+            edges=(canon[d.pair[0]], canon[d.pair[1]]),
+            heights=(d.z_ap, d.z_a),
+        )
     notes = list(d.notes)
     f, theta_d = ctx.instance.friction, ctx.theta_d
     lean, certified = 0.0, c.certified

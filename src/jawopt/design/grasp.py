@@ -319,11 +319,12 @@ def _notes(st: TipSetup, grasps: GraspCache) -> tuple[str, ...]:
     off = st.motion.slide_off
     if off is not None:
         notes.append(
-            "a landing on the next face (experimental, --landing): after the fall the jaws "
-            "open until the pushing tip slides off the landing edge's far vertex (at θ = "
+            "a landing on the next face (experimental, --landing): the jaws drive the part "
+            "just past θ_t and stop; it tumbles onto the pushing tip, the jaws open until "
+            "the tip is past the landing edge's far vertex (at θ = "
             f"{math.degrees(off):.1f}°), and the part drops onto its face; then they close "
-            "to the grasp. The analysis does not model the jaws' closing while the part rests "
-            "near its face (it can turn the part back): check the design in the simulation"
+            "to the grasp. The tumble is dynamic, beyond the quasi-static analysis: check "
+            "the design in the simulation"
         )
     if grasps.fixture:
         notes.append(
@@ -480,6 +481,9 @@ def tip_setback(
     a height grid at every sampled angle and for every vertex followed on a 16× finer grid
     of angles (a vertex can poke into the module between samples); ``vertices`` may pass
     the part's vertices on that grid (see :func:`vertex_tracks`).
+
+    math.inf when no setback clears the part: it passes the tip's height right of A
+    (:func:`_crosses_top`), through the module's level top face.
     """
     if z_a - z_lo <= 0:
         return 0.0
@@ -493,6 +497,8 @@ def tip_setback(
     at_samples = np.concatenate([verts[::REFINE], final])
     x_max = part_right_extent(part, thetas, zs, vertices=at_samples)  # (T, Z)
     need = [((x_max - jaw[:, None]) * h / (z_a - zs)[None, :]).ravel()]
+    if _crosses_top(part, thetas, at_samples, jaw, verts, jaw_fine, z_a):
+        return math.inf
     for vv, jj in ((verts, jaw_fine[:, None]), (final, np.array([[x_final]]))):
         z = vv[..., 1]
         mask = (z >= z_lo) & (z < z_a)
@@ -503,6 +509,39 @@ def tip_setback(
     flat = flat[np.isfinite(flat)]
     least = max(0.0, flat.max() if flat.size else 0.0) * (1 + 1e-6) + 1e-9 * part.scale
     return float(least + clearance) if clearance > 0 else float(least)
+
+
+def _crosses_top(
+    part: Part,
+    thetas: NDArray[np.float64],
+    at_samples: NDArray[np.float64],
+    jaw: NDArray[np.float64],
+    verts: NDArray[np.float64],
+    jaw_fine: NDArray[np.float64],
+    z_a: float,
+) -> bool:
+    """Whether the part passes the toppling tip's height right of A at some point of the
+    motion: at a sample (its right extent at z_A beyond the jaw's X) or between the fine
+    samples (a vertex crossing z_A right of A). A dedicated tip module's top face runs level
+    from A to the plate at z_A, so nothing clears such a part: a setback moves the face's
+    foot, not its top (a vertex of a falling part that rises to the tip's height beside it
+    asked for an ever larger setback — 2600 part sizes on a generated triangle — that the
+    simulation then caught on the module's near-level face). Within 1e-4 of the part's
+    size: A itself is the contact while the tip holds the part, and a vertex of e_j that
+    passes through A as the tip leaves the edge crosses z_A there (the pentagon house's,
+    interpolated between the fine samples 1.3e-6 of the size right of A)."""
+    tol = 1e-4 * part.scale
+    top = part_right_extent(part, thetas, [z_a], vertices=at_samples)[:, 0]
+    if np.any(top > jaw + tol):
+        return True
+    z0, z1 = verts[:-1, :, 1] - z_a, verts[1:, :, 1] - z_a
+    cross = z0 * z1 < 0
+    if not cross.any():
+        return False
+    dx = verts[..., 0] - jaw_fine[:, None]
+    t = z0[cross] / (z0[cross] - z1[cross])
+    at = dx[:-1][cross] + t * (dx[1:][cross] - dx[:-1][cross])
+    return bool(np.any(at > tol))
 
 
 def left_tip_setback(

@@ -180,8 +180,10 @@ class SimView(Protocol):
     :attr:`JawMotion.theta_stop`), ``final_separation`` (the design's x_R − x_L in
     the final grasp), ``lowering`` (for a landing, how far the left jaw must move back from
     where the drive stopped for A′ to pass the landing edge's far vertex, in the pivot
-    frame; 0 otherwise); ``separation_at(θ)`` is the design's separation at the motion frame
-    nearest θ (radians), ``first_frame()`` the jaws' design positions at θ = 0.
+    frame; 0 otherwise), ``fall_floor`` (for a landing, θ_t in radians: the part falling
+    onto its face must not come back past it; None otherwise); ``separation_at(θ)`` is the
+    design's separation at the motion frame nearest θ (radians), ``first_frame()`` the
+    jaws' design positions at θ = 0.
     """
 
     t: float
@@ -193,6 +195,7 @@ class SimView(Protocol):
     theta_stop: float
     final_separation: float
     lowering: float
+    fall_floor: float | None
 
     def separation_at(self, theta: float) -> float: ...
 
@@ -237,6 +240,13 @@ class SchedulePhase:
     def sim_start(self, view: SimView) -> tuple[float, float]:
         """Where the jaws start the simulation (x_L, x_R) when the schedule begins here."""
         raise NotImplementedError(f"a schedule cannot begin with {type(self).__name__}")
+
+    def rebound_floor(self, view: SimView) -> float | None:
+        """How far back the part may turn while this phase runs in the simulation: None
+        (the default) for no more than the pass band's tolerance below its running
+        maximum — a phase that drives, pushes or holds the part must not turn it back —
+        or an angle (radians) it must not come back below."""
+        return None
 
 
 @dataclass(frozen=True)
@@ -348,6 +358,10 @@ class Dwell(SchedulePhase):
     def control(self, view: SimView) -> Closing | None:
         return (0.0, 0.0) if view.t < view.since + self.dwell else None
 
+    def rebound_floor(self, view: SimView) -> float | None:
+        """In a landing the part tumbles onto its face from here (see :class:`Lower`)."""
+        return view.fall_floor
+
 
 @dataclass(frozen=True)
 class ClosingFall(Dwell):
@@ -445,6 +459,13 @@ class Lower(SchedulePhase):
     speedup: float = 4.0
 
     sim_stages = (("lower", None),)
+
+    def rebound_floor(self, view: SimView) -> float | None:
+        """The part tumbles onto its face under gravity alone here (the jaws only move
+        away), sliding on A′ and over the landing edge's far vertex: it may rebound where
+        it strikes the tip or the table, but it must not come back past θ_t (it would
+        fall back onto its first face), the landing's condition (docs/model.md §3.5)."""
+        return view.fall_floor
 
     def control(self, view: SimView) -> Closing | None:
         if view.lowering <= 0:

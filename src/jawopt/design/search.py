@@ -620,7 +620,13 @@ class PairSearch:
         ctx = self.ctx
         part, theta_d, scale = ctx.part, ctx.theta_d, ctx.part.scale
         motion = ctx.jaws.motion(self.pair, sample, z_a)
-        x_left = float(motion.x_left[-1])
+        # the left jaw ends where the motion leaves it — or, for a landing, where its
+        # pushing tip stands the clearance off the landed part (the position its
+        # candidate segments were cut for)
+        left_final = self._left_final(motion, sample.z_ap)
+        if isinstance(left_final, Reason):
+            return left_final
+        x_left = float(motion.x_left[-1]) if left_final is None else left_final
         lo_j, hi_j = edge_at(part, self.pair.j, theta_d).heights(ctx.instance.epsilon)
         flush_tip = sample.theta_f >= theta_d - 1e-12 and lo_j <= z_a <= hi_j
         if flush_tip:

@@ -45,8 +45,8 @@ class FeasibilityOptions:
         docs/model.md §3.2, "Hand-over")
     landing : bool, for a target on the next face (θ_d = θ_max): let the pushing tip ride the
         landing edge and slide off it, the jaws opening to lower the part onto its face
-        (docs/model.md §3.5). Experimental, off by default: the simulation passes the
-        bundled isosceles triangle's designs but only 2 of 12 generated triangles'
+        (docs/model.md §3.5). Experimental, off by default: its designs pass the
+        simulation at their friction corners but not yet under the making errors
     """
 
     theta_step: float = math.radians(2.0)

@@ -124,12 +124,11 @@ class AnalysisProblem:
         edge's far vertex before the part lands (docs/model.md §3.5)."""
         return self.landing and self.tips[q][0] == landing_edge(self.part)
 
-    def fall_target(self, q: int, z_ap: float) -> float:
-        """Where the part must get without coming to rest on {P, A′}: θ_d, or for a tip
-        that slides off the landing edge the angle where its edge contact ends (ε from the
-        vertex; :func:`~jawopt.mechanics.landing.slide_off_angles`)."""
-        if not self.lands_off(q):
-            return self.theta_d
+    def slide_off_start(self, q: int, z_ap: float) -> float:
+        """For a pushing tip that slides off the landing edge, the angle where its edge
+        contact ends (ε from the far vertex;
+        :func:`~jawopt.mechanics.landing.slide_off_angles`): it must ride the edge past
+        θ_t."""
         return slide_off_angles(self.part, z_ap, self.epsilon)[0]
 
     @functools.cached_property
@@ -564,7 +563,11 @@ class Fall:
     part leaves the toppling tip before θ_d — μ_s,max when it does there, by bisection on
     μ_s between the table corners when it does only at μ_s,min (θ_f grows with μ_s where
     the rest windows nest; in :meth:`finish`, for the heights that come through every
-    phase: the others have no final push), none when it never does."""
+    phase: the others have no final push), none when it never does.
+
+    For a pushing tip that slides off the landing edge (a landing, docs/model.md §3.5) the
+    driven phase ends at θ_t instead, and the tip must ride the edge past it; no rest window
+    applies (the jaws then lower the part) and the push is checked at μ_s,max."""
 
     bisections: ClassVar[int] = 8  # steps: the friction to 1/256 of the table range
 
@@ -583,48 +586,41 @@ class Fall:
             for q in {st.q for st in states}
             for ms, mt in every
         }
-        # where each height's part must get without resting on {P, A′}: θ_d, or the end
-        # of the landing edge's contact for a tip that slides off it (its own scan limit:
-        # past there A′ is off the edge)
-        targets = [pb.fall_target(st.q, st.z_ap) for st in states]
-        windows: list[list[RestWindows]] = [[] for _ in states]
-        by_limit: dict[float, list[int]] = {}
+        windows: dict[int, list[RestWindows]] = {}
+        scanned: list[int] = []
         for n, st in enumerate(states):
-            if pb.lands_off(st.q):
-                if targets[n] <= pb.theta_t:
-                    st.theta_f = st.theta_end = pb.theta_t
-                    st.decide(Intervals(), self._slides_off_early(pb, st, targets[n]))
-                    continue
-                by_limit.setdefault(targets[n], []).append(n)
-            else:
-                by_limit.setdefault(limit, []).append(n)
-        for hi, members in by_limit.items():
-            jobs = [
-                (corner_pairs[states[n].q, ms, mt], states[n].z_ap)
-                for n in members
-                for ms, mt in every
-            ]
-            got = _rest_windows(pb, jobs, hi)
-            for m, n in enumerate(members):
-                windows[n] = got[m * len(every) : (m + 1) * len(every)]
-        for n, st in enumerate(states):
+            if not pb.lands_off(st.q):
+                scanned.append(n)
+                continue
+            # a landing: the drive ends at θ_t (and its overtravel). Past it the part leaves
+            # the toppling tip or rests on {P, A′}, and the jaws then open and lower it onto
+            # its face from wherever it rests (docs/model.md §3.5), so no rest window is
+            # scanned; driving on while the part rests ahead would push A′ under the
+            # landing edge and turn the part back (the simulation: 9 of 12 generated
+            # triangles did so when the drive went on to θ_f). A′ must stay on the edge
+            # up to θ_t.
+            st.theta_f = st.theta_end = pb.theta_t
+            on = pb.slide_off_start(st.q, st.z_ap)
+            if on <= pb.theta_t:
+                st.decide(Intervals(), self._slides_off_early(pb, st, on))
+            else:  # it lands at every table friction and is pushed: μ_s,max is the worst
+                st.push_friction = mu_s_max
+        jobs = [
+            (corner_pairs[states[n].q, ms, mt], states[n].z_ap) for n in scanned for ms, mt in every
+        ]
+        got = _rest_windows(pb, jobs, limit)
+        for m, n in enumerate(scanned):
+            windows[n] = got[m * len(every) : (m + 1) * len(every)]
+        for n in scanned:
+            st = states[n]
             if st.result is not None:
                 continue
-            target = targets[n]
-            landing = pb.lands_off(st.q)
+            target = pb.theta_d
             found = dict(zip(every, windows[n], strict=True))
             if own:
                 st.theta_f_mu = tuple(found[c].theta_f for c in own)
             st.theta_f = max(w.theta_f for w in found.values())
             st.theta_end = min(st.theta_f, target)
-            if landing:
-                # the part may come to rest on {P, A′} anywhere on the way (a second rest
-                # window opens near the face): the jaws then open and the left jaw lowers
-                # it onto its face (docs/model.md §3.5), so no rest window stops it; it
-                # ends on its face at every table friction and the left jaw then pushes it
-                # along the table: the push is checked at μ_s,max, its worst
-                st.push_friction = mu_s_max
-                continue
             # at every friction sampled whose θ_f lies short of θ_d the part falls from
             # there (while the jaws still drive, where θ_f < θ_end): the fall must not stop
             # at a rest window before θ_d
