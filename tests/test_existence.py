@@ -84,3 +84,20 @@ def test_dask_cluster_gives_the_same_map_as_the_local_run():
     assert (remote.feasible == local.feasible).all()
     assert (remote.reasons == local.reasons).all()
     assert (remote.inside_thales == is_inside_thales(*np.meshgrid(remote.xs, remote.zs))).all()
+
+
+def test_the_landing_target_obeys_the_thales_circle_and_has_tall_triangles():
+    """Onto the next face (θ_d = θ_max, the landing mode with the table as a fixture): the
+    Thales argument bounds the toppling moment at θ = 0 whatever happens after, so no apex
+    inside the circle gets a design; a tall triangle (the bundled isosceles' shape) does,
+    and a map records that it is a landing map."""
+    for r in (0.2, 0.45):
+        for a in (0.6, math.pi / 2, math.pi - 0.6):
+            ok, why = existence_point((0.5 + r * math.cos(a), r * math.sin(a), 10.0, (1.0,), True))
+            assert not ok and why
+    ok, why = existence_point((0.5, 1.2, 10.0, (1.0,), True))
+    assert ok, why
+    m = existence_map(2, landing=True, workers=1)
+    assert m.landing and m.fractions == (1.0,)
+    back = jawopt.existence.ExistenceMap.from_dict(m.to_dict())
+    assert back.landing and np.array_equal(back.feasible, m.feasible)

@@ -83,6 +83,9 @@ class ExistenceMap:
     reasons : (Z, X) object, why not (the engine's diagnosis at the middle rotation)
     friction_deg : float, the table and jaw friction (cone half-angles)
     fractions : tuple of float, the rotations tried
+    landing : bool, the target is the next face instead (θ_d = θ_max, the experimental
+        landing mode with the table as a fixture: docs/model.md §3.5); ``fractions`` is
+        then (1.0,)
     """
 
     xs: np.ndarray
@@ -92,6 +95,7 @@ class ExistenceMap:
     reasons: np.ndarray
     friction_deg: float
     fractions: tuple[float, ...]
+    landing: bool = False
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> ExistenceMap:
@@ -106,6 +110,7 @@ class ExistenceMap:
             np.array(data["reasons"], dtype=object),
             float(data["friction_deg"]),
             tuple(data["fractions"]),
+            bool(data.get("landing", False)),
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -114,6 +119,7 @@ class ExistenceMap:
             "version": 1,
             "friction_deg": self.friction_deg,
             "fractions": list(self.fractions),
+            "landing": self.landing,
             "x3": [float(x) for x in self.xs],
             "z3": [float(z) for z in self.zs],
             "feasible": self.feasible.astype(int).tolist(),
@@ -122,11 +128,13 @@ class ExistenceMap:
         }
 
 
-def existence_point(args: tuple[float, float, float, tuple[float, ...]]) -> tuple[bool, str]:
-    """Whether a triangle with apex (x₃, z₃) has a design at any tried rotation.
+def existence_point(args: tuple[Any, ...]) -> tuple[bool, str]:
+    """Whether a triangle with apex (x₃, z₃) has a design at any tried rotation — or, with
+    ``landing``, onto its next face (the left edge, toppled over the left base vertex;
+    the experimental landing mode with the table as a fixture, docs/model.md §3.5).
 
-    ``args`` = (x₃, z₃, friction_deg, fractions); a plain tuple so that process pools and
-    Dask workers can take it.
+    ``args`` = (x₃, z₃, friction_deg, fractions[, landing]); a plain tuple so that process
+    pools and Dask workers can take it.
     """
     from jawopt.design import design_jaws
     from jawopt.errors import JawoptError
@@ -134,7 +142,8 @@ def existence_point(args: tuple[float, float, float, tuple[float, ...]]) -> tupl
     from jawopt.mechanics.contacts import theta_t as contact_theta_t
     from jawopt.mechanics.memo import AnalysisMemo
 
-    x3, z3, friction_deg, fractions = args
+    x3, z3, friction_deg, fractions = args[:4]
+    landing = bool(args[4]) if len(args) > 4 else False
     verts = ((0.0, 0.0), (1.0, 0.0), (float(x3), float(z3)))
     friction = Friction.from_degrees(friction_deg, friction_deg, friction_deg)
     try:
@@ -146,6 +155,16 @@ def existence_point(args: tuple[float, float, float, tuple[float, ...]]) -> tupl
     theta_max = placed.exterior_angle(0)
     if theta_t >= theta_max:
         return False, "θ_t ≥ θ_max: the part falls back before its COM passes over the pivot"
+    if landing:
+        from jawopt.design import DesignOptions
+        from jawopt.mechanics.heights import FeasibilityOptions
+        from jawopt.poses import is_stable_edge
+
+        if not is_stable_edge(probe.canonical, probe.canonical.n - 1):
+            return False, "the next face is not a stable pose: the part would not rest on it"
+        opts = DesignOptions(table_fixture=True, feasibility=FeasibilityOptions(landing=True))
+        result = design_jaws(probe.replace(rotation_deg=None, target_edge=2), top=1, options=opts)
+        return (True, "") if result.found else (False, result.diagnosis())
     why = ""
     memo = AnalysisMemo()  # the rotations share the pushing phase's answers
     for f in sorted(fractions, key=lambda f: abs(f - 0.5)):
@@ -165,8 +184,10 @@ def existence_map(
     fractions: tuple[float, ...] = FRACTIONS,
     workers: int | None = None,
     scheduler: str | None = None,
+    landing: bool = False,
 ) -> ExistenceMap:
-    """Run :func:`existence_point` over a grid×grid lattice of x₃ ∈ (−1, 2), z₃ ∈ (0, z_max].
+    """Run :func:`existence_point` over a grid×grid lattice of x₃ ∈ (−1, 2), z₃ ∈ (0, z_max];
+    with ``landing``, for the target on the next face (``fractions`` unused).
 
     ``scheduler`` (a Dask address such as ``tcp://host:8786``) maps the points on that
     cluster; otherwise a process pool of ``workers`` (default: the CPU count) runs them.
@@ -177,7 +198,11 @@ def existence_map(
         raise ValueError(f"friction_deg: expected a cone half-angle in [0, 90), got {friction_deg}")
     xs = np.linspace(-1.0, 2.0, grid + 2)[1:-1]  # strictly inside the stable band
     zs = np.linspace(0.0, z_max, grid + 1)[1:]
-    points = [(float(x), float(z), float(friction_deg), tuple(fractions)) for z in zs for x in xs]
+    if landing:
+        fractions = (1.0,)
+    points = [
+        (float(x), float(z), float(friction_deg), tuple(fractions), landing) for z in zs for x in xs
+    ]
     if scheduler:
         try:
             from distributed import Client
@@ -199,7 +224,9 @@ def existence_map(
     reasons = np.array([why for _, why in out], dtype=object).reshape(len(zs), len(xs))
     X, Z = np.meshgrid(xs, zs)
     inside = is_inside_thales(X, Z)
-    return ExistenceMap(xs, zs, feasible, inside, reasons, float(friction_deg), tuple(fractions))
+    return ExistenceMap(
+        xs, zs, feasible, inside, reasons, float(friction_deg), tuple(fractions), landing
+    )
 
 
 def plot_existence(m: ExistenceMap, path: str | os.PathLike[str]) -> None:
@@ -219,11 +246,12 @@ def plot_existence(m: ExistenceMap, path: str | os.PathLike[str]) -> None:
     ax.set_aspect("equal")
     ax.set_xlabel("apex x₃")
     ax.set_ylabel("apex z₃")
-    ax.set_title(
-        f"Triangles with a jaw design (friction {m.friction_deg:g}°, rotations "
-        f"{', '.join(f'{f:g}' for f in m.fractions)} of the way from θ_t to θ_max)",
-        fontsize=9,
+    what = (
+        "onto the next face (landing mode, table as fixture)"
+        if m.landing
+        else f"rotations {', '.join(f'{f:g}' for f in m.fractions)} of the way from θ_t to θ_max"
     )
+    ax.set_title(f"Triangles with a jaw design (friction {m.friction_deg:g}°, {what})", fontsize=9)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=4, fontsize=7, frameon=False)
     fig.tight_layout()
     fig.savefig(path)

@@ -279,6 +279,7 @@ def simulate_design(
             phase = stages[stage][0]
             times[phase] = t
         theta_max = max(theta_max, theta)
+        view.theta_peak = math.radians(theta_max)
         floor = phases[current].rebound_floor(view)
         if floor is None:
             if not reason and theta < theta_max - options.tolerance_deg:
@@ -360,6 +361,7 @@ class _View:
     ):
         self.t = self.since = 0.0
         self.lowering, self.fall_floor = lowering, fall_floor
+        self.theta_peak = 0.0
         self.separation = math.inf
         self.touching: frozenset[str] = frozenset()
         self.speed, self.size, self.theta_stop = speed, size, theta_stop

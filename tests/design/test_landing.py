@@ -260,15 +260,22 @@ def test_a_landing_tumble_may_rebound_but_not_fall_back_past_theta_t():
     from jawopt.design.schedule import Close, Drive, Dwell, Hold, Lower
 
     class View:
-        fall_floor = 0.9
+        fall_floor, theta_stop, theta_peak = 0.9, 1.0, 0.99
 
-    class Plain:
+    class Ahead(View):  # the part has turned past where the drive takes it: it tumbles
+        theta_peak = 1.01
+
+    class Plain(Ahead):
         fall_floor = None
 
     for phase in (Drive(), Close(), Hold()):  # they drive, push or hold: no turning back
         assert phase.rebound_floor(View()) is None
+    assert Drive().rebound_floor(Ahead()) == 0.9
+    for phase in (Close(), Hold()):
+        assert phase.rebound_floor(Ahead()) is None
     for phase in (Dwell(), Lower()):  # the part falls under gravity alone
         assert phase.rebound_floor(View()) == 0.9
+    for phase in (Drive(), Dwell(), Lower()):
         assert phase.rebound_floor(Plain()) is None  # not a landing: the usual rule
 
 
@@ -370,3 +377,32 @@ def test_no_tip_module_clears_a_vertex_rising_through_the_tips_height_beside_it(
         x_final = float(motion.x_right[-1])
         s = tip_setback(part, motion, x_final, theta_d, z_a - h, z_a)
         assert math.isinf(s) == crossed, s
+
+
+def test_the_landing_drive_goes_past_theta_t_by_more_than_the_tip_error_moves_it(triangle):
+    """The gripper closes to a separation: a toppling tip made off its height reaches it
+    with the part turned more or less (``stop_angle``), and short of θ_t the part falls
+    back. The landing's drive goes at least 1° past θ_t (``ClosingSchedule.landing``),
+    and the design states the tip tolerance that keeps the part at least half of that
+    past θ_t (the simulation's perturbation runs make the tip off by exactly it)."""
+    from jawopt.design.motion import stop_angle
+    from jawopt.design.schedule import DEFAULT_SCHEDULE, Drive
+
+    landing = DEFAULT_SCHEDULE.landing()
+    assert landing.landing() == landing  # once is enough
+    (drive,) = [p for p in landing.phases if isinstance(p, Drive)]
+    assert drive.overtravel_deg == 1.0
+    (longer,) = [p for p in DEFAULT_SCHEDULE.landing(3.0).phases if isinstance(p, Drive)]
+    assert longer.overtravel_deg == 3.0
+    _, result = triangle
+    d, theta_t = result.designs[0], result.report.theta_t
+    m, part = d.motion, result.report.part
+    assert math.degrees(m.theta_stop - theta_t) == pytest.approx(1.0, abs=1e-9)
+    assert stop_angle(part, m) == pytest.approx(m.theta_stop, abs=math.radians(0.011))
+    tol = d.tolerance
+    assert 0 < tol < min(d.z_a - d.z_a_tolerance[0], d.z_a_tolerance[1] - d.z_a)
+    half = theta_t + 0.5 * (m.theta_stop - theta_t)
+    worst = min(stop_angle(part, m, tol), stop_angle(part, m, -tol))
+    assert worst >= half - 1e-9
+    assert worst == pytest.approx(half, abs=math.radians(0.02))  # the tolerance is the most
+    assert any("falls back" in n or "fall back" in n for n in d.notes)

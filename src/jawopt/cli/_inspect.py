@@ -324,6 +324,12 @@ def add_existence(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     p.add_argument("--z-max", type=float, default=1.6, help="highest apex (default 1.6)")
     p.add_argument("--workers", type=_positive_int, default=None, help="processes (default: CPUs)")
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="Dask scheduler")
+    p.add_argument(
+        "--landing",
+        action="store_true",
+        help="experimental: the target on the next face instead (θ_d = θ_max, the landing "
+        "mode with the table as a fixture of the grasp)",
+    )
     p.set_defaults(run=_cmd_existence)
 
 
@@ -348,6 +354,7 @@ def _cmd_existence(args: argparse.Namespace) -> int:
             z_max=args.z_max,
             workers=args.workers,
             scheduler=args.scheduler,
+            landing=args.landing,
         )
     except ValueError as exc:
         raise InstanceFormatError(str(exc)) from None

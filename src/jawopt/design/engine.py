@@ -34,7 +34,7 @@ import numpy as np
 
 from jawopt.closure import METHODS, ClosureResult
 from jawopt.design.grasp import Candidate, may_lean
-from jawopt.design.motion import JawMotion
+from jawopt.design.motion import JawMotion, stop_angle
 from jawopt.design.options import DesignOptions, _whole
 from jawopt.design.schedule import DEFAULT_SCHEDULE, ClosingSchedule
 from jawopt.design.search import PairSearch, SearchContext
@@ -444,6 +444,26 @@ def tip_shift_tolerance(
     return min(side(z_a - span[0], -1.0), side(span[1] - z_a, 1.0))
 
 
+def landing_tip_tolerance(part: Part, motion: JawMotion, theta_t: float, limit: float) -> float:
+    """How far a landing's toppling tip may be made off its height (at most ``limit``) with
+    the drive still leaving the part past θ_t by half the drive's overtravel: the gripper
+    closes to the design's separation, and a tip made higher (on an edge leaning toward the
+    part) reaches it with the part turned less (:func:`~jawopt.design.motion.stop_angle`);
+    short of θ_t the part falls back onto its first face. Bisection to 1e-6 of ``limit``."""
+    need = theta_t + 0.5 * (motion.theta_stop - theta_t)
+
+    def ok(t: float) -> bool:
+        return min(stop_angle(part, motion, t), stop_angle(part, motion, -t)) >= need
+
+    if limit <= 0 or ok(limit):
+        return max(limit, 0.0)
+    lo, hi = 0.0, limit
+    while hi - lo > 1e-6 * limit:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+    return lo
+
+
 def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
     """A returned design with its tip setback, plates and lean friction, and notes when
     its toppling-tip tolerance is below the tip margin or when its lean after the fall
@@ -541,6 +561,18 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
                 f"{d.tolerance:.3g}): a dedicated tip module made further off its height "
                 "runs into the part in the final grasp"
             )
+    if d.motion.slide_off is not None:  # a landing: the drive must leave the part past θ_t
+        held = min(d.tolerance, shift)
+        land = landing_tip_tolerance(ctx.part, d.motion, ctx.report.theta_t, held)
+        if land < held:
+            notes.append(
+                f"the toppling tip's tolerance is {land:.3g} (its feasible span allows "
+                f"{d.tolerance:.3g}): made further off its height, the drive leaves the part "
+                "less than half its overtravel past θ_t, where it could fall back onto its "
+                "first face"
+            )
+        shift = min(shift, land)
+        d = dataclasses.replace(d, tip_shift_tolerance=shift)
     margin = ctx.options.tip_margin
     if d.tolerance < margin * (1 - 1e-9):
         notes.append(

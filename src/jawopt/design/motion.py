@@ -189,6 +189,28 @@ def jaw_motion(
     )
 
 
+def stop_angle(part: Part, motion: JawMotion, dz: float = 0.0) -> float:
+    """Where the drive leaves the part when the toppling tip is ``dz`` higher than designed:
+    the first angle at which the jaws' separation, A′ on e_i and the tip at z_A + dz on the
+    part's right side (e_j, or the right chain with the hand-over), is down to the
+    separation the drive stops at (the gripper closes to a separation, not to an angle).
+    θ_stop itself at dz = 0; inf if the separation is never reached within 30° past θ_stop.
+    For a motion whose jaws both hold their tips over the drive (``left_contact``,
+    ``right_contact``)."""
+    if motion.left_contact is None or motion.right_contact is None:
+        raise ValueError("stop_angle needs a motion whose jaws hold both tips on the part")
+    i, z_ap = motion.left_contact
+    j, z_a, handover, _ = motion.right_contact
+    k = int(np.searchsorted(motion.thetas, motion.theta_stop - 1e-12))
+    s_stop = float(motion.x_right[k] - motion.x_left[k])
+    step = math.radians(0.01)
+    grid = np.arange(0.0, motion.theta_stop + math.radians(30) + step, step)
+    track = chain_track if handover else _tip_track
+    sep = track(part, j, grid, z_a + dz)[0] - _tip_track(part, i, grid, z_ap)[0]
+    reached = np.flatnonzero(sep <= s_stop + 1e-12 * part.scale)
+    return float(grid[reached[0]]) if reached.size else math.inf
+
+
 def _landed(
     part: Part, i: int, thetas: NDArray[np.float64], z_ap: float, off: float, clearance: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

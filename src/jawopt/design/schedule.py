@@ -181,7 +181,8 @@ class SimView(Protocol):
     the final grasp), ``lowering`` (for a landing, how far the left jaw must move back from
     where the drive stopped for A′ to pass the landing edge's far vertex, in the pivot
     frame; 0 otherwise), ``fall_floor`` (for a landing, θ_t in radians: the part falling
-    onto its face must not come back past it; None otherwise); ``separation_at(θ)`` is the
+    onto its face must not come back past it; None otherwise), ``theta_peak`` (radians: the
+    furthest the part has turned so far); ``separation_at(θ)`` is the
     design's separation at the motion frame nearest θ (radians), ``first_frame()`` the
     jaws' design positions at θ = 0.
     """
@@ -196,6 +197,7 @@ class SimView(Protocol):
     final_separation: float
     lowering: float
     fall_floor: float | None
+    theta_peak: float
 
     def separation_at(self, theta: float) -> float: ...
 
@@ -309,6 +311,15 @@ class Drive(SchedulePhase):
             for a in np.linspace(1.0, 0.0, self.approach_frames)
         ]
         return out + view.motion_frames("topple")
+
+    def rebound_floor(self, view: SimView) -> float | None:
+        """In a landing, once the part has turned past where the drive takes it (θ_stop) it
+        is ahead of the jaws, tumbling onto its face (see :class:`Lower`): on a slippery
+        table it leaves the toppling tip at θ_t and may strike the table while the jaws
+        still close the last of the overtravel."""
+        if view.fall_floor is not None and view.theta_peak > view.theta_stop:
+            return view.fall_floor
+        return None
 
     def control(self, view: SimView) -> Closing | None:
         # close until the separation is the design's where the drive ends (θ_f and on)
@@ -544,13 +555,28 @@ class ClosingSchedule:
                 field="motion_frames",
             )
 
-    def landing(self) -> ClosingSchedule:
+    def landing(self, overtravel_deg: float = 1.0) -> ClosingSchedule:
         """This schedule for a landing on the next face: with a :class:`Lower` phase before
-        its :class:`Close` (unchanged when it has one)."""
-        if any(isinstance(p, Lower) for p in self.phases):
-            return self
-        at = next((k for k, p in enumerate(self.phases) if isinstance(p, Close)), len(self.phases))
-        return dataclasses.replace(self, phases=(*self.phases[:at], Lower(), *self.phases[at:]))
+        its :class:`Close` (unchanged when it has one), and its :class:`Drive` going on at
+        least ``overtravel_deg`` past θ_t, where a landing's drive ends (docs/model.md
+        §3.5). Short of θ_t the part falls back onto its first face, and a toppling tip
+        made off its height moves where the drive leaves the part by about 1–4° per 1 % of
+        the part's size (generated triangles), so the design's tip tolerance is capped to
+        keep it half the overtravel past θ_t (:func:`~jawopt.design.engine.
+        landing_tip_tolerance`). On 60 generated triangles at 10° (19 designs) 1° and 3°
+        passed every friction corner alike, and under the making errors 12 and 11 of 19:
+        the longer drive closes on a part already tumbling ahead; 1° is the default.
+        """
+        phases = tuple(
+            dataclasses.replace(p, overtravel_deg=max(p.overtravel_deg, overtravel_deg))
+            if isinstance(p, Drive)
+            else p
+            for p in self.phases
+        )
+        if not any(isinstance(p, Lower) for p in phases):
+            at = next((k for k, p in enumerate(phases) if isinstance(p, Close)), len(phases))
+            phases = (*phases[:at], Lower(), *phases[at:])
+        return dataclasses.replace(self, phases=phases)
 
     def override(self, **values: Any) -> ClosingSchedule:
         """This schedule with parameters replaced by name — the schedule's own (``speed``,
