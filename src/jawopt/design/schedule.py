@@ -449,9 +449,10 @@ class Lower(SchedulePhase):
     """The landing on the next face (docs/model.md §3.5): after the fall the part may rest
     on P and the pushing tip A′, which lies under the landing edge; the jaws open
     (symmetrically, ``speedup`` times the closing speed) until the left jaw has moved back
-    ``lowering``
-    (the design's: from the drive's stop to where A′ passes the edge's far vertex) and
-    ``margin`` of the part's size more, and wait ``settle`` seconds while the part, following
+    ``lowering`` (the design's: from the drive's stop to where A′ passes the edge's far
+    vertex) and ``excess`` of it and ``margin`` of the part's size more — a jaw 10 % slower
+    than the other stopped short of the vertex with 2 % alone, and the part stayed on A′ (5
+    of 19 generated triangles' designs) — and wait ``settle`` seconds while the part, following
     A′ down, drops onto its face.  In the jaw motion (pivot frame) the left jaw keeps A′ on
     the edge up to there as in the fall — relative to the part it makes no difference
     whether the jaw moves back or P slides — so the phase turns the part through no angle
@@ -459,12 +460,15 @@ class Lower(SchedulePhase):
 
     Attributes
     ----------
-    margin : float, how much further than needed the left jaw moves back (part sizes)
+    excess : float, how much further than needed the left jaw moves back, as a share of
+        the lowering
+    margin : float, and how much further still (part sizes)
     settle : float, seconds the jaws rest once open
     speedup : float, how much faster than they close the jaws open (a gripper opens at
         its full speed; the part follows the left jaw down by gravity or drops ahead of it)
     """
 
+    excess: float = 0.25
     margin: float = 0.02
     settle: float = 1.0
     speedup: float = 4.0
@@ -483,7 +487,7 @@ class Lower(SchedulePhase):
             return None
         # each jaw moves back at the opening speed for as long as the distance takes
         fast = self.speedup * view.speed
-        opening = (view.lowering + self.margin * view.size) / fast
+        opening = ((1 + self.excess) * view.lowering + self.margin * view.size) / fast
         if view.t < view.since + opening:
             return (-fast, -fast)
         if view.t < view.since + opening + self.settle:
