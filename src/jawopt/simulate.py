@@ -17,7 +17,8 @@ the two shapes' values, so table–part contacts get μ_s and jaw–part contact
 A run passes when the part ends within ``tolerance_deg`` of θ_d, touching both jaws,
 without having turned back (below its running maximum) or past θ_d by more than the
 tolerance on the way — except where the schedule lets the part tumble under gravity alone
-(a landing on the next face, after the drive): there it may rebound but must not come back
+(a landing on the next face: in the dwell and the lowering, and in the drive once the part
+is past the drive's stop angle): there it may rebound but must not come back
 past θ_t (``SchedulePhase.rebound_floor``; the largest rebound is reported). Reported:
 the final angle, the peak penetration, when each phase began.  Everything is in the
 engine's canonical frame (pivot P at the origin at t = 0).

@@ -406,3 +406,20 @@ def test_the_landing_drive_goes_past_theta_t_by_more_than_the_tip_error_moves_it
     assert worst >= half - 1e-9
     assert worst == pytest.approx(half, abs=math.radians(0.02))  # the tolerance is the most
     assert any("falls back" in n or "fall back" in n for n in d.notes)
+
+
+def test_a_pair_whose_candidates_all_fail_to_finish_says_why(monkeypatch):
+    """A candidate that cannot be made (no dedicated toppling-tip module clears the part)
+    is dropped and the next taken; a pair all of whose candidates were finished and failed
+    says why ("tip-module-crossed"), one ranked out with candidates left says nothing."""
+    import jawopt.design.grasp as grasp
+
+    inst = _triangle(TRIANGLES["k6"])
+    opts = DesignOptions(table_fixture=True, feasibility=LANDING)
+    good = design_jaws(inst, options=opts, top=1)
+    assert good.found
+    monkeypatch.setattr(grasp, "_crosses_top", lambda *a: True)  # every tip module crossed
+    bad = design_jaws(inst, options=opts, top=1)
+    assert not bad.found
+    assert any(r.what == "tip-module-crossed" for r in bad.reasons.values())
+    assert good.designs[0].pair in bad.reasons

@@ -24,6 +24,7 @@ its certified table range (the lean and the landing, docs/model.md §3.3) and pu
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import itertools
 import math
@@ -93,7 +94,9 @@ class Design:
     tip_shift_tolerance : float, for a dedicated tip module: how far it may be made higher
         or lower and its face still clear the part in the final grasp (inf for a flush
         tip, and until the design is finished; ``tolerance`` is capped by it, the ranking
-        is not)
+        is not) — and for a landing also how far the toppling tip may be off its height
+        with the drive still leaving the part past θ_t (:func:`landing_tip_tolerance`,
+        applied before the ranking)
     table_friction_needed : float, the least table friction the design is certified
         from (its lean and landing with their safety factors, or the instance's μ_s,min):
         the low end of ``table_range``, and stated also when it lies above μ_s,max
@@ -278,10 +281,13 @@ def design_jaws(
         if ctx.options.tip_grid > 1:  # a second search of the pair, on the full grid
             found, _ = PairSearch(ctx, report.pairs[n]).designs()
             first[n] += found
-    candidates = [c for found in first.values() for c in found]
+    candidates = _landing_capped([c for found in first.values() for c in found], ctx)
     designs: list[Design] = []
-    lost: dict[tuple[int, int], Reason] = {}  # pairs whose every candidate failed to finish
-    for c in _ranked(candidates, ctx):
+    ranked = _ranked(candidates, ctx)
+    lost: dict[tuple[int, int], Reason] = {}  # pairs with a candidate that failed to finish
+    left = collections.Counter(c.design.pair for c in ranked)  # candidates not yet finished
+    for c in ranked:
+        left[c.design.pair] -= 1
         d = _finished(c, ctx)
         if isinstance(d, Reason):
             lost.setdefault(c.design.pair, d)
@@ -289,8 +295,10 @@ def design_jaws(
         designs.append(d)
         if len(designs) == top:
             break
+    # a pair whose every candidate was finished and failed says why (one ranked out with
+    # candidates left unfinished gets no reason, as any pair ranked out)
     for key, why in lost.items():
-        if not any(d.pair == key for d in designs) and key not in reasons:
+        if left[key] == 0 and not any(d.pair == key for d in designs) and key not in reasons:
             reasons[key] = why
     if instance is not given:
         note = (
@@ -464,6 +472,26 @@ def landing_tip_tolerance(part: Part, motion: JawMotion, theta_t: float, limit: 
     return lo
 
 
+def _landing_capped(candidates: list[Candidate], ctx: SearchContext) -> list[Candidate]:
+    """The candidates, a landing's with its toppling-tip tolerance capped by
+    :func:`landing_tip_tolerance` (``Design.tip_shift_tolerance``) before they are ranked,
+    so that the ranking's tolerance classes see it; once per motion and span."""
+    out, known = [], {}
+    for c in candidates:
+        d = c.design
+        m = d.motion
+        if m.slide_off is None or m.left_contact is None or m.right_contact is None:
+            out.append(c)
+            continue
+        span = min(d.z_a - d.z_a_tolerance[0], d.z_a_tolerance[1] - d.z_a)
+        key = (id(m), span)
+        if key not in known:
+            known[key] = landing_tip_tolerance(ctx.part, m, ctx.report.theta_t, span)
+        cap = min(d.tip_shift_tolerance, known[key])
+        out.append(c._replace(design=dataclasses.replace(d, tip_shift_tolerance=cap)))
+    return out
+
+
 def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
     """A returned design with its tip setback, plates and lean friction, and notes when
     its toppling-tip tolerance is below the tip margin or when its lean after the fall
@@ -480,7 +508,7 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
             "the part passes the toppling tip's height beside it (a vertex rising through "
             "it as the part falls): no dedicated tip module clears the part",
             edges=(canon[d.pair[0]], canon[d.pair[1]]),
-            heights=(d.z_ap, d.z_a),
+            heights=(d.z_a, d.z_a),
         )
     notes = list(d.notes)
     f, theta_d = ctx.instance.friction, ctx.theta_d
@@ -562,12 +590,17 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
                 "runs into the part in the final grasp"
             )
     if d.motion.slide_off is not None:  # a landing: the drive must leave the part past θ_t
-        held = min(d.tolerance, shift)
-        land = landing_tip_tolerance(ctx.part, d.motion, ctx.report.theta_t, held)
-        if land < held:
+        span = min(d.z_a - d.z_a_tolerance[0], d.z_a_tolerance[1] - d.z_a)
+        land = d.tip_shift_tolerance  # capped before the ranking (_landing_capped)
+        if d.motion.left_contact is None or d.motion.right_contact is None:
+            notes.append(
+                "the toppling tip's tolerance is not checked against the drive's stop: this "
+                "schedule does not keep both tips on the part over the drive"
+            )
+        elif land < min(span, shift):
             notes.append(
                 f"the toppling tip's tolerance is {land:.3g} (its feasible span allows "
-                f"{d.tolerance:.3g}): made further off its height, the drive leaves the part "
+                f"{span:.3g}): made further off its height, the drive leaves the part "
                 "less than half its overtravel past θ_t, where it could fall back onto its "
                 "first face"
             )

@@ -535,7 +535,7 @@ def _crosses_top(
     if np.any(top > jaw + tol):
         return True
     z0, z1 = verts[:-1, :, 1] - z_a, verts[1:, :, 1] - z_a
-    cross = z0 * z1 < 0
+    cross = (z0 > 0) != (z1 > 0)  # through z_A, or from exactly on it
     if not cross.any():
         return False
     dx = verts[..., 0] - jaw_fine[:, None]

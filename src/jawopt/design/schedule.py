@@ -403,6 +403,11 @@ class ClosingFall(Dwell):
     def control(self, view: SimView) -> Closing | None:
         return (0.0, view.speed) if view.t < view.since + self.dwell else None
 
+    def rebound_floor(self, view: SimView) -> float | None:
+        """The right jaw closes on: the 2° rule, also in a landing (its tumble rule is
+        the dwell's, where the jaws rest)."""
+        return None
+
 
 @dataclass(frozen=True)
 class Close(SchedulePhase):
