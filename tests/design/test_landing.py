@@ -303,6 +303,8 @@ def test_the_isosceles_landing_passes_the_simulation_at_every_corner(isosceles):
     for r in runs:
         assert r.passed, r.reason
         assert r.final_angle_deg == pytest.approx(math.degrees(result.report.theta_d), abs=0.5)
+    # at the table's low end it tumbles onto its face and rebounds 3–5° (allowed there)
+    assert max(r.rebound_deg for r in runs) > 2.0
 
 
 @pytest.mark.slow

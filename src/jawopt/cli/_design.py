@@ -405,6 +405,11 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         )
         if r.reason:
             print(f"{'':>21}{r.reason}")
+        elif r.rebound_deg > 2.0:  # the pass band's tolerance elsewhere
+            print(
+                f"{'':>21}rebounded {r.rebound_deg:.1f}° as it tumbled onto its face (allowed "
+                "there: it must not fall back past θ_t)"
+            )
     if args.trajectory is not None:
         runs_json = json.dumps(
             [
