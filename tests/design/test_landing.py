@@ -425,3 +425,20 @@ def test_a_pair_whose_candidates_all_fail_to_finish_says_why(monkeypatch):
     assert not bad.found
     assert any(r.what == "tip-module-crossed" for r in bad.reasons.values())
     assert good.designs[0].pair in bad.reasons
+
+
+@pytest.mark.slow
+def test_the_scalene_triangle_lands_on_its_next_face_at_every_corner():
+    """The second bundled acute triangle (angles 79°, 59°, 42°) onto its next face with the
+    table as a fixture: a design that passes the simulation at every friction corner (and,
+    checked by hand with ``jawopt simulate --perturb``, under all 10 making errors)."""
+    pytest.importorskip("pymunk")
+    from jawopt.simulate import simulate_corners
+
+    inst = _onto_next_face("triangle-scalene")
+    result = design_jaws(
+        inst, options=DesignOptions(table_fixture=True, feasibility=LANDING), top=1
+    )
+    assert result.found and result.designs[0].lands
+    runs = simulate_corners(result, inst, 0)
+    assert len(runs) == 4 and all(r.passed for r in runs), [r.reason for r in runs]
