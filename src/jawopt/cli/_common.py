@@ -197,8 +197,8 @@ def _add_design_options(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="experimental: for a target on the next face (target_edge), let the pushing tip "
         "slide off the landing edge while the jaws open to lower the part onto its face "
-        "(docs/model.md §3.5; most such designs still fail the simulation — check them with "
-        "jawopt simulate)",
+        "(docs/model.md §3.5; its designs pass the simulation's friction corners, a few "
+        "not under making errors — check them with jawopt simulate --perturb)",
     )
     p.add_argument(
         "--table-fixture",

@@ -155,12 +155,16 @@ class Design:
     left_tip_setback: float = 0.0
 
     @property
+    def span_tolerance(self) -> float:
+        """A's distance to the nearer end of its feasible span (``z_a_tolerance``)."""
+        return min(self.z_a - self.z_a_tolerance[0], self.z_a_tolerance[1] - self.z_a)
+
+    @property
     def tolerance(self) -> float:
         """How far A may be off its height: its distance to the nearer end of its feasible
         span, and for a dedicated tip module no more than the module can be moved and
         still clear the part in the final grasp (``tip_shift_tolerance``)."""
-        span = min(self.z_a - self.z_a_tolerance[0], self.z_a_tolerance[1] - self.z_a)
-        return min(span, self.tip_shift_tolerance)
+        return min(self.span_tolerance, self.tip_shift_tolerance)
 
     @property
     def falls(self) -> bool:
@@ -483,7 +487,7 @@ def _landing_capped(candidates: list[Candidate], ctx: SearchContext) -> list[Can
         if m.slide_off is None or m.left_contact is None or m.right_contact is None:
             out.append(c)
             continue
-        span = min(d.z_a - d.z_a_tolerance[0], d.z_a_tolerance[1] - d.z_a)
+        span = d.span_tolerance
         key = (id(m), span)
         if key not in known:
             known[key] = landing_tip_tolerance(ctx.part, m, ctx.report.theta_t, span)
@@ -590,7 +594,7 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
                 "runs into the part in the final grasp"
             )
     if d.motion.slide_off is not None:  # a landing: the drive must leave the part past θ_t
-        span = min(d.z_a - d.z_a_tolerance[0], d.z_a_tolerance[1] - d.z_a)
+        span = d.span_tolerance
         land = d.tip_shift_tolerance  # capped before the ranking (_landing_capped)
         if d.motion.left_contact is None or d.motion.right_contact is None:
             notes.append(

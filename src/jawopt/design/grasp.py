@@ -488,23 +488,30 @@ def tip_setback(
     if z_a - z_lo <= 0:
         return 0.0
     h = z_a - z_lo
-    zs = np.linspace(z_lo, z_a, 41)[:-1]
+    heights = np.linspace(z_lo, z_a, 41)  # the module's, and z_A itself (its top face)
+    zs = heights[:-1]
     thetas = np.concatenate([motion.thetas, [theta_d]])
     jaw = np.concatenate([motion.x_right, [x_final]])
     _, jaw_fine, verts = vertex_tracks(part, motion, +1, vertices=vertices)
     final = rotated_vertices(part, [theta_d])
     # vertex_tracks' grid holds the motion's own angles every REFINE-th
     at_samples = np.concatenate([verts[::REFINE], final])
-    x_max = part_right_extent(part, thetas, zs, vertices=at_samples)  # (T, Z)
-    need = [((x_max - jaw[:, None]) * h / (z_a - zs)[None, :]).ravel()]
-    if _crosses_top(part, thetas, at_samples, jaw, verts, jaw_fine, z_a):
+    extent = part_right_extent(part, thetas, heights, vertices=at_samples)  # (T, Z + 1)
+    if _crosses_top(part, extent[:, -1], jaw, verts, jaw_fine, z_a):
         return math.inf
+    need = [((extent[:, :-1] - jaw[:, None]) * h / (z_a - zs)[None, :]).ravel()]
     for vv, jj in ((verts, jaw_fine[:, None]), (final, np.array([[x_final]]))):
         z = vv[..., 1]
         mask = (z >= z_lo) & (z < z_a)
         need.append(
             np.where(mask, (vv[..., 0] - jj) * h / np.where(mask, z_a - z, 1.0), -np.inf).ravel()
         )
+    return _least_setback(need, part, clearance)
+
+
+def _least_setback(need: list[NDArray[np.float64]], part: Part, clearance: float) -> float:
+    """The least setback >= 0 that meets every requirement in ``need`` (with a hair of
+    slack), plus ``clearance``: :func:`tip_setback` and :func:`left_tip_setback`."""
     flat = np.concatenate(need)
     flat = flat[np.isfinite(flat)]
     least = max(0.0, flat.max() if flat.size else 0.0) * (1 + 1e-6) + 1e-9 * part.scale
@@ -513,15 +520,14 @@ def tip_setback(
 
 def _crosses_top(
     part: Part,
-    thetas: NDArray[np.float64],
-    at_samples: NDArray[np.float64],
+    top: NDArray[np.float64],
     jaw: NDArray[np.float64],
     verts: NDArray[np.float64],
     jaw_fine: NDArray[np.float64],
     z_a: float,
 ) -> bool:
     """Whether the part passes the toppling tip's height right of A at some point of the
-    motion: at a sample (its right extent at z_A beyond the jaw's X) or between the fine
+    motion: at a sample (its right extent at z_A, ``top``, beyond the jaw's X) or between the fine
     samples (a vertex crossing z_A right of A). A dedicated tip module's top face runs level
     from A to the plate at z_A, so nothing clears such a part: a setback moves the face's
     foot, not its top (a vertex of a falling part that rises to the tip's height beside it
@@ -531,7 +537,6 @@ def _crosses_top(
     passes through A as the tip leaves the edge crosses z_A there (the pentagon house's,
     interpolated between the fine samples 1.3e-6 of the size right of A)."""
     tol = 1e-4 * part.scale
-    top = part_right_extent(part, thetas, [z_a], vertices=at_samples)[:, 0]
     if np.any(top > jaw + tol):
         return True
     z0, z1 = verts[:-1, :, 1] - z_a, verts[1:, :, 1] - z_a
@@ -575,10 +580,7 @@ def left_tip_setback(
         need.append(
             np.where(mask, (jj - vv[..., 0]) * h / np.where(mask, z - z_lo, 1.0), -np.inf).ravel()
         )
-    flat = np.concatenate(need)
-    flat = flat[np.isfinite(flat)]
-    least = max(0.0, flat.max() if flat.size else 0.0) * (1 + 1e-6) + 1e-9 * part.scale
-    return float(least + clearance) if clearance > 0 else float(least)
+    return _least_setback(need, part, clearance)
 
 
 def plates(

@@ -335,6 +335,10 @@ class PairSearch:
     ctx: SearchContext
     pair: PairFeasibility
     lefts: dict[float, LeftJaw] = field(default_factory=dict)
+    # the left jaw's final position per motion (:meth:`_left_final`), by the motion's id:
+    # the JawCache keeps every motion alive for the call, and the left jaw's bound, set-up
+    # and each tip choice's frame ask for the same one
+    _finals: dict[int, float | Reason | None] = field(default_factory=dict, repr=False)
 
     def designs(self, grid: int | None = None) -> tuple[list[Candidate], Reason | None]:
         """Designs of the pair: tip choices are set up and paired in order of their
@@ -466,9 +470,15 @@ class PairSearch:
         would run into it, or the tip ends inside the clearance (docs/model.md §3.5)."""
         if motion.slide_off is None:
             return None
+        if id(motion) not in self._finals:
+            self._finals[id(motion)] = self._landed_final(motion, motion.slide_off, z_ap)
+        return self._finals[id(motion)]
+
+    def _landed_final(self, motion: JawMotion, off: float, z_ap: float) -> float | Reason:
+        """:meth:`_left_final` of a landing's motion (θ_off ``off``), computed."""
         ctx = self.ctx
         part, scale = ctx.part, ctx.part.scale
-        past = motion.thetas > motion.slide_off
+        past = motion.thetas > off
         thetas = np.concatenate([motion.thetas[past], [ctx.theta_d]])
         x_min, _ = part_slices(part, thetas, [z_ap])
         jaw = np.concatenate([motion.x_left[past], [motion.x_left[-1]]])

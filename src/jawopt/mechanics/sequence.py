@@ -586,7 +586,6 @@ class Fall:
             for q in {st.q for st in states}
             for ms, mt in every
         }
-        windows: dict[int, list[RestWindows]] = {}
         scanned: list[int] = []
         for n, st in enumerate(states):
             if not pb.lands_off(st.q):
@@ -596,9 +595,9 @@ class Fall:
             # the toppling tip or rests on {P, A′}, and the jaws then open and lower it onto
             # its face from wherever it rests (docs/model.md §3.5), so no rest window is
             # scanned; driving on while the part rests ahead would push A′ under the
-            # landing edge and turn the part back (the simulation: 9 of 12 generated
-            # triangles did so when the drive went on to θ_f). A′ must stay on the edge
-            # up to θ_t.
+            # landing edge and turn the part back (the simulation: 15 of 18 generated
+            # triangles' designs did so when the drive went on to θ_f). A′ must stay on
+            # the edge up to θ_t.
             st.theta_f = st.theta_end = pb.theta_t
             on = pb.slide_off_start(st.q, st.z_ap)
             if on <= pb.theta_t:
@@ -609,26 +608,22 @@ class Fall:
             (corner_pairs[states[n].q, ms, mt], states[n].z_ap) for n in scanned for ms, mt in every
         ]
         got = _rest_windows(pb, jobs, limit)
+        theta_d = pb.theta_d
         for m, n in enumerate(scanned):
-            windows[n] = got[m * len(every) : (m + 1) * len(every)]
-        for n in scanned:
             st = states[n]
-            if st.result is not None:
-                continue
-            target = pb.theta_d
-            found = dict(zip(every, windows[n], strict=True))
+            found = dict(zip(every, got[m * len(every) : (m + 1) * len(every)], strict=True))
             if own:
                 st.theta_f_mu = tuple(found[c].theta_f for c in own)
             st.theta_f = max(w.theta_f for w in found.values())
-            st.theta_end = min(st.theta_f, target)
+            st.theta_end = min(st.theta_f, theta_d)
             # at every friction sampled whose θ_f lies short of θ_d the part falls from
             # there (while the jaws still drive, where θ_f < θ_end): the fall must not stop
             # at a rest window before θ_d
-            falling = [w for w in found.values() if w.theta_f < target]
+            falling = [w for w in found.values() if w.theta_f < theta_d]
             if falling:
                 early = min(w.next_rest for w in falling)
                 start = min(w.theta_f for w in falling)
-                if early < target:
+                if early < theta_d:
                     why = Reason.of(
                         Phase.FALL,
                         "fall-stops",
@@ -640,7 +635,7 @@ class Fall:
                     )
                     st.decide(Intervals(), why)
                     continue
-            falls = {ms for (ms, _), w in found.items() if w.theta_f < target}
+            falls = {ms for (ms, _), w in found.items() if w.theta_f < theta_d}
             if mu_s_max in falls:
                 st.push_friction = mu_s_max
             elif falls:
