@@ -35,7 +35,7 @@ from jawopt.mechanics.phases import final_push
 from jawopt.part import Part
 
 INSTANCES = "instances"
-LANDING = FeasibilityOptions(landing=True)  # the experimental mode is off by default
+LANDING = FeasibilityOptions(landing=True)  # the default, said here for the reader
 
 
 def _onto_next_face(name: str):
@@ -150,9 +150,9 @@ def test_a_box_on_its_face_is_not_in_form_closure_even_with_the_table(name):
 
 def test_the_pushing_tip_on_the_landing_edge_is_allowed_and_lowered_not_refused():
     inst = _onto_next_face("square")
-    off = analyse_toppling(inst).pairs[0]
-    assert off.reason is not None and "--landing" in off.reason.text()  # off by default
-    report = analyse_toppling(inst, LANDING)
+    off = analyse_toppling(inst, FeasibilityOptions(landing=False)).pairs[0]
+    assert off.reason is not None and "--no-landing" in off.reason.text()  # switched off
+    report = analyse_toppling(inst)  # on by default
     (pair,) = report.pairs
     assert pair.reason is None or pair.reason.what != "stops-facing"
     passed = [s for s in pair.samples if s.reason is None or s.reason.phase.value != "fall"]

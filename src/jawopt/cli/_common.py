@@ -194,11 +194,11 @@ def _add_design_options(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--landing",
-        action="store_true",
-        help="experimental: for a target on the next face (target_edge), let the pushing tip "
-        "slide off the landing edge while the jaws open to lower the part onto its face "
-        "(docs/model.md §3.5; its designs pass the simulation's friction corners, a few "
-        "not under making errors — check them with jawopt simulate --perturb)",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="for a target on the next face (target_edge): let the pushing tip slide off "
+        "the landing edge while the jaws open to lower the part onto its face (on by "
+        "default, docs/model.md §3.5; --no-landing refuses that tip as before)",
     )
     p.add_argument(
         "--table-fixture",
@@ -233,8 +233,8 @@ def _design_options(args: argparse.Namespace) -> Any:
     feasibility = DEFAULT_OPTIONS
     if args.push_margin is not None:
         feasibility = dataclasses.replace(DEFAULT_OPTIONS, push_rear_share=args.push_margin)
-    if getattr(args, "landing", False):
-        feasibility = dataclasses.replace(feasibility, landing=True)
+    if getattr(args, "landing", None) is not None:
+        feasibility = dataclasses.replace(feasibility, landing=args.landing)
     return DesignOptions(
         tip_margin=args.tip_margin,
         min_clearance=args.min_clearance,

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import dataclasses
 import json
 import math
 import pickle
@@ -82,7 +83,8 @@ class DesignRequest(BaseModel):
         default_factory=dict,
         description="manufacturing options: min_module_height, min_gap, max_modules, "
         "tip_margin (lengths), table_fixture (true: the table counts as contacts of the "
-        "grasp of a part landed on its next face)",
+        "grasp of a part landed on its next face), landing (default true: a target on the "
+        "next face may be reached by lowering the part onto it, docs/model.md §3.5)",
     )
 
 
@@ -310,7 +312,15 @@ def _export_file(name, units, result, rank: int, fmt: str) -> bytes | str:
 
 
 _ROTATION_FIELDS = ("rotation_deg", "target_edge", "target_direction")
-_OPTIONS = ("min_module_height", "min_gap", "max_modules", "tip_margin", "table_fixture")
+_OPTIONS = (
+    "min_module_height",
+    "min_gap",
+    "max_modules",
+    "tip_margin",
+    "table_fixture",
+    "landing",
+)
+_FLAGS = ("table_fixture", "landing")  # true or false; the others are numbers
 
 
 def _design_options(raw: dict[str, Any]):
@@ -327,7 +337,7 @@ def _design_options(raw: dict[str, Any]):
             "options",
             f"options.max_modules: expected a whole number, got {raw['max_modules']}",
         )
-    flags = [k for k, v in raw.items() if isinstance(v, bool) and k != "table_fixture"]
+    flags = [k for k, v in raw.items() if isinstance(v, bool) and k not in _FLAGS]
     if flags:
         raise ApiError(
             422,
@@ -335,18 +345,24 @@ def _design_options(raw: dict[str, Any]):
             f"options.{flags[0]}: expected a number, got {raw[flags[0]]!r}",
             f"options.{flags[0]}",
         )
-    if "table_fixture" in raw and not isinstance(raw["table_fixture"], bool):
-        raise ApiError(
-            422,
-            "options",
-            f"options.table_fixture: expected true or false, got {raw['table_fixture']!r}",
-            "options.table_fixture",
-        )
+    for k in _FLAGS:
+        if k in raw and not isinstance(raw[k], bool):
+            raise ApiError(
+                422,
+                "options",
+                f"options.{k}: expected true or false, got {raw[k]!r}",
+                f"options.{k}",
+            )
     values = {
-        k: (v if k == "table_fixture" else int(v) if k == "max_modules" else float(v))
+        k: (v if k in _FLAGS else int(v) if k == "max_modules" else float(v))
         for k, v in raw.items()
+        if k != "landing"
     }
     try:
+        if "landing" in raw:
+            from jawopt.mechanics.feasible import DEFAULT_OPTIONS
+
+            values["feasibility"] = dataclasses.replace(DEFAULT_OPTIONS, landing=raw["landing"])
         return DesignOptions(**values)
     except ValueError as exc:
         name = getattr(exc, "field", None)
