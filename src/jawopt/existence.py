@@ -84,7 +84,7 @@ class ExistenceMap:
     friction_deg : float, the table and jaw friction (cone half-angles)
     fractions : tuple of float, the rotations tried
     landing : bool, the target is the next face instead (θ_d = θ_max, the
-        landing mode with the table as a fixture: docs/model.md §3.5); ``fractions`` is
+        experimental landing mode with the table as a fixture: docs/model.md §3.5); ``fractions`` is
         then (1.0,)
     """
 
@@ -131,7 +131,7 @@ class ExistenceMap:
 def existence_point(args: tuple[Any, ...]) -> tuple[bool, str]:
     """Whether a triangle with apex (x₃, z₃) has a design at any tried rotation — or, with
     ``landing``, onto its next face (the left edge, toppled over the left base vertex;
-    the landing mode with the table as a fixture, docs/model.md §3.5).
+    the experimental landing mode with the table as a fixture, docs/model.md §3.5).
 
     ``args`` = (x₃, z₃, friction_deg, fractions[, landing]); a plain tuple so that process
     pools and Dask workers can take it.

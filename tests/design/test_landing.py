@@ -35,7 +35,7 @@ from jawopt.mechanics.phases import final_push
 from jawopt.part import Part
 
 INSTANCES = "instances"
-LANDING = FeasibilityOptions(landing=True)  # the default, said here for the reader
+LANDING = FeasibilityOptions(landing=True)  # the experimental mode is off by default
 
 
 def _onto_next_face(name: str):
@@ -150,9 +150,9 @@ def test_a_box_on_its_face_is_not_in_form_closure_even_with_the_table(name):
 
 def test_the_pushing_tip_on_the_landing_edge_is_allowed_and_lowered_not_refused():
     inst = _onto_next_face("square")
-    off = analyse_toppling(inst, FeasibilityOptions(landing=False)).pairs[0]
-    assert off.reason is not None and "--no-landing" in off.reason.text()  # switched off
-    report = analyse_toppling(inst)  # on by default
+    off = analyse_toppling(inst).pairs[0]
+    assert off.reason is not None and "--landing" in off.reason.text()  # off by default
+    report = analyse_toppling(inst, LANDING)
     (pair,) = report.pairs
     assert pair.reason is None or pair.reason.what != "stops-facing"
     passed = [s for s in pair.samples if s.reason is None or s.reason.phase.value != "fall"]
@@ -442,3 +442,21 @@ def test_the_scalene_triangle_lands_on_its_next_face_at_every_corner():
     assert result.found and result.designs[0].lands
     runs = simulate_corners(result, inst, 0)
     assert len(runs) == 4 and all(r.passed for r in runs), [r.reason for r in runs]
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="known defect, why the landing stays experimental: the right jaw's final "
+    "position is the motion's last less a part size, so its toppling tip, above the landed "
+    "part, reaches past the left jaw's plate (17 of 19 generated triangles' designs, by "
+    "22-70 mm); neither the engine nor the simulation (kinematic jaws) checks one jaw "
+    "against the other",
+)
+def test_the_landed_jaws_do_not_cross_each_other(isosceles):
+    """In the final grasp no module of the right jaw reaches left of the left jaw's plate
+    (a finger hangs from the gripper above it, so the plate stands at every height of the
+    other jaw's modules)."""
+    _, result = isosceles
+    d = result.designs[0]
+    left_plate = d.x_final[0] + d.plates[0]
+    assert d.x_final[1] > left_plate  # A, the right jaw's leftmost point, right of it

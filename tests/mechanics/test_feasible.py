@@ -135,14 +135,13 @@ def test_the_landing_edge_at_theta_max_is_not_refused_for_no_longer_facing_the_l
     # e_4 of the square lies on the table at θ_max = 90°: it no longer faces the left jaw
     # there, which refused the target until the landing (docs/model.md §3.5) — its tip
     # slides off the far vertex and the jaws lower the part onto that face
-    off = dataclasses.replace(COARSE, landing=False)
+    assert not COARSE.landing  # experimental, off by default
     r = feasible_tip_heights(
-        SQUARE, 3, 1, math.radians(90), mu_s_max=MU, mu_t_min=MU, mu_t_max=MU, options=off
-    )  # with the landing mode switched off it is refused, and the words say so
+        SQUARE, 3, 1, math.radians(90), mu_s_max=MU, mu_t_min=MU, mu_t_max=MU, options=COARSE
+    )  # without the landing mode it is refused, and the words say so
     assert not r.feasible and "no longer faces the left jaw" in r.reason.text()
-    assert "--no-landing" in r.reason.text()
-    landing = COARSE  # on by default
-    assert landing.landing
+    assert "--landing" in r.reason.text()
+    landing = dataclasses.replace(COARSE, landing=True)
     r = feasible_tip_heights(
         SQUARE, 3, 1, math.radians(90), mu_s_max=MU, mu_t_min=MU, mu_t_max=MU, options=landing
     )

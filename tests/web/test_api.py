@@ -128,30 +128,33 @@ def test_the_table_fixture_option_is_a_flag(client):
 
 
 def test_the_next_face_is_reached_by_the_landing_with_the_table_as_a_fixture(client):
-    """The web page's snap to the next pose sends target_edge: the bundled isosceles
-    triangle onto its next face lands there (the landing mode, on by default) and is held
-    with the table as a fixture; without the fixture the diagnosis names it, and with
-    ``landing`` false the pushing tip on the landing edge is refused as before."""
+    """A target on the next face (target_edge, as the web page sends it): the isosceles
+    triangle onto its next face lands there with ``landing`` true (the experimental mode)
+    and is held with the table as a fixture; without the fixture the diagnosis names it,
+    and without ``landing`` the pushing tip on the landing edge is refused as before."""
     doc = json.loads((ROOT / "instances" / "triangle-isosceles.json").read_text("utf-8"))
     doc.pop("rotation_deg")
     doc["target_edge"] = 2  # the left edge, toppled over the left base vertex
     body = client.post(
-        "/api/design", json={"instance": doc, "top": 1, "options": {"table_fixture": True}}
+        "/api/design",
+        json={"instance": doc, "top": 1, "options": {"table_fixture": True, "landing": True}},
     ).json()
     (design,) = body["result"]["designs"]
     assert design["landing"]["table_fixture"] and design["landing"]["slide_off_deg"] > 90
     assert body["scenes"]
     assert body["result"]["theta_d_deg"] == pytest.approx(112.62, abs=0.01)
     assert any("a landing on the next face" in n for n in design["notes"])
-    body = client.post("/api/design", json={"instance": doc, "top": 1}).json()
-    assert body["result"]["status"] == "no design"
-    assert "table_fixture" in body["result"]["diagnosis"]
     body = client.post(
-        "/api/design",
-        json={"instance": doc, "top": 1, "options": {"table_fixture": True, "landing": False}},
+        "/api/design", json={"instance": doc, "top": 1, "options": {"landing": True}}
     ).json()
     assert body["result"]["status"] == "no design"
-    assert "--no-landing" in body["result"]["diagnosis"]
+    assert "table_fixture" in body["result"]["diagnosis"]
+    assert "options.table_fixture" in body["summary"]["headline"]
+    body = client.post(
+        "/api/design", json={"instance": doc, "top": 1, "options": {"table_fixture": True}}
+    ).json()
+    assert body["result"]["status"] == "no design"
+    assert "--landing" in body["result"]["diagnosis"]
     r = client.post("/api/design", json={"instance": doc, "options": {"landing": 1}})
     assert r.status_code == 422 and err(r)["path"] == "options.landing"
 

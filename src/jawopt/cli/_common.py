@@ -196,9 +196,10 @@ def _add_design_options(p: argparse.ArgumentParser) -> None:
         "--landing",
         action=argparse.BooleanOptionalAction,
         default=None,
-        help="for a target on the next face (target_edge): let the pushing tip slide off "
-        "the landing edge while the jaws open to lower the part onto its face (on by "
-        "default, docs/model.md §3.5; --no-landing refuses that tip as before)",
+        help="experimental: for a target on the next face (target_edge), let the pushing tip "
+        "slide off the landing edge while the jaws open to lower the part onto its face "
+        "(docs/model.md §3.5; off by default: most of its designs' right tips end past the "
+        "left jaw's plate, a collision not yet checked)",
     )
     p.add_argument(
         "--table-fixture",

@@ -327,7 +327,7 @@ def add_existence(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     p.add_argument(
         "--landing",
         action="store_true",
-        help="the target on the next face instead (θ_d = θ_max, the landing "
+        help="experimental: the target on the next face instead (θ_d = θ_max, the landing "
         "mode with the table as a fixture of the grasp)",
     )
     p.set_defaults(run=_cmd_existence)

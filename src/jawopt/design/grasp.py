@@ -319,7 +319,7 @@ def _notes(st: TipSetup, grasps: GraspCache) -> tuple[str, ...]:
     off = st.motion.slide_off
     if off is not None:
         notes.append(
-            "a landing on the next face (docs/model.md §3.5): the jaws drive the part "
+            "a landing on the next face (experimental, --landing): the jaws drive the part "
             "just past θ_t and stop; it tumbles onto the pushing tip, the jaws open until "
             "the tip is past the landing edge's far vertex (at θ = "
             f"{math.degrees(off):.1f}°), and the part drops onto its face; then they close "
@@ -447,8 +447,7 @@ def pair_profiles(
         if len(grasps.supports) > 1 and not grasps.fixture:
             why += (
                 "; landed on its face the part stands on the table, which a fixture holding "
-                "it there may count as contacts: table_fixture (--table-fixture, the web "
-                "page's 'hold on the table')"
+                "it there may count as contacts: table_fixture (--table-fixture)"
             )
         return [], Reason.of(
             Phase.GRASP,

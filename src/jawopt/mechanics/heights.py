@@ -45,8 +45,9 @@ class FeasibilityOptions:
         docs/model.md §3.2, "Hand-over")
     landing : bool, for a target on the next face (θ_d = θ_max): let the pushing tip ride the
         landing edge and slide off it, the jaws opening to lower the part onto its face
-        (docs/model.md §3.5; default True). Off, that tip is refused at θ_max as before
-        the landing mode ("no longer faces the left jaw")
+        (docs/model.md §3.5). Experimental, off by default: in the final grasp of most of
+        its designs the right jaw's tip reaches left past the left jaw's plate (the jaws
+        would collide), which neither the engine nor the simulation checks yet
     """
 
     theta_step: float = math.radians(2.0)
@@ -57,7 +58,7 @@ class FeasibilityOptions:
     backend: str = "closed-form"
     push_rear_share: float = 0.1
     handover: bool = True
-    landing: bool = True
+    landing: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.backend, str) or self.backend not in BACKENDS:

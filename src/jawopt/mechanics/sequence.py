@@ -408,7 +408,7 @@ class Setup:
                 f" no longer faces the left jaw at θ_d = {math.degrees(theta_d):.2f}° "
                 "(θ_d ≥ θ_max of the pushing edge"
                 + (
-                    "; the landing mode, off here (--no-landing), lets the tip slide off it)"
+                    "; the experimental landing mode, --landing, lets the tip slide off it)"
                     if on_landing_edge
                     else ")"
                 )

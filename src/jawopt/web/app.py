@@ -83,8 +83,9 @@ class DesignRequest(BaseModel):
         default_factory=dict,
         description="manufacturing options: min_module_height, min_gap, max_modules, "
         "tip_margin (lengths), table_fixture (true: the table counts as contacts of the "
-        "grasp of a part landed on its next face), landing (default true: a target on the "
-        "next face may be reached by lowering the part onto it, docs/model.md §3.5)",
+        "grasp of a part landed on its next face), landing (experimental, default false: a "
+        "target on the next face may be reached by lowering the part onto it, "
+        "docs/model.md §3.5)",
     )
 
 
@@ -461,6 +462,12 @@ def _summary(result) -> dict[str, Any]:
         else:
             tail = f"{top['pairs']} of the {total} tip pairs tried; the others fail elsewhere"
         headline = f"No design: {top['words']} ({tail})."
+    if any("table_fixture" in str(r) for r in result.reasons.values()):
+        headline += (
+            " Landed on its next face the part stands on the table: options.table_fixture "
+            "counts the table as contacts (a fixture that holds the part there, not a grasp "
+            "that lifts it)."
+        )
     return {"headline": headline, "phases": phases}
 
 

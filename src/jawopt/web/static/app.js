@@ -196,9 +196,9 @@ const FIELD_INPUTS = {
   "friction.jaw": ["mu-t-min", "mu-t-max"], "friction.jaw_deg": ["mu-t-min", "mu-t-max"],
   "friction.table": ["mu-s-min", "mu-s"], "friction.table_deg": ["mu-s-min", "mu-s"],
   epsilon: ["epsilon"], top: ["top"], closure: ["closure"],
-  options: ["min-height", "min-gap", "max-modules", "tip-margin", "table-fixture"],
+  options: ["min-height", "min-gap", "max-modules", "tip-margin"],
   "options.min_module_height": ["min-height"], "options.min_gap": ["min-gap"],
-  "options.max_modules": ["max-modules"], "options.tip_margin": ["tip-margin"], "options.table_fixture": ["table-fixture"],
+  "options.max_modules": ["max-modules"], "options.tip_margin": ["tip-margin"],
   com: ["com-x", "com-z"], "vertices.text": ["vertex-text"],
 };
 function msgFor(field) {
@@ -1112,7 +1112,6 @@ function optionsDoc() {
     if ($(id).value.trim() === "") continue;
     out[key] = numberField(id, `options.${key}`, `options.${key} (${what})`, expected);
   }
-  if ($("table-fixture").checked) out.table_fixture = true;
   return out;
 }
 function topValue() {
@@ -1309,7 +1308,6 @@ function settingsDoc() {
   for (const id of SETTINGS) s[id] = $(id).value;
   if (state.result && state.shown.length) s.design = state.shown[state.designIndex] + 1;
   if ($("show-all").checked) s.all = true;
-  if ($("table-fixture").checked) s.fixture = true;
   return s;
 }
 function updatePermalink() {
@@ -1323,9 +1321,8 @@ function applySettings(s) {
   if (!s || typeof s !== "object") return;
   for (const id of SETTINGS) if (typeof s[id] === "string" || typeof s[id] === "number") $(id).value = String(s[id]);
   $("show-all").checked = !!s.all;
-  $("table-fixture").checked = !!s.fixture;
   const defaults = { top: "5", closure: "lp", "min-height": "", "min-gap": "0", "max-modules": "6", "tip-margin": "" };
-  if (SETTINGS.some((id) => $(id).value !== defaults[id]) || s.fixture) $("options-fold").open = true;
+  if (SETTINGS.some((id) => $(id).value !== defaults[id])) $("options-fold").open = true;
 }
 function readHash(hash) {
   // → {doc, settings}; throws {field: "permalink", message} on a link that cannot be read
@@ -1548,7 +1545,7 @@ function wire() {
   for (const id of ["mu-s-min", "mu-s", "mu-t-min", "mu-t-max", "epsilon"]) $(id).addEventListener("change", () => { state.converted = null; invalidateDesign(); clearMsg("friction"); try { frictionDoc(); } catch (e) { showError(e.field, e.message); } drawPart(); updatePermalink(); });
   for (const r of document.querySelectorAll('input[name="units"]')) r.addEventListener("change", () => { invalidateDesign(); convertFriction(unitsDeg()); drawPart(); updatePermalink(); });
   // the design shown and its downloads are those of the options it was designed with
-  for (const id of [...SETTINGS, "table-fixture"]) $(id).addEventListener("change", () => { invalidateDesign(); clearMsg("options"); drawPart(); updatePermalink(); });
+  for (const id of SETTINGS) $(id).addEventListener("change", () => { invalidateDesign(); clearMsg("options"); drawPart(); updatePermalink(); });
   $("dl-instance").addEventListener("click", () => { try { download("instance.json", "application/json", JSON.stringify(instanceDoc(), null, 2)); } catch (e) { showError(e.field, e.message); } });
   $("dl-design").addEventListener("click", () => { if (state.result) download("design.json", "application/json", JSON.stringify(state.result.result, null, 2)); });
   $("dl-svg").addEventListener("click", () => {
