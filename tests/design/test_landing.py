@@ -444,19 +444,14 @@ def test_the_scalene_triangle_lands_on_its_next_face_at_every_corner():
     assert len(runs) == 4 and all(r.passed for r in runs), [r.reason for r in runs]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known defect, why the landing stays experimental: the right jaw's final "
-    "position is the motion's last less a part size, so its toppling tip, above the landed "
-    "part, reaches past the left jaw's plate (17 of 19 generated triangles' designs, by "
-    "22-70 mm); neither the engine nor the simulation (kinematic jaws) checks one jaw "
-    "against the other",
-)
-def test_the_landed_jaws_do_not_cross_each_other(isosceles):
-    """In the final grasp no module of the right jaw reaches left of the left jaw's plate
-    (a finger hangs from the gripper above it, so the plate stands at every height of the
-    other jaw's modules)."""
-    _, result = isosceles
-    d = result.designs[0]
-    left_plate = d.x_final[0] + d.plates[0]
-    assert d.x_final[1] > left_plate  # A, the right jaw's leftmost point, right of it
+def test_the_landed_jaws_do_not_cross_each_other(isosceles, triangle):
+    """In the final grasp the right jaw's tip, above the landed part, stays right of the
+    left jaw's plate (a finger hangs from the gripper above it, so the plate stands at
+    every height of the other jaw's modules). Until 2026-12-22 the right jaw closed a part
+    size past the motion's last, and its tip ended 34 mm past the left plate here (22-70
+    mm in 17 of 19 generated triangles' designs); the simulation's kinematic jaws pass
+    through each other, so only this check sees it."""
+    for _, result in (isosceles, triangle):
+        for d in result.designs:
+            left_plate = d.x_final[0] + d.plates[0]
+            assert d.x_final[1] > left_plate  # A, the right jaw's leftmost point

@@ -496,6 +496,31 @@ def _landing_capped(candidates: list[Candidate], ctx: SearchContext) -> list[Can
     return out
 
 
+def _jaws_cross(
+    x_final: tuple[float, float], plates: tuple[float, float], gap: float
+) -> str | None:
+    """Why the jaws would collide in the final grasp, or None: a finger hangs from the
+    gripper above, so its plate stands at every height of the other jaw's modules, and the
+    right jaw's tip A (its leftmost point: its flush modules lie on the part's right side)
+    must stay ``gap`` right of the left jaw's plate, A′ as far left of the right one.
+
+    Not checked: one jaw's modules against the other's (the flush ones lie on opposite
+    sides of the part; a tip module above or below the part could meet the other jaw's
+    modules only at their heights)."""
+    left_plate, right_plate = x_final[0] + plates[0], x_final[1] + plates[1]
+    if x_final[1] < left_plate + gap:
+        return (
+            f"the toppling tip ends {left_plate + gap - x_final[1]:.3g} past the left jaw's "
+            "plate in the final grasp (the jaws would collide)"
+        )
+    if x_final[0] > right_plate - gap:
+        return (
+            f"the pushing tip ends {x_final[0] - right_plate + gap:.3g} past the right jaw's "
+            "plate in the final grasp (the jaws would collide)"
+        )
+    return None
+
+
 def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
     """A returned design with its tip setback, plates and lean friction, and notes when
     its toppling-tip tolerance is below the tip margin or when its lean after the fall
@@ -513,6 +538,16 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
             "it as the part falls): no dedicated tip module clears the part",
             edges=(canon[d.pair[0]], canon[d.pair[1]]),
             heights=(d.z_a, d.z_a),
+        )
+    crossed = _jaws_cross(d.x_final, plates, ctx.options.plate_clearance)
+    if crossed is not None:
+        canon = {ctx.report.label(k): k for k in range(ctx.part.n)}
+        return Reason.of(
+            Phase.JAWS,
+            "jaws-cross",
+            crossed,
+            edges=(canon[d.pair[0]], canon[d.pair[1]]),
+            heights=(d.z_ap, d.z_a),
         )
     notes = list(d.notes)
     f, theta_d = ctx.instance.friction, ctx.theta_d

@@ -643,7 +643,18 @@ class PairSearch:
             return motion, x_left, float(motion.x_right[-1]), True
         x_max = float(part_right_extent(part, [theta_d], [z_a])[0, 0])
         clearance = ctx.options.clearance
-        x_right = x_max + clearance if math.isfinite(x_max) else float(motion.x_right[-1]) - scale
+        if math.isfinite(x_max):
+            x_right = x_max + clearance
+        elif motion.slide_off is not None:
+            # a landing: the tip is above the landed part, and the motion's last is the
+            # right jaw's leftmost in the tumble (at rest in the world while P slides the
+            # whole lowering: the conservative bound its modules are cut against); a part
+            # size further, as after a fall, put its tip past the left jaw's plate in 17 of
+            # 19 generated triangles' designs (the jaws would collide): it closes by the
+            # clearance alone (engine._jaws_cross checks the plates after)
+            x_right = float(motion.x_right[-1]) - clearance
+        else:
+            x_right = float(motion.x_right[-1]) - scale
         if x_right > motion.x_right[-1] + 1e-12:
             return Reason.of(
                 Phase.JAWS,
