@@ -174,13 +174,21 @@ def house():
     return load_instance(ROOT / "instances" / "pentagon-house.json")
 
 
-def test_the_drive_goes_on_past_theta_f_so_a_tip_off_its_height_still_tips_the_part(house):
+def test_the_drive_goes_on_past_theta_f_so_a_tip_off_its_height_still_tips_the_part(
+    house, monkeypatch
+):
     """The pentagon house's design falls from θ_f = 42.4°, only 0.2° past θ_t = 42.2°: with
     the jaws stopped at θ_f's separation, its toppling tip made 0.07 higher (its stated
     tolerance) leaves the part resting on {P, A′} short of θ_t, and the final closing
     pushes it on with a turn back. The default drive goes on 1° past θ_f (Drive's
-    overtravel), and the same error passes."""
+    overtravel), and the same error passes. (That design's right tip ends past the left
+    jaw's plate, so the engine drops it since 2026-12-22; the simulation's kinematic jaws
+    pass through each other, and the drive is what this test is about: the check is
+    switched off here.)"""
+    import jawopt.design.engine as engine
     from jawopt.design.schedule import DEFAULT_SCHEDULE
+
+    monkeypatch.setattr(engine, "_jaws_cross", lambda *args: None)
     from jawopt.simulate import perturbations
 
     def run(schedule):

@@ -28,10 +28,20 @@ SMALL = sorted(
 )
 FEASIBLE = [
     "hexagon-regular",
-    "pentagon-house",
     "pentagon-regular",
     "rectangle-1x2",
-]  # designs found (jawopt bench; recorded in each instance's expected block)
+]  # designs found (jawopt bench; recorded in each instance's expected block). The
+# pentagon house had one until 2026-12-22: its right jaw's tip crossed the left jaw's plate
+
+
+@pytest.fixture
+def crossing_allowed(monkeypatch):
+    """The engine without its check that the jaws do not cross (engine._jaws_cross), for
+    tests of something else on the pentagon house, whose only design's right tip passes
+    16.6 through the left jaw's plate (test_a_design_whose_jaws_would_cross_is_dropped)."""
+    import jawopt.design.engine as engine
+
+    monkeypatch.setattr(engine, "_jaws_cross", lambda *args: None)
 
 
 def _inst(name):
@@ -188,7 +198,29 @@ def test_best_profiles_respect_required_gap_and_count():
     assert [p.length for p in gapped] == [19, 10]  # 10 -> 10 is closer than the gap
 
 
-def test_tips_keep_off_the_vertices_by_default_and_say_so():
+def test_a_design_whose_jaws_would_cross_is_dropped(monkeypatch):
+    """A finger hangs from the gripper above, so its plate stands at every height of the
+    other jaw's modules: the right jaw's tip must end right of the left jaw's plate. The
+    pentagon house's one design (its toppling tip above the part at θ_d, the right jaw
+    closed a part size past the motion's last) ends 16.6 past it — the simulation's
+    kinematic jaws pass through each other — so the engine drops it and says why."""
+    import jawopt.design.engine as engine
+
+    result = design_jaws(_inst("pentagon-house"), top=1)
+    assert not result.found
+    assert "the jaws would collide" in result.diagnosis()
+    check = engine._jaws_cross
+    monkeypatch.setattr(engine, "_jaws_cross", lambda *args: None)
+    (d,) = design_jaws(_inst("pentagon-house"), top=1).designs
+    left_plate = d.x_final[0] + d.plates[0]
+    assert d.x_final[1] == pytest.approx(left_plate - 16.6, abs=0.05)
+    # and the rule itself, both ways, with the plate gap
+    assert check((0.0, 10.0), (-2.0, 5.0), 0.5) is None
+    assert "past the left jaw's plate" in check((0.0, -2.2), (-2.0, 5.0), 0.5)
+    assert "past the right jaw's plate" in check((4.8, 3.5), (-5.0, 1.0), 0.5)
+
+
+def test_tips_keep_off_the_vertices_by_default_and_say_so(crossing_allowed):
     """A tip on a vertex is fragile (the simulation's pushes on the pivot vertex fail):
     by default the tips and faces keep min_clearance (1 % of the part's size) off every
     vertex when the instance's ε is smaller, and each design says so. With min_clearance
@@ -208,7 +240,7 @@ def test_tips_keep_off_the_vertices_by_default_and_say_so():
     assert not any("min_clearance" in n or "pivot vertex" in n for n in off.designs[0].notes)
 
 
-def test_a_tip_tolerance_below_the_margin_is_marked_marginal():
+def test_a_tip_tolerance_below_the_margin_is_marked_marginal(crossing_allowed):
     """Where a design's toppling tip sits closer than the tip margin to the end of its
     feasible span, the design says so instead of passing silently."""
     from jawopt.design import DesignOptions

@@ -132,7 +132,7 @@ def test_optimiser_matches_brute_force_over_segment_subsets(base):
     assert [p.length for p in dp] == pytest.approx(enum[: len(dp)])
 
 
-@pytest.mark.parametrize("name", ["hexagon-regular", "rectangle-1x2", "pentagon-house"])
+@pytest.mark.parametrize("name", ["hexagon-regular", "rectangle-1x2", "pentagon-regular"])
 def test_optimiser_matches_brute_force_over_tip_heights(name):
     """Brute force over the tips: every feasible pushing-tip sample of every pair, the
     toppling tip on a 17-point grid over each span (within the tip margin), each set up

@@ -428,20 +428,21 @@ def test_a_pair_whose_candidates_all_fail_to_finish_says_why(monkeypatch):
 
 
 @pytest.mark.slow
-def test_the_scalene_triangle_lands_on_its_next_face_at_every_corner():
+def test_the_scalene_triangles_landing_would_cross_the_jaws():
     """The second bundled acute triangle (angles 79°, 59°, 42°) onto its next face with the
-    table as a fixture: a design that passes the simulation at every friction corner (and,
-    checked by hand with ``jawopt simulate --perturb``, under all 10 making errors)."""
-    pytest.importorskip("pymunk")
-    from jawopt.simulate import simulate_corners
-
+    table as a fixture had a design that passed the simulation at every friction corner
+    and under all 10 making errors — with its right jaw's tip ending past the left jaw's
+    plate, which the simulation's kinematic jaws do not see. Its right jaw ends where the
+    motion leaves it (the clearance past), and the motion models the tumble as P sliding
+    the whole lowering with the right jaw at rest in the world (the conservative bound its
+    modules are cut against), which already takes it past the left plate: no design, and
+    the reason says so (docs/model.md §3.5)."""
     inst = _onto_next_face("triangle-scalene")
     result = design_jaws(
         inst, options=DesignOptions(table_fixture=True, feasibility=LANDING), top=1
     )
-    assert result.found and result.designs[0].lands
-    runs = simulate_corners(result, inst, 0)
-    assert len(runs) == 4 and all(r.passed for r in runs), [r.reason for r in runs]
+    assert not result.found
+    assert "the jaws would collide" in result.diagnosis()
 
 
 def test_the_landed_jaws_do_not_cross_each_other(isosceles, triangle):
