@@ -182,13 +182,15 @@ def test_the_drive_goes_on_past_theta_f_so_a_tip_off_its_height_still_tips_the_p
     tolerance) leaves the part resting on {P, A′} short of θ_t, and the final closing
     pushes it on with a turn back. The default drive goes on 1° past θ_f (Drive's
     overtravel), and the same error passes. (That design's right tip ends past the left
-    jaw's plate, so the engine drops it since 2026-12-22; the simulation's kinematic jaws
-    pass through each other, and the drive is what this test is about: the check is
-    switched off here.)"""
+    jaw's plate, so the engine has not made it since 2026-12-22; the simulation's kinematic
+    jaws pass through each other, and the drive is what this test is about: the engine as
+    it was is used here.)"""
     import jawopt.design.engine as engine
     from jawopt.design.schedule import DEFAULT_SCHEDULE
+    from jawopt.design.search import PairSearch
 
     monkeypatch.setattr(engine, "_jaws_cross", lambda *args: None)
+    monkeypatch.setattr(PairSearch, "_left_plate_bound", lambda self, m, x: -math.inf)
     from jawopt.simulate import perturbations
 
     def run(schedule):

@@ -36,12 +36,16 @@ FEASIBLE = [
 
 @pytest.fixture
 def crossing_allowed(monkeypatch):
-    """The engine without its check that the jaws do not cross (engine._jaws_cross), for
-    tests of something else on the pentagon house, whose only design's right tip passes
-    16.6 through the left jaw's plate (test_a_design_whose_jaws_would_cross_is_dropped)."""
+    """The engine as it was before 2026-12-22 — the right jaw closing a part size past the
+    motion's last when its tip misses the part at θ_d, and no check that the jaws do not
+    cross — for tests of something else on the pentagon house, whose design then passes
+    its right tip 16.6 through the left jaw's plate
+    (test_a_design_whose_jaws_would_cross_is_dropped)."""
     import jawopt.design.engine as engine
+    from jawopt.design.search import PairSearch
 
     monkeypatch.setattr(engine, "_jaws_cross", lambda *args: None)
+    monkeypatch.setattr(PairSearch, "_left_plate_bound", lambda self, m, x: -math.inf)
 
 
 def _inst(name):
@@ -201,20 +205,28 @@ def test_best_profiles_respect_required_gap_and_count():
 def test_a_design_whose_jaws_would_cross_is_dropped(monkeypatch):
     """A finger hangs from the gripper above, so its plate stands at every height of the
     other jaw's modules: the right jaw's tip must end right of the left jaw's plate. The
-    pentagon house's one design (its toppling tip above the part at θ_d, the right jaw
-    closed a part size past the motion's last) ends 16.6 past it — the simulation's
-    kinematic jaws pass through each other — so the engine drops it and says why."""
+    pentagon house's toppling tip is above the part at θ_d; closing the right jaw a part
+    size past the motion's last (the rule until 2026-12-22) ended its tip 16.6 past the
+    left plate — a design the simulation passed, its kinematic jaws going through each
+    other. The engine drops such a design (engine._jaws_cross) and closes the right jaw
+    no further than keeps its tip right of where the left plate can be (PairSearch.
+    _left_plate_bound); the house then has no design: its right modules, cut for that
+    final position, no longer close the grasp."""
     import jawopt.design.engine as engine
+    from jawopt.design.search import PairSearch
 
-    result = design_jaws(_inst("pentagon-house"), top=1)
-    assert not result.found
-    assert "the jaws would collide" in result.diagnosis()
+    house = _inst("pentagon-house")
+    result = design_jaws(house, top=1)
+    assert not result.found and "form closure" in result.diagnosis()
     check = engine._jaws_cross
+    monkeypatch.setattr(PairSearch, "_left_plate_bound", lambda self, m, x: -math.inf)
+    result = design_jaws(house, top=1)  # the old final position, the check on: dropped
+    assert not result.found and "the jaws would collide" in result.diagnosis()
     monkeypatch.setattr(engine, "_jaws_cross", lambda *args: None)
-    (d,) = design_jaws(_inst("pentagon-house"), top=1).designs
+    (d,) = design_jaws(house, top=1).designs  # and with neither: the crossing design
     left_plate = d.x_final[0] + d.plates[0]
     assert d.x_final[1] == pytest.approx(left_plate - 16.6, abs=0.05)
-    # and the rule itself, both ways, with the plate gap
+    # the rule itself, both ways, with the plate gap
     assert check((0.0, 10.0), (-2.0, 5.0), 0.5) is None
     assert "past the left jaw's plate" in check((0.0, -2.2), (-2.0, 5.0), 0.5)
     assert "past the right jaw's plate" in check((4.8, 3.5), (-5.0, 1.0), 0.5)

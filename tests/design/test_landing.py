@@ -303,8 +303,10 @@ def test_the_isosceles_landing_passes_the_simulation_at_every_corner(isosceles):
     for r in runs:
         assert r.passed, r.reason
         assert r.final_angle_deg == pytest.approx(math.degrees(result.report.theta_d), abs=0.5)
-    # at the table's low end it tumbles onto its face and rebounds 3–5° (allowed there)
-    assert max(r.rebound_deg for r in runs) > 2.0
+    # a landing reports how far the part rebounded in the tumble (the design before the
+    # jaws-cross check, 2026-12-22, rebounded 3–5° at the table's low end: allowed there;
+    # this one, with its right jaw closing less, well under 2°)
+    assert all(0.0 <= r.rebound_deg < 2.0 for r in runs)
 
 
 @pytest.mark.slow
@@ -428,21 +430,24 @@ def test_a_pair_whose_candidates_all_fail_to_finish_says_why(monkeypatch):
 
 
 @pytest.mark.slow
-def test_the_scalene_triangles_landing_would_cross_the_jaws():
+def test_the_scalene_triangle_lands_on_its_next_face_at_every_corner():
     """The second bundled acute triangle (angles 79°, 59°, 42°) onto its next face with the
-    table as a fixture had a design that passed the simulation at every friction corner
-    and under all 10 making errors — with its right jaw's tip ending past the left jaw's
-    plate, which the simulation's kinematic jaws do not see. Its right jaw ends where the
-    motion leaves it (the clearance past), and the motion models the tumble as P sliding
-    the whole lowering with the right jaw at rest in the world (the conservative bound its
-    modules are cut against), which already takes it past the left plate: no design, and
-    the reason says so (docs/model.md §3.5)."""
+    table as a fixture: a design that passes the simulation at every friction corner (and,
+    checked by hand with ``jawopt simulate --perturb``, under all 10 making errors), its
+    right jaw's tip right of the left jaw's plate (its design before 2026-12-22 passed
+    here too, with the tip past that plate)."""
+    pytest.importorskip("pymunk")
+    from jawopt.simulate import simulate_corners
+
     inst = _onto_next_face("triangle-scalene")
     result = design_jaws(
         inst, options=DesignOptions(table_fixture=True, feasibility=LANDING), top=1
     )
-    assert not result.found
-    assert "the jaws would collide" in result.diagnosis()
+    assert result.found and result.designs[0].lands
+    d = result.designs[0]
+    assert d.x_final[1] > d.x_final[0] + d.plates[0]
+    runs = simulate_corners(result, inst, 0)
+    assert len(runs) == 4 and all(r.passed for r in runs), [r.reason for r in runs]
 
 
 def test_the_landed_jaws_do_not_cross_each_other(isosceles, triangle):

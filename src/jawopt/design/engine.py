@@ -646,9 +646,10 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
         shift = min(shift, land)
         d = dataclasses.replace(d, tip_shift_tolerance=shift)
     margin = ctx.options.tip_margin
-    if d.tolerance < margin * (1 - 1e-9):
+    tolerance = min(d.tolerance, shift)  # the design's, as returned (Design.tolerance)
+    if tolerance < margin * (1 - 1e-9):
         notes.append(
-            f"marginal: the toppling tip's tolerance ({d.tolerance:.3g}) is below the tip "
+            f"marginal: the toppling tip's tolerance ({tolerance:.3g}) is below the tip "
             f"margin ({margin:.3g}); no feasible span of this pair is twice as wide"
         )
     return dataclasses.replace(

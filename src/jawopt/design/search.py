@@ -37,7 +37,7 @@ from jawopt.design.segments import (
     TipModule,
     vertex_tracks,
 )
-from jawopt.design.slices import part_right_extent, part_slices
+from jawopt.design.slices import part_right_extent, part_slices, rotated_vertices
 from jawopt.geometry.transforms import rotate_many
 from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport
@@ -645,16 +645,26 @@ class PairSearch:
         clearance = ctx.options.clearance
         if math.isfinite(x_max):
             x_right = x_max + clearance
-        elif motion.slide_off is not None:
-            # a landing: the tip is above the landed part, and the motion's last is the
-            # right jaw's leftmost in the tumble (at rest in the world while P slides the
-            # whole lowering: the conservative bound its modules are cut against); a part
-            # size further, as after a fall, put its tip past the left jaw's plate in 17 of
-            # 19 generated triangles' designs (the jaws would collide): it closes by the
-            # clearance alone (engine._jaws_cross checks the plates after)
-            x_right = float(motion.x_right[-1]) - clearance
         else:
-            x_right = float(motion.x_right[-1]) - scale
+            # the tip above (or below) the part at θ_d: the right jaw closes a part size
+            # past where the motion left it, but its tip, its leftmost point, stays the
+            # plate clearance right of where the left jaw's plate can be at the most
+            # (the jaws must not cross: engine._jaws_cross; a part size alone crossed them
+            # in 10 of 190 generated designs, 111 of 155 triangles of the existence map
+            # and 17 of 19 landings)
+            last = float(motion.x_right[-1])
+            floor = self._left_plate_bound(motion, x_left) + ctx.options.plate_clearance
+            if floor > last + 1e-12 * scale:
+                return Reason.of(
+                    Phase.JAWS,
+                    "jaws-cross",
+                    "the toppling tip, above the part at θ_d, is past the left jaw's plate "
+                    "where the motion leaves it (the jaws would collide)",
+                    edges=(self.pair.j,),
+                    theta=theta_d,
+                    heights=(z_a, z_a),
+                )
+            x_right = max(last - scale, floor)
         if x_right > motion.x_right[-1] + 1e-12:
             return Reason.of(
                 Phase.JAWS,
@@ -666,6 +676,21 @@ class PairSearch:
                 heights=(z_a, z_a),
             )
         return motion, x_left, x_right, False
+
+    def _left_plate_bound(self, motion: JawMotion, x_left: float) -> float:
+        """The rightmost the left jaw's plate can be in the final grasp, whatever its
+        modules (:func:`jawopt.design.grasp.plates`: the plate clearance left of the part
+        over the motion and in the grasp, and behind the pushing tip; its modules' faces
+        can only move it further left)."""
+        ctx = self.ctx
+        part, theta_d = ctx.part, ctx.theta_d
+        verts = rotated_vertices(part, motion.thetas)
+        final = rotated_vertices(part, [theta_d])[0]
+        room = min(
+            float(np.min(verts[..., 0].min(axis=1) - motion.x_left)),
+            float(final[:, 0].min() - x_left),
+        )
+        return x_left + min(room - ctx.options.plate_clearance, 0.0)
 
     def tip_bound(
         self, sample: HeightSample, z_a: float
