@@ -228,8 +228,26 @@ def test_a_design_whose_jaws_would_cross_is_dropped(monkeypatch):
     assert d.x_final[1] == pytest.approx(left_plate - 16.6, abs=0.05)
     # the rule itself, both ways, with the plate gap
     assert check((0.0, 10.0), (-2.0, 5.0), 0.5) is None
-    assert "past the left jaw's plate" in check((0.0, -2.2), (-2.0, 5.0), 0.5)
-    assert "past the right jaw's plate" in check((4.8, 3.5), (-5.0, 1.0), 0.5)
+    assert check((0.0, -1.5), (-2.0, 5.0), 0.5) is None  # exactly the clearance
+    words, side = check((0.0, -2.2), (-2.0, 5.0), 0.5)
+    assert side == "right" and "0.2 past the left jaw's plate" in words
+    words, side = check((0.0, -1.8), (-2.0, 5.0), 0.5)
+    assert side == "right" and "0.2 short of the left jaw's plate" in words
+    words, side = check((4.8, 3.5), (-5.0, 1.0), 0.5)
+    assert side == "left" and "0.3 past the right jaw's plate" in words
+
+
+def test_a_tip_choice_whose_right_jaw_is_past_the_left_plate_already_fails(monkeypatch):
+    """Where the toppling tip misses the part at θ_d, the right jaw may close only while
+    its tip stays the plate clearance right of where the left plate can be; a motion that
+    leaves it past that fails the tip choice at once ("jaws-cross", PairSearch.tip_frame)
+    — here forced by a bound no position meets."""
+    from jawopt.design.search import PairSearch
+
+    monkeypatch.setattr(PairSearch, "_left_plate_bound", lambda self, m, x: math.inf)
+    result = design_jaws(_inst("pentagon-house"), top=1)
+    assert not result.found
+    assert "ends where the motion leaves it within the plate clearance" in result.diagnosis()
 
 
 def test_tips_keep_off_the_vertices_by_default_and_say_so(crossing_allowed):

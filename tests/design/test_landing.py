@@ -449,8 +449,6 @@ def test_the_scalene_triangle_lands_on_its_next_face_at_every_corner():
         inst, options=DesignOptions(table_fixture=True, feasibility=LANDING), top=1
     )
     assert result.found and result.designs[0].lands
-    d = result.designs[0]
-    assert d.x_final[1] > d.x_final[0] + d.plates[0]
     runs = simulate_corners(result, inst, 0)
     assert len(runs) == 4 and all(r.passed for r in runs), [r.reason for r in runs]
 
@@ -462,7 +460,11 @@ def test_the_landed_jaws_do_not_cross_each_other(isosceles, triangle):
     size past the motion's last, and its tip ended 34 mm past the left plate here (22-70
     mm in 17 of 19 generated triangles' designs); the simulation's kinematic jaws pass
     through each other, so only this check sees it."""
-    for _, result in (isosceles, triangle):
+    scalene = _onto_next_face("triangle-scalene")
+    opts = DesignOptions(table_fixture=True, feasibility=LANDING)
+    for result in (isosceles[1], triangle[1], design_jaws(scalene, options=opts, top=1)):
+        assert result.designs
+        gap = 0.02 * result.report.part.scale  # the plate clearance
         for d in result.designs:
             left_plate = d.x_final[0] + d.plates[0]
-            assert d.x_final[1] > left_plate  # A, the right jaw's leftmost point
+            assert d.x_final[1] >= left_plate + gap * (1 - 1e-9)  # A, the right jaw's tip

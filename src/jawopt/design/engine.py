@@ -498,25 +498,32 @@ def _landing_capped(candidates: list[Candidate], ctx: SearchContext) -> list[Can
 
 def _jaws_cross(
     x_final: tuple[float, float], plates: tuple[float, float], gap: float
-) -> str | None:
-    """Why the jaws would collide in the final grasp, or None: a finger hangs from the
-    gripper above, so its plate stands at every height of the other jaw's modules, and the
-    right jaw's tip A (its leftmost point: its flush modules lie on the part's right side)
-    must stay ``gap`` right of the left jaw's plate, A′ as far left of the right one.
+) -> tuple[str, str] | None:
+    """Why the jaws would collide in the final grasp, and which tip ("right" or "left"), or
+    None: a finger hangs from the gripper above, so its plate stands at every height of
+    the other jaw's modules, and the right jaw's tip A must stay ``gap`` right of the left
+    jaw's plate, A′ as far left of the right one. The rest of each jaw is A or behind it,
+    or a face on the part (which the plates keep ``gap`` clear of), so the tips decide.
 
     Not checked: one jaw's modules against the other's (the flush ones lie on opposite
     sides of the part; a tip module above or below the part could meet the other jaw's
-    modules only at their heights)."""
+    modules only at their heights), nor during the motion."""
     left_plate, right_plate = x_final[0] + plates[0], x_final[1] + plates[1]
     if x_final[1] < left_plate + gap:
+        past = left_plate - x_final[1]
+        where = f"{past:.3g} past" if past > 0 else f"{-past:.3g} short of"
         return (
-            f"the toppling tip ends {left_plate + gap - x_final[1]:.3g} past the left jaw's "
-            "plate in the final grasp (the jaws would collide)"
+            f"the toppling tip ends {where} the left jaw's plate in the final grasp, closer "
+            f"than the plate clearance {gap:.3g} (the jaws would collide)",
+            "right",
         )
     if x_final[0] > right_plate - gap:
+        past = x_final[0] - right_plate
+        where = f"{past:.3g} past" if past > 0 else f"{-past:.3g} short of"
         return (
-            f"the pushing tip ends {x_final[0] - right_plate + gap:.3g} past the right jaw's "
-            "plate in the final grasp (the jaws would collide)"
+            f"the pushing tip ends {where} the right jaw's plate in the final grasp, closer "
+            f"than the plate clearance {gap:.3g} (the jaws would collide)",
+            "left",
         )
     return None
 
@@ -542,12 +549,13 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
     crossed = _jaws_cross(d.x_final, plates, ctx.options.plate_clearance)
     if crossed is not None:
         canon = {ctx.report.label(k): k for k in range(ctx.part.n)}
+        z = d.z_a if crossed[1] == "right" else d.z_ap
         return Reason.of(
             Phase.JAWS,
             "jaws-cross",
-            crossed,
+            crossed[0],
             edges=(canon[d.pair[0]], canon[d.pair[1]]),
-            heights=(d.z_ap, d.z_a),
+            heights=(z, z),
         )
     notes = list(d.notes)
     f, theta_d = ctx.instance.friction, ctx.theta_d
@@ -650,7 +658,12 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
     if tolerance < margin * (1 - 1e-9):
         notes.append(
             f"marginal: the toppling tip's tolerance ({tolerance:.3g}) is below the tip "
-            f"margin ({margin:.3g}); no feasible span of this pair is twice as wide"
+            f"margin ({margin:.3g}); "
+            + (
+                "no feasible span of this pair is twice as wide"
+                if d.tolerance <= shift
+                else "its dedicated tip module limits it (above)"
+            )
         )
     return dataclasses.replace(
         d,

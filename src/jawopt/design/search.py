@@ -658,13 +658,14 @@ class PairSearch:
                 return Reason.of(
                     Phase.JAWS,
                     "jaws-cross",
-                    "the toppling tip, above the part at θ_d, is past the left jaw's plate "
-                    "where the motion leaves it (the jaws would collide)",
+                    "the toppling tip, which misses the part at θ_d, ends where the motion "
+                    "leaves it within the plate clearance of where the left jaw's plate "
+                    "must be in the final grasp, or past it (the jaws would collide)",
                     edges=(self.pair.j,),
                     theta=theta_d,
                     heights=(z_a, z_a),
                 )
-            x_right = max(last - scale, floor)
+            x_right = min(max(last - scale, floor), last)
         if x_right > motion.x_right[-1] + 1e-12:
             return Reason.of(
                 Phase.JAWS,
