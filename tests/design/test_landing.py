@@ -468,3 +468,16 @@ def test_the_landed_jaws_do_not_cross_each_other(isosceles, triangle):
         for d in result.designs:
             left_plate = d.x_final[0] + d.plates[0]
             assert d.x_final[1] >= left_plate + gap * (1 - 1e-9)  # A, the right jaw's tip
+
+
+def test_asking_for_one_design_finds_one_where_asking_for_five_does():
+    """A design dropped while it is finished (here a dedicated tip module that a vertex
+    passes through) leaves its tip choice's other candidates unasked for when only one is
+    kept per choice: the generated triangle k43 onto its next face had no design with
+    top=1 and two with top=5. With fewer designs than asked for the engine searches again,
+    keeping more candidates (engine.RETRY)."""
+    inst = _triangle((24.2335, 54.089838))
+    opts = DesignOptions(table_fixture=True, feasibility=LANDING)
+    one, five = (design_jaws(inst, options=opts, top=k) for k in (1, 5))
+    assert one.found and five.found
+    assert one.designs[0].objective == pytest.approx(five.designs[0].objective, rel=1e-12)

@@ -223,44 +223,22 @@ class DesignResult:
         )
 
 
-def design_jaws(
+RETRY = 4  # more candidates per tip choice for the second search (see design_jaws)
+
+
+def _search(
     instance: Instance,
-    *,
-    top: int = 5,
-    closure: str = "lp",
-    options: DesignOptions = _DEFAULTS,
-    memo: AnalysisMemo | None = None,
-    schedule: ClosingSchedule = DEFAULT_SCHEDULE,
-) -> DesignResult:
-    """Design jaws for an instance: the ``top`` best designs, or a diagnosis.
-
-    Parameters
-    ----------
-    instance : Instance, the problem (see :func:`jawopt.load_instance`)
-    top : int, how many designs to return, best first
-    closure : str, the form-closure backend, a key of :data:`jawopt.closure.METHODS`
-    options : DesignOptions, manufacturing limits and search sizes
-    memo : AnalysisMemo or None, answers of the toppling analysis to reuse and extend: a
-        caller that designs the same part again (other options, θ_d, closure) keeps one
-        across calls; by default each call starts afresh
-    schedule : ClosingSchedule, how the gripper closes (:mod:`jawopt.design.schedule`):
-        the jaws' motion that the modules must clear follows it, and so do the design's
-        scene and simulation
-
-    Examples
-    --------
-    >>> import jawopt
-    >>> inst = jawopt.load_instance("instances/square.json")  # doctest: +SKIP
-    >>> jawopt.design_jaws(inst, top=1).designs[0].pair  # doctest: +SKIP
-    (3, 1)
-    """
-    _check_arguments(instance, top, closure, options)
-    resolved = options.resolve(instance.part.scale)
-    given = instance
-    if resolved.min_clearance > instance.epsilon:  # tips and faces off every vertex
-        instance = instance.replace(epsilon=resolved.min_clearance)
-    report = analyse_toppling(instance, options.feasibility, memo=memo)
-    ctx = SearchContext.create(instance, report, resolved, top, closure, schedule)
+    report: Any,
+    resolved: Any,
+    want: int,
+    top: int,
+    closure: str,
+    schedule: ClosingSchedule,
+) -> tuple[list[Design], dict[tuple[int, int], Reason], dict[tuple[int, int], Reason]]:
+    """The search of :func:`design_jaws` keeping ``want`` candidates per tip choice: the
+    ``top`` best finished designs, the reasons of the pairs without one, and the pairs with
+    a candidate dropped while finished."""
+    ctx = SearchContext.create(instance, report, resolved, want, closure, schedule)
     reasons: dict[tuple[int, int], Reason] = {}
     # first every feasible pair at its spans' centres, then the full toppling-tip
     # grid for the pairs with the best designs so far (the search budget: see DesignOptions)
@@ -304,6 +282,54 @@ def design_jaws(
     for key, why in lost.items():
         if left[key] == 0 and not any(d.pair == key for d in designs) and key not in reasons:
             reasons[key] = why
+    return designs, reasons, lost
+
+
+def design_jaws(
+    instance: Instance,
+    *,
+    top: int = 5,
+    closure: str = "lp",
+    options: DesignOptions = _DEFAULTS,
+    memo: AnalysisMemo | None = None,
+    schedule: ClosingSchedule = DEFAULT_SCHEDULE,
+) -> DesignResult:
+    """Design jaws for an instance: the ``top`` best designs, or a diagnosis.
+
+    Parameters
+    ----------
+    instance : Instance, the problem (see :func:`jawopt.load_instance`)
+    top : int, how many designs to return, best first
+    closure : str, the form-closure backend, a key of :data:`jawopt.closure.METHODS`
+    options : DesignOptions, manufacturing limits and search sizes
+    memo : AnalysisMemo or None, answers of the toppling analysis to reuse and extend: a
+        caller that designs the same part again (other options, θ_d, closure) keeps one
+        across calls; by default each call starts afresh
+    schedule : ClosingSchedule, how the gripper closes (:mod:`jawopt.design.schedule`):
+        the jaws' motion that the modules must clear follows it, and so do the design's
+        scene and simulation
+
+    Examples
+    --------
+    >>> import jawopt
+    >>> inst = jawopt.load_instance("instances/square.json")  # doctest: +SKIP
+    >>> jawopt.design_jaws(inst, top=1).designs[0].pair  # doctest: +SKIP
+    (3, 1)
+    """
+    _check_arguments(instance, top, closure, options)
+    resolved = options.resolve(instance.part.scale)
+    given = instance
+    if resolved.min_clearance > instance.epsilon:  # tips and faces off every vertex
+        instance = instance.replace(epsilon=resolved.min_clearance)
+    report = analyse_toppling(instance, options.feasibility, memo=memo)
+    # a design dropped while it is finished (its tip module crossed, its jaws crossed)
+    # leaves the search's other candidates of its tip choice unasked for: with fewer
+    # designs than asked for, search once more keeping RETRY more per tip choice (with
+    # top=1 a generated triangle's landing found none, with top=5 two)
+    for want in (top, top + RETRY):
+        designs, reasons, lost = _search(instance, report, resolved, want, top, closure, schedule)
+        if len(designs) >= top or not lost:
+            break
     if instance is not given:
         note = (
             f"the tips and module faces keep {instance.epsilon:.3g} off every vertex of the "
