@@ -48,6 +48,7 @@ __all__ = [
     "Candidate",
     "GraspCache",
     "grasp_contacts",
+    "left_plate_room",
     "may_lean",
     "pair_profiles",
     "plates",
@@ -588,6 +589,25 @@ def left_tip_setback(
     return _least_setback(need, part, clearance)
 
 
+def left_plate_room(
+    part: Part,
+    motion: JawMotion,
+    x_left: float,
+    theta_d: float,
+    vertices: NDArray[np.float64] | None = None,
+) -> float:
+    """How far right of the left jaw's tip its plate may stand and touch the part, the
+    least over the motion and the final grasp (negative: left of it); ``vertices`` may
+    pass the part's vertices at the motion's angles. :func:`plates` keeps the plate a gap
+    further left, and so does the bound on it (``PairSearch._left_plate_bound``)."""
+    verts = rotated_vertices(part, motion.thetas) if vertices is None else vertices
+    final = rotated_vertices(part, [theta_d])[0]
+    return min(
+        float(np.min(verts[..., 0].min(axis=1) - motion.x_left)),
+        float(final[:, 0].min() - x_left),
+    )
+
+
 def plates(
     part: Part,
     motion: JawMotion,
@@ -608,10 +628,7 @@ def plates(
     """
     verts = rotated_vertices(part, motion.thetas) if vertices is None else vertices
     final = rotated_vertices(part, [theta_d])[0]
-    left_room = min(
-        float(np.min(verts[..., 0].min(axis=1) - motion.x_left)),
-        float(final[:, 0].min() - x_final[0]),
-    )
+    left_room = left_plate_room(part, motion, x_final[0], theta_d, verts)
     right_room = max(
         float(np.max(verts[..., 0].max(axis=1) - motion.x_right)),
         float(final[:, 0].max() - x_final[1]),

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jawopt.design.graph import Profile, best_profiles
-from jawopt.design.grasp import Candidate, GraspCache, pair_profiles
+from jawopt.design.grasp import Candidate, GraspCache, left_plate_room, pair_profiles
 from jawopt.design.motion import JawMotion, jaw_motion
 from jawopt.design.options import ResolvedOptions
 from jawopt.design.schedule import DEFAULT_SCHEDULE, ClosingSchedule
@@ -37,7 +37,7 @@ from jawopt.design.segments import (
     TipModule,
     vertex_tracks,
 )
-from jawopt.design.slices import part_right_extent, part_slices, rotated_vertices
+from jawopt.design.slices import part_right_extent, part_slices
 from jawopt.geometry.transforms import rotate_many
 from jawopt.instance import Instance
 from jawopt.mechanics.analysis import ToppleReport
@@ -684,13 +684,7 @@ class PairSearch:
         over the motion and in the grasp, and behind the pushing tip; its modules' faces
         can only move it further left)."""
         ctx = self.ctx
-        part, theta_d = ctx.part, ctx.theta_d
-        verts = rotated_vertices(part, motion.thetas)
-        final = rotated_vertices(part, [theta_d])[0]
-        room = min(
-            float(np.min(verts[..., 0].min(axis=1) - motion.x_left)),
-            float(final[:, 0].min() - x_left),
-        )
+        room = left_plate_room(ctx.part, motion, x_left, ctx.theta_d)
         return x_left + min(room - ctx.options.plate_clearance, 0.0)
 
     def tip_bound(
