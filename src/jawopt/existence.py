@@ -83,8 +83,8 @@ class ExistenceMap:
     reasons : (Z, X) object, why not (the engine's diagnosis at the middle rotation)
     friction_deg : float, the table and jaw friction (cone half-angles)
     fractions : tuple of float, the rotations tried
-    landing : bool, the target is the next face instead (θ_d = θ_max, the
-        experimental landing mode with the table as a fixture: docs/model.md §3.5); ``fractions`` is
+    landing : bool, the target is the next face instead (θ_d = θ_max, the experimental
+        landing mode with the table as a fixture: docs/model.md §3.5); ``fractions`` is
         then (1.0,)
     """
 

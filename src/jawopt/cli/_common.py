@@ -198,8 +198,9 @@ def _add_design_options(p: argparse.ArgumentParser) -> None:
         default=None,
         help="experimental: for a target on the next face (target_edge), let the pushing tip "
         "slide off the landing edge while the jaws open to lower the part onto its face "
-        "(docs/model.md §3.5; off by default: most of its designs' right tips end past the "
-        "left jaw's plate, a collision not yet checked)",
+        "(docs/model.md §3.5; off by default: the tumble is not yet modelled well enough, "
+        "and a few of its designs fail the simulation — check them with jawopt simulate "
+        "--perturb)",
     )
     p.add_argument(
         "--table-fixture",

@@ -36,7 +36,7 @@ import numpy as np
 from jawopt.closure import METHODS, ClosureResult
 from jawopt.design.grasp import Candidate, may_lean
 from jawopt.design.motion import JawMotion, stop_angle
-from jawopt.design.options import DesignOptions, _whole
+from jawopt.design.options import DesignOptions, ResolvedOptions, _whole
 from jawopt.design.schedule import DEFAULT_SCHEDULE, ClosingSchedule
 from jawopt.design.search import PairSearch, SearchContext
 from jawopt.design.segments import Module
@@ -228,8 +228,8 @@ RETRY = 4  # more candidates per tip choice for the second search (see design_ja
 
 def _search(
     instance: Instance,
-    report: Any,
-    resolved: Any,
+    report: ToppleReport,
+    resolved: ResolvedOptions,
     want: int,
     top: int,
     closure: str,
@@ -562,27 +562,21 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
     height right of A, :func:`~jawopt.design.grasp.tip_setback`)."""
     d = c.design
     tip_setback, plates, left_setback = c.finish()
+    canonical = {ctx.report.label(k): k for k in range(ctx.part.n)}
+    edges = (canonical[d.pair[0]], canonical[d.pair[1]])
     if not math.isfinite(tip_setback):
-        canon = {ctx.report.label(k): k for k in range(ctx.part.n)}
         return Reason.of(
             Phase.JAWS,
             "tip-module-crossed",
             "the part passes the toppling tip's height beside it (a vertex rising through "
             "it as the part falls): no dedicated tip module clears the part",
-            edges=(canon[d.pair[0]], canon[d.pair[1]]),
+            edges=edges,
             heights=(d.z_a, d.z_a),
         )
     crossed = _jaws_cross(d.x_final, plates, ctx.options.plate_clearance)
     if crossed is not None:
-        canon = {ctx.report.label(k): k for k in range(ctx.part.n)}
         z = d.z_a if crossed[1] == "right" else d.z_ap
-        return Reason.of(
-            Phase.JAWS,
-            "jaws-cross",
-            crossed[0],
-            edges=(canon[d.pair[0]], canon[d.pair[1]]),
-            heights=(z, z),
-        )
+        return Reason.of(Phase.JAWS, "jaws-cross", crossed[0], edges=edges, heights=(z, z))
     notes = list(d.notes)
     f, theta_d = ctx.instance.friction, ctx.theta_d
     lean, certified = 0.0, c.certified
@@ -643,10 +637,9 @@ def _finished(c: Candidate, ctx: SearchContext) -> Design | Reason:
             "table alone, is checked there (above it the right jaw still touches the part "
             "at θ_d)"
         )
-    canonical = {ctx.report.label(k): k for k in range(ctx.part.n)}
     mus = mu_t_values(f.mu_t_min, f.mu_t_max, ctx.options.feasibility.mu_t_step)
     push_share = min(
-        rear_share(TipPair(ctx.part, canonical[d.pair[0]], canonical[d.pair[1]], ms, m), d.z_ap)
+        rear_share(TipPair(ctx.part, *edges, ms, m), d.z_ap)
         for ms in sorted({f.mu_s_min, f.mu_s_max})
         for m in mus
     )

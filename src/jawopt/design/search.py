@@ -31,6 +31,7 @@ from jawopt.design.motion import JawMotion, jaw_motion
 from jawopt.design.options import ResolvedOptions
 from jawopt.design.schedule import DEFAULT_SCHEDULE, ClosingSchedule
 from jawopt.design.segments import (
+    REFINE,
     CandidateSegment,
     JawCandidates,
     Module,
@@ -684,7 +685,9 @@ class PairSearch:
         over the motion and in the grasp, and behind the pushing tip; its modules' faces
         can only move it further left)."""
         ctx = self.ctx
-        room = left_plate_room(ctx.part, motion, x_left, ctx.theta_d)
+        tracks = ctx.jaws.vertices(motion)  # the left jaw's, when set up: plates() gets them
+        known = None if tracks is None else tracks[::REFINE]
+        room = left_plate_room(ctx.part, motion, x_left, ctx.theta_d, known)
         return x_left + min(room - ctx.options.plate_clearance, 0.0)
 
     def tip_bound(

@@ -45,9 +45,9 @@ class FeasibilityOptions:
         docs/model.md §3.2, "Hand-over")
     landing : bool, for a target on the next face (θ_d = θ_max): let the pushing tip ride the
         landing edge and slide off it, the jaws opening to lower the part onto its face
-        (docs/model.md §3.5). Experimental, off by default: in the final grasp of most of
-        its designs the right jaw's tip reaches left past the left jaw's plate (the jaws
-        would collide), which neither the engine nor the simulation checks yet
+        (docs/model.md §3.5). Experimental, off by default: the motion models the tumble
+        as P sliding the whole lowering with the right jaw at rest, which its modules would
+        stop, and 4 of 18 generated triangles' designs fail the simulation or its errors
     """
 
     theta_step: float = math.radians(2.0)
