@@ -37,3 +37,19 @@ def instance_paths() -> list[Path]:
 
 
 UNIT_SQUARE = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+
+
+@pytest.fixture
+def crossing_allowed(monkeypatch):
+    """The engine as it was before 2026-12-22 — the right jaw closing a part size past the
+    motion's last when its tip misses the part at θ_d, and no check that the jaws do not
+    cross — for tests of something else on the pentagon house, whose design then passes
+    its right tip 16.6 through the left jaw's plate
+    (tests/design/test_engine.py::test_a_design_whose_jaws_would_cross_is_dropped)."""
+    import math
+
+    import jawopt.design.engine as engine
+    from jawopt.design.search import PairSearch
+
+    monkeypatch.setattr(engine, "_jaws_cross", lambda *args: None)
+    monkeypatch.setattr(PairSearch, "_left_plate_bound", lambda self, m, x: -math.inf)

@@ -175,7 +175,7 @@ def house():
 
 
 def test_the_drive_goes_on_past_theta_f_so_a_tip_off_its_height_still_tips_the_part(
-    house, monkeypatch
+    house, crossing_allowed
 ):
     """The pentagon house's design falls from θ_f = 42.4°, only 0.2° past θ_t = 42.2°: with
     the jaws stopped at θ_f's separation, its toppling tip made 0.07 higher (its stated
@@ -185,12 +185,7 @@ def test_the_drive_goes_on_past_theta_f_so_a_tip_off_its_height_still_tips_the_p
     jaw's plate, so the engine has not made it since 2026-12-22; the simulation's kinematic
     jaws pass through each other, and the drive is what this test is about: the engine as
     it was is used here.)"""
-    import jawopt.design.engine as engine
     from jawopt.design.schedule import DEFAULT_SCHEDULE
-    from jawopt.design.search import PairSearch
-
-    monkeypatch.setattr(engine, "_jaws_cross", lambda *args: None)
-    monkeypatch.setattr(PairSearch, "_left_plate_bound", lambda self, m, x: -math.inf)
     from jawopt.simulate import perturbations
 
     def run(schedule):

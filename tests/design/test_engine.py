@@ -34,20 +34,6 @@ FEASIBLE = [
 # pentagon house had one until 2026-12-22: its right jaw's tip crossed the left jaw's plate
 
 
-@pytest.fixture
-def crossing_allowed(monkeypatch):
-    """The engine as it was before 2026-12-22 — the right jaw closing a part size past the
-    motion's last when its tip misses the part at θ_d, and no check that the jaws do not
-    cross — for tests of something else on the pentagon house, whose design then passes
-    its right tip 16.6 through the left jaw's plate
-    (test_a_design_whose_jaws_would_cross_is_dropped)."""
-    import jawopt.design.engine as engine
-    from jawopt.design.search import PairSearch
-
-    monkeypatch.setattr(engine, "_jaws_cross", lambda *args: None)
-    monkeypatch.setattr(PairSearch, "_left_plate_bound", lambda self, m, x: -math.inf)
-
-
 def _inst(name):
     return load_instance(ROOT / "instances" / f"{name}.json")
 
