@@ -16,7 +16,8 @@ from .conftest import INSTANCES, ROOT
 tomllib = pytest.importorskip("tomllib")  # Python 3.11+
 
 SQUARE = str(next(p for p in INSTANCES if p.stem == "square"))
-CORE = {"numpy", "scipy", "shapely", "networkx", "cvxpy", "clarabel", "pydantic"}
+# numba: the mechanics' compiled kernels (jawopt.mechanics.kernels), part of the engine
+CORE = {"numpy", "scipy", "shapely", "networkx", "cvxpy", "clarabel", "pydantic", "numba"}
 
 
 def _project() -> dict:

@@ -216,7 +216,9 @@ class Instance:
     @cached_property
     def part(self) -> Part:
         """The validated part in the frame the vertices were given in."""
-        return Part.from_vertices(self.vertices, self.com, tol=self.tol)
+        vertices = _exact(self.vertices)
+        assert vertices is not None
+        return _validated_part(vertices, _exact(self.com), self.tol)
 
     @cached_property
     def support_edge(self) -> int:
@@ -233,7 +235,7 @@ class Instance:
         For a clockwise rotation this is the placed part *before* mirroring; see
         :meth:`canonical`.
         """
-        return place_on_edge(self.part, self.support_edge, tol=self.tol)
+        return _placed(self.part, self.support_edge, self.tol)
 
     @cached_property
     def rotation(self) -> float:
@@ -324,6 +326,49 @@ class Instance:
     def theta_d(self) -> float:
         """|θ_d| in radians, the rotation in the canonical (counter-clockwise) frame."""
         return abs(self.rotation)
+
+
+def _exact(values: Any) -> tuple[bytes, tuple[int, ...]] | None:
+    """A key that tells every float apart (−0.0 from 0.0, unlike the floats themselves)."""
+    if values is None:
+        return None
+    a = np.asarray(values, dtype=float)
+    return a.tobytes(), a.shape
+
+
+_Exact = tuple[bytes, tuple[int, ...]]
+
+
+def _validated_part(vertices: _Exact, com: _Exact | None, tol: Tolerances) -> Part:
+    """:meth:`Part.from_vertices` of the exact floats, remembered: instances that differ
+    only in their rotation or options (a rotation map asks for dozens) share one
+    validated, immutable part.  An outline that lost vertices in validation (collinear
+    ones dropped, with a warning) is not remembered, so that every instance made from it
+    warns again."""
+    key = (vertices, com, tol)
+    if key in _PARTS:
+        return _PARTS[key]
+    v = np.frombuffer(vertices[0], dtype=float).reshape(vertices[1])
+    c = None if com is None else np.frombuffer(com[0], dtype=float).reshape(com[1])
+    part = Part.from_vertices(v, c, tol=tol)
+    if part.n == part.n_input:
+        if len(_PARTS) >= 256:
+            _PARTS.pop(next(iter(_PARTS)), None)
+        _PARTS[key] = part
+    return part
+
+
+_PARTS: dict[tuple[_Exact, _Exact | None, Tolerances], Part] = {}
+
+
+def _placed(part: Part, support_edge: int, tol: Tolerances) -> Part:
+    """:func:`place_on_edge`, remembered on the (immutable) part object, which the
+    instances sharing it (:func:`_validated_part`) then share too."""
+    placements = part.__dict__.setdefault("_placements", {})
+    key = (support_edge, tol)
+    if key not in placements:
+        placements[key] = place_on_edge(part, support_edge, tol=tol)
+    return placements[key]
 
 
 def _as_tuple_points(vertices: Any) -> tuple[tuple[float, float], ...]:

@@ -114,7 +114,7 @@ class Part:
         return cls(_frozen(v), _frozen(c), _frozen_int(source), int(n_input))
 
     # -- measures ---------------------------------------------------------------------
-    @property
+    @cached_property
     def n(self) -> int:
         """Number of vertices (and edges)."""
         return int(self.vertices.shape[0])
@@ -185,7 +185,12 @@ class Part:
 
     def input_edge(self, m: int) -> tuple[int, ...]:
         """The input edge indices that make up canonical edge ``m`` (several if collinear)."""
-        return tuple(k for k in range(self.n_input) if self.edge_from_input(k) == m % self.n)
+        return self._input_edges[m % self.n]
+
+    @cached_property
+    def _input_edges(self) -> tuple[tuple[int, ...], ...]:
+        held = [self.edge_from_input(k) for k in range(self.n_input)]
+        return tuple(tuple(k for k in range(self.n_input) if held[k] == m) for m in range(self.n))
 
     # -- transforms --------------------------------------------------------------------
     def transformed(self, rotation: float, translation: ArrayLike = (0.0, 0.0)) -> Part:

@@ -6,10 +6,11 @@ directory; a ``sitecustomize`` on its ``PYTHONPATH`` installs a Python audit hoo
 server, its solver fork server and every per-request solver process.  The hook reports
 each file opened for writing and each mkdir / rename / remove / chmod / utime.  What the
 server does while it starts (the fork server's private socket directory under TMPDIR,
-matplotlib's and ezdxf's font caches when the machine has none) is allowed; after it
-answers /api/health, every endpoint is called — the page, static files, examples, part,
-design, every export format, the errors — and not one write may be reported, and the
-fresh directories must hold exactly what they held after the start.
+matplotlib's and ezdxf's font caches when the machine has none, numba's compile cache of
+the kernels) is allowed; after it answers /api/health, every endpoint is called — the
+page, static files, examples, part, design, every export format, the errors — and not one
+write may be reported, and the fresh directories must hold exactly what they held after
+the start.
 """
 
 from __future__ import annotations
@@ -147,7 +148,11 @@ def test_no_request_writes_to_disk(tmp_path):
     writes = [x for x in text[started:].decode().splitlines() if x.startswith("DISK-WRITE")]
     assert writes == [], "\n".join(writes)
     # the start-up writes are the known ones, and nothing else changed under the fresh dirs
-    allowed = (str(tmp), str(home / ".cache"), str(home / ".config"))
+    # numba's compile cache of the mechanics' kernels (beside the module, like Python's
+    # own .pyc files; a user-wide one under ~/.cache where that is not writable), which
+    # the server loads, probing the directory, or fills while it starts
+    kernels_cache = str(ROOT / "src" / "jawopt" / "mechanics" / "__pycache__")
+    allowed = (str(tmp), str(home / ".cache"), str(home / ".config"), kernels_cache)
     assert at_start and all(any(a in x for a in allowed) for x in at_start), "\n".join(at_start)
     assert before["cwd"] == after["cwd"] == {}
     assert before["home"] == after["home"]

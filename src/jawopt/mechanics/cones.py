@@ -27,13 +27,17 @@ from typing import TypeVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from jawopt.mechanics import kernels
+
 __all__ = [
     "SEPARATION_ROOM",
     "cone_generators",
     "critical_values",
+    "critical_values_reference",
     "det",
     "force_margin",
     "in_cone",
+    "in_cone_reference",
     "jam_excluded",
     "subset_critical_values",
     "subset_dets",
@@ -291,6 +295,26 @@ def jam_excluded(weak: ArrayLike, strong: ArrayLike) -> NDArray[np.bool_]:
     return c > SEPARATION_ROOM * np.sqrt(1.0 + c * c)
 
 
+@_cached_up_to(32)
+def _packed_minor_plan(
+    ncols: int, d: int
+) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]]:
+    """:func:`_minor_plan` packed for the compiled kernel: every level's column and
+    position rows stacked (padded to d wide) and the first row of each level."""
+    plans = _minor_plan(ncols, d)
+    total = sum(len(col) for col, _ in plans)
+    cols = np.zeros((max(total, 1), d), dtype=np.intp)
+    rests = np.zeros((max(total, 1), d), dtype=np.intp)
+    starts = np.zeros(d, dtype=np.intp)
+    pos = 0
+    for r, (col, rest) in enumerate(plans, start=2):
+        cols[pos : pos + len(col), :r] = col
+        rests[pos : pos + len(col), :r] = rest
+        pos += len(col)
+        starts[r - 1] = pos
+    return cols, rests, starts
+
+
 def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDArray[np.bool_]:
     """Whether b is a non-negative combination of the columns, batched.
 
@@ -314,6 +338,41 @@ def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDAr
     each (:func:`subset_dets`).  Rows whose columns span fewer than d dimensions (every
     d-subset singular) fall back to least squares on the lower-dimensional faces.
     """
+    b = np.asarray(b, dtype=float)
+    g = np.asarray(columns, dtype=float)
+    if kernels.ENABLED and g.shape[0] > 0:
+        _, d, k = g.shape
+        plan = _packed_minor_plan(k + 1, d)
+        cramer = _cramer_plan(k, d) if k >= d else _NO_CRAMER
+        ok, solid = kernels.cramer_in_cone(b, g, plan, cramer, tol, _DET_TOL)
+        flat = ~ok & ~solid
+        if flat.any():
+            rows = np.flatnonzero(flat)
+            gn, bn = _normalised(g[rows], b[rows])
+            for size in range(min(d - 1, k), 0, -1):
+                ok[rows] |= _in_face_cone(gn, bn, size, tol)
+        return ok
+    return in_cone_reference(b, g, tol=tol)
+
+
+_NO_CRAMER = (np.zeros(0, dtype=np.intp), np.zeros((0, 1), dtype=np.intp), np.zeros(1))
+
+
+def _normalised(
+    g: NDArray[np.float64], b: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The columns and b of :func:`in_cone_reference`, each scaled to unit length (a zero
+    b stays zero)."""
+    nb = np.linalg.norm(b, axis=1)
+    b = b / np.where(nb <= 1e-300, 1.0, nb)[:, None]
+    g = g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-300)
+    return g, b
+
+
+def in_cone_reference(
+    b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL
+) -> NDArray[np.bool_]:
+    """:func:`in_cone` in numpy: the reference the compiled kernel is tested against."""
     b = np.asarray(b, dtype=float)
     g = np.asarray(columns, dtype=float)
     nb = np.linalg.norm(b, axis=1)
@@ -401,6 +460,67 @@ def critical_values(
     (V, R) float: the real roots in (lo, hi), NaN where a slot has none.  Lower-dimensional
     faces contribute the roots of the minors that decide whether b lies in their span.
     """
+    nv, npts, d, k = cols.shape
+    # k = 1 has one block of minors, which numpy's einsum below sums in another order
+    # (the block is not contiguous); the engine's systems have k >= 2
+    if kernels.ENABLED and nv > 0 and npts in (2, 3) and d <= 4 and k >= 2:
+        nq = (math.comb(k + 1, d) if k >= d else 0) + sum(
+            math.comb(k, size) * math.comb(d, size + 1) for size in range(min(d - 1, k), 0, -1)
+        )
+        return kernels.critical_roots(
+            cols,
+            b,
+            lo,
+            hi,
+            _packed_minor_plan(k + 1, d),
+            _packed_face_plan(k, d),
+            _inverse_vandermonde(npts),
+            nq,
+        )
+    return critical_values_reference(cols, b, lo, hi)
+
+
+@functools.cache
+def _inverse_vandermonde(npts: int) -> NDArray[np.float64]:
+    x = np.linspace(0.0, 1.0, npts)
+    return np.asarray(np.linalg.inv(np.vander(x, npts)), dtype=np.float64)
+
+
+@_cached_up_to(32)
+def _packed_face_plan(
+    k: int, d: int
+) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]]:
+    """The lower-dimensional faces of :func:`critical_values` packed for the kernel: the
+    column subsets of every face size (largest first), the row subsets of their minors,
+    and per size (size, first face, faces, first row subset, row subsets)."""
+    faces, rows, plan = [], [], []
+    nf = nr = 0
+    for size in range(min(d - 1, k), 0, -1):
+        idx, sub = _subsets(k, size), _subsets(d, size + 1)
+        pad_i = np.zeros((len(idx), d), dtype=np.intp)
+        pad_i[:, :size] = idx
+        pad_r = np.zeros((len(sub), d), dtype=np.intp)
+        pad_r[:, : size + 1] = sub
+        faces.append(pad_i)
+        rows.append(pad_r)
+        plan.append((size, nf, len(idx), nr, len(sub)))
+        nf += len(idx)
+        nr += len(sub)
+    return (
+        np.concatenate(faces) if faces else np.zeros((1, d), dtype=np.intp),
+        np.concatenate(rows) if rows else np.zeros((1, d), dtype=np.intp),
+        np.asarray(plan, dtype=np.intp).reshape(-1, 5),
+    )
+
+
+def critical_values_reference(
+    cols: NDArray[np.float64],
+    b: NDArray[np.float64],
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """:func:`critical_values` in numpy: the reference the compiled kernel is tested
+    against."""
     nv, npts, d, k = cols.shape
     vals = []
     if k >= d:  # every subset's determinant and its Cramer numerators: the d-subsets of [cols | b]

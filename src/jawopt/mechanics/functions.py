@@ -111,6 +111,26 @@ class TipPair:
                 "TipPair.v_l, TipPair.v_r: at least one jaw must close (a speed > 0), got 0 and 0"
             )
 
+    @classmethod
+    def trusted(cls, part: Part, i: int, j: int, mu_s: float, mu_t: float) -> TipPair:
+        """A set-up from values the engine has validated already (a placed part, two
+        different edges of it, friction values ≥ 0), without checking them again: the
+        analysis builds one per tip pair and jaw friction for every rotation it looks at.
+        """
+        pair = object.__new__(cls)
+        for name, value in (
+            ("part", part),
+            ("i", i),
+            ("j", j),
+            ("mu_s", mu_s),
+            ("mu_t", mu_t),
+            ("v_l", 1.0),
+            ("v_r", 1.0),
+            ("rear_share", 0.0),
+        ):
+            object.__setattr__(pair, name, value)
+        return pair
+
     @property
     def scale(self) -> float:
         return self.part.scale

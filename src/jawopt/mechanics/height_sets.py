@@ -56,8 +56,8 @@ def tip_setups(
     friction) for the wedge and pinch sets, and per sampled jaw friction and tip pair one
     for rolling."""
     return (
-        [TipPair(part, i, j, mu_s_max, mus[-1]) for i, j in tips],
-        [[TipPair(part, i, j, mu_s_max, mt) for i, j in tips] for mt in mus],
+        [TipPair.trusted(part, i, j, mu_s_max, mus[-1]) for i, j in tips],
+        [[TipPair.trusted(part, i, j, mu_s_max, mt) for i, j in tips] for mt in mus],
     )
 
 

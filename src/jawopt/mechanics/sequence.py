@@ -386,15 +386,32 @@ class Setup:
     phase: ClassVar[Phase] = Phase.SETUP
 
     def narrow(self, pb: AnalysisProblem, states: list[PairState]) -> None:
+        # what e_i alone decides, once per e_i; e_j facing the right jaw is checked after
+        # e_i's facing and before its heights, as the conditions are numbered
+        facing: dict[int, Reason | None] = {}
+        heights: dict[int, Reason | Intervals] = {}
+        rights: dict[int, bool] = {}
         for st in states:
-            why = self._why(pb, st.i, st.j)
+            if st.i not in facing:
+                facing[st.i] = self._left_facing(pb, st.i)
+            if st.j not in rights:
+                rights[st.j] = _facing(pb.part, st.j, 0.0, -1)
+            why: Reason | Intervals | None = facing[st.i]
+            if why is None and not rights[st.j]:
+                words = " does not face the right jaw at θ = 0"
+                why = Reason.of_edge(Phase.SETUP, "not-facing", st.j, words, theta=0.0)
+            if why is None:
+                if st.i not in heights:
+                    heights[st.i] = self._on_edge(pb, st.i)
+                why = heights[st.i]
             if isinstance(why, Reason):
                 st.fail(why)
             else:
                 st.candidates = why
 
     @staticmethod
-    def _why(pb: AnalysisProblem, i: int, j: int) -> Reason | Intervals:
+    def _left_facing(pb: AnalysisProblem, i: int) -> Reason | None:
+        """Why e_i cannot push: it does not face the left jaw at θ = 0 or at θ_d."""
         part, theta_d = pb.part, pb.theta_d
         # a tip on the landing edge slides off it before θ_max (docs/model.md §3.5): it
         # must stay on the edge through θ_t, past which the Fall phase follows it
@@ -414,9 +431,14 @@ class Setup:
                 )
             )
             return Reason.of_edge(Phase.SETUP, "stops-facing", i, words, theta=theta_d)
-        if not _facing(part, j, 0.0, -1):
-            words = " does not face the right jaw at θ = 0"
-            return Reason.of_edge(Phase.SETUP, "not-facing", j, words, theta=0.0)
+        return None
+
+    @staticmethod
+    def _on_edge(pb: AnalysisProblem, i: int) -> Reason | Intervals:
+        """The heights that stay on e_i, ε from its vertices, while the part turns."""
+        part, theta_d = pb.part, pb.theta_d
+        on_landing_edge = is_landing(part, theta_d) and i == landing_edge(part)
+        slides_off = on_landing_edge and pb.options.landing
         up_to = min(pb.theta_t, theta_d) if slides_off else theta_d
         n_theta = max(2, math.ceil(up_to / (pb.options.theta_step / 4)) + 1)
         on_edge = _edge_height_range(part, i, np.linspace(0.0, up_to, n_theta), pb.epsilon)
@@ -447,53 +469,71 @@ class Pushing:
     phase: ClassVar[Phase] = Phase.PUSHING
 
     def narrow(self, pb: AnalysisProblem, states: list[PairState]) -> None:
+        # what pushing decides depends on e_i alone (its candidates came from Setup, per
+        # e_i too): worked out once per e_i and shared by its pairs
+        known: dict[tuple[int, Intervals], PairState] = {}
         for st in states:
-            i, j, on_edge = st.i, st.j, st.candidates
-            safe = on_edge
-            exclusions = []
-            tables = sorted({pb.mu_s_min, pb.mu_s_max})
-            for mu_s, mu_t in ((ms, mt) for ms in tables for mt in pb.mus):
-                s, fails = _pushing(pb, i, j, mu_s, mu_t)
-                for name, where in fails.items():
-                    cut = safe.intersect(where)
-                    words = name
-                    if name == "no sliding" and pb.options.push_rear_share > 0:
-                        words = (
-                            "no sliding with the rear support carrying "
-                            f"{pb.options.push_rear_share:.3g} of the weight"
-                        )
-                    if not cut.empty:
-                        exclusions.append(
-                            Reason.of(
-                                Phase.PUSHING,
-                                name,
-                                f"pushing: {words} at μ_s = {mu_s:.4g}, μ_t = {mu_t:.4g} "
-                                f"for z_A′ in {cut}",
-                                edges=(i,),
-                                theta=0.0,
-                                heights=(cut.lo, cut.hi),
-                                friction=mu_t,
-                            )
-                        )
-                safe = safe.intersect(s)
-            st.exclusions = tuple(exclusions)
-            if safe.empty:
-                words = "; ".join(e.text() for e in exclusions)
-                why = Reason.of(
-                    Phase.PUSHING,
-                    "pushing-fails",
-                    "pushing fails at every height of ",
-                    Edge(i),
-                    " that stays on the edge: " + words,
-                    edges=(i,),
-                    theta=0.0,
-                    heights=(on_edge.lo, on_edge.hi),
-                    details=tuple(exclusions),
-                )
-                st.fail(why, on_edge)
+            key = (st.i, st.candidates)
+            if key not in known:
+                self._narrow_one(pb, st)
+                known[key] = st
                 continue
-            st.candidates = safe
-            st.z_aps = spread(safe, pb.options.z_ap_samples)
+            done = known[key]
+            st.exclusions, st.z_aps = done.exclusions, list(done.z_aps)
+            if done.result is not None:
+                reason = done.result.reason
+                assert reason is not None
+                st.fail(reason, done.result.z_ap_candidates)
+            else:
+                st.candidates = done.candidates
+
+    def _narrow_one(self, pb: AnalysisProblem, st: PairState) -> None:
+        i, j, on_edge = st.i, st.j, st.candidates
+        safe = on_edge
+        exclusions = []
+        tables = sorted({pb.mu_s_min, pb.mu_s_max})
+        for mu_s, mu_t in ((ms, mt) for ms in tables for mt in pb.mus):
+            s, fails = _pushing(pb, i, j, mu_s, mu_t)
+            for name, where in fails.items():
+                cut = safe.intersect(where)
+                words = name
+                if name == "no sliding" and pb.options.push_rear_share > 0:
+                    words = (
+                        "no sliding with the rear support carrying "
+                        f"{pb.options.push_rear_share:.3g} of the weight"
+                    )
+                if not cut.empty:
+                    exclusions.append(
+                        Reason.of(
+                            Phase.PUSHING,
+                            name,
+                            f"pushing: {words} at μ_s = {mu_s:.4g}, μ_t = {mu_t:.4g} "
+                            f"for z_A′ in {cut}",
+                            edges=(i,),
+                            theta=0.0,
+                            heights=(cut.lo, cut.hi),
+                            friction=mu_t,
+                        )
+                    )
+            safe = safe.intersect(s)
+        st.exclusions = tuple(exclusions)
+        if safe.empty:
+            words = "; ".join(e.text() for e in exclusions)
+            why = Reason.of(
+                Phase.PUSHING,
+                "pushing-fails",
+                "pushing fails at every height of ",
+                Edge(i),
+                " that stays on the edge: " + words,
+                edges=(i,),
+                theta=0.0,
+                heights=(on_edge.lo, on_edge.hi),
+                details=tuple(exclusions),
+            )
+            st.fail(why, on_edge)
+            return
+        st.candidates = safe
+        st.z_aps = spread(safe, pb.options.z_ap_samples)
 
 
 def _pushing(

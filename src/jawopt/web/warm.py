@@ -38,6 +38,9 @@ def warm() -> None:
             design_scene(result, 0)
             _warm_exports(result)
     _warm_cone_plans()
+    from jawopt.mechanics.kernels import warm as warm_kernels
+
+    warm_kernels()  # compiled, or loaded from numba's cache, once for every solver process
 
 
 def _warm_cone_plans() -> None:

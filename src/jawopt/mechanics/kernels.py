@@ -1,0 +1,360 @@
+"""Compiled kernels of the mechanics' hot loops (numba), beside their numpy references.
+
+The profile of a design is flat, and much of it is numpy's per-call overhead on small
+batches: the cone test (:func:`jawopt.mechanics.cones.in_cone`) is called some 500
+times per 10-gon design, most calls with fewer than 50 rows of 3 × 4 systems, each
+paying ~0.25 ms of array set-up for a few microseconds of arithmetic.  A kernel here does
+the same arithmetic in the same order on one row at a time, so its answers are those of
+the reference bit for bit (``tests/mechanics/test_kernels.py`` compares them on random
+and degenerate systems); the reference stays the specification, and the kernel is used
+when numba is importable and ``JAWOPT_KERNELS`` is not ``numpy``.
+
+The compiled code is cached on disk (``cache=True``: numba's ``__pycache__`` beside this
+file, or ``NUMBA_CACHE_DIR``), so only a process's first call compiles it;
+:func:`warm` compiles every kernel up front (the web tool's solver processes call it
+when they start).
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["ENABLED", "cramer_in_cone", "critical_roots", "warm"]
+
+numba: Any
+try:  # pragma: no cover - numba is a dependency; the fallback is for a broken install
+    import numba
+except ImportError:  # pragma: no cover
+    numba = None
+
+ENABLED: bool = numba is not None and os.environ.get("JAWOPT_KERNELS", "numba") != "numpy"
+"""Whether the compiled kernels are used (numba importable, ``JAWOPT_KERNELS`` not
+``numpy``); otherwise every caller runs its numpy reference."""
+
+
+def _njit(fn: Any) -> Any:
+    if numba is None:  # pragma: no cover
+        return fn
+    return numba.njit(cache=True, nogil=True)(fn)
+
+
+@_njit
+def _cramer_rows(
+    b: NDArray[np.float64],
+    g: NDArray[np.float64],
+    cols: NDArray[np.intp],
+    rests: NDArray[np.intp],
+    starts: NDArray[np.intp],
+    base: NDArray[np.intp],
+    repl: NDArray[np.intp],
+    sign: NDArray[np.float64],
+    tol: float,
+    det_tol: float,
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:  # pragma: no cover
+    """Per row: whether b is zero or some d-subset of the columns solves the system with
+    coefficients above −tol, and whether some d-subset is nonsingular — the numpy
+    reference's ``ok`` (before its lower-dimensional fallback) and ``solid``, with its
+    operations in its order (normalising by the Euclidean norms, summed in index order;
+    the minors level by level along ``cols``/``rests``; coef = (numerator · sign) / det).
+    """
+    nrows, d, k = g.shape
+    kk = k + 1
+    nsub = base.shape[0]
+    ok = np.zeros(nrows, dtype=np.bool_)
+    solid = np.zeros(nrows, dtype=np.bool_)
+    aug = np.empty((d, kk))
+    width = 0
+    for r in range(2, d + 1):
+        width = max(width, starts[r - 1] - starts[r - 2])
+    level = np.empty(max(width, kk))
+    nxt = np.empty(max(width, kk))
+    for row in range(nrows):
+        s = b[row, 0] * b[row, 0]
+        for i in range(1, d):
+            s = s + b[row, i] * b[row, i]
+        nb = np.sqrt(s)
+        zb = nb <= 1e-300
+        div = 1.0 if zb else nb
+        for i in range(d):
+            aug[i, k] = b[row, i] / div
+        for c in range(k):
+            s = g[row, 0, c] * g[row, 0, c]
+            for i in range(1, d):
+                s = s + g[row, i, c] * g[row, i, c]
+            nc = max(np.sqrt(s), 1e-300)
+            for i in range(d):
+                aug[i, c] = g[row, i, c] / nc
+        if k < d:
+            ok[row] = zb
+            continue
+        for c in range(kk):
+            level[c] = aug[d - 1, c]
+        for r in range(2, d + 1):
+            lo, hi = starts[r - 2], starts[r - 1]
+            top = aug[d - r]
+            for q in range(hi - lo):
+                even = top[cols[lo + q, 0]] * level[rests[lo + q, 0]]
+                odd = top[cols[lo + q, 1]] * level[rests[lo + q, 1]]
+                for p in range(2, r):
+                    t = top[cols[lo + q, p]] * level[rests[lo + q, p]]
+                    if p % 2 == 0:
+                        even = even + t
+                    else:
+                        odd = odd + t
+                nxt[q] = even - odd
+            for q in range(hi - lo):
+                level[q] = nxt[q]
+        found = zb
+        any_good = False
+        for q in range(nsub):
+            det = level[base[q]]
+            if not abs(det) > det_tol:
+                continue
+            any_good = True
+            if found:
+                continue
+            inside = True
+            for p in range(d):
+                if not (level[repl[q, p]] * sign[p]) / det >= -tol:
+                    inside = False
+                    break
+            if inside:
+                found = True
+        ok[row] = found
+        solid[row] = any_good
+    return ok, solid
+
+
+@_njit
+def _minors_into(
+    top_rows: NDArray[np.float64],
+    cols: NDArray[np.intp],
+    rests: NDArray[np.intp],
+    starts: NDArray[np.intp],
+    level: NDArray[np.float64],
+    nxt: NDArray[np.float64],
+) -> None:  # pragma: no cover
+    """The determinants of every d-subset of the columns of the (d, m) matrix
+    ``top_rows``, into ``level`` (:func:`jawopt.mechanics.cones.subset_dets`, its order)."""
+    d, m = top_rows.shape
+    for c in range(m):
+        level[c] = top_rows[d - 1, c]
+    for r in range(2, d + 1):
+        lo, hi = starts[r - 2], starts[r - 1]
+        for q in range(hi - lo):
+            even = top_rows[d - r, cols[lo + q, 0]] * level[rests[lo + q, 0]]
+            odd = top_rows[d - r, cols[lo + q, 1]] * level[rests[lo + q, 1]]
+            for p in range(2, r):
+                t = top_rows[d - r, cols[lo + q, p]] * level[rests[lo + q, p]]
+                if p % 2 == 0:
+                    even = even + t
+                else:
+                    odd = odd + t
+            nxt[q] = even - odd
+        for q in range(hi - lo):
+            level[q] = nxt[q]
+
+
+@_njit
+def _det3(m: NDArray[np.float64]) -> float:  # pragma: no cover
+    return (
+        m[0, 0] * (m[1, 1] * m[2, 2] - m[1, 2] * m[2, 1])
+        - m[0, 1] * (m[1, 0] * m[2, 2] - m[1, 2] * m[2, 0])
+        + m[0, 2] * (m[1, 0] * m[2, 1] - m[1, 1] * m[2, 0])
+    )
+
+
+@_njit
+def _det(m: NDArray[np.float64], sub: NDArray[np.float64]) -> float:  # pragma: no cover
+    """:func:`jawopt.mechanics.cones.det` of one 2 × 2, 3 × 3 or 4 × 4 matrix, its order
+    (``sub``: a 3 × 3 scratch matrix for the 4 × 4 cofactors)."""
+    d = m.shape[0]
+    if d == 2:
+        return m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]
+    if d == 3:
+        return _det3(m)
+    out = 0.0
+    for col in range(4):
+        w = 0
+        for c in range(4):
+            if c != col:
+                for i in range(3):
+                    sub[i, w] = m[i + 1, c]
+                w += 1
+        sign = 1.0 if col % 2 == 0 else -1.0
+        out = out + sign * m[0, col] * _det3(sub)
+    return out
+
+
+@_njit
+def _critical_rows(
+    cols: NDArray[np.float64],
+    b: NDArray[np.float64],
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+    mcols: NDArray[np.intp],
+    mrests: NDArray[np.intp],
+    mstarts: NDArray[np.intp],
+    faces: NDArray[np.intp],
+    face_rows: NDArray[np.intp],
+    face_plan: NDArray[np.intp],
+    vinv: NDArray[np.float64],
+    nq: int,
+) -> NDArray[np.float64]:  # pragma: no cover
+    """:func:`jawopt.mechanics.cones.critical_values` row by row, in its order: the values
+    of every Cramer determinant and face minor at the P sample points, the polynomial's
+    coefficients through the inverse Vandermonde matrix, small ones zeroed, the real
+    roots of degree 1 or 2 mapped from [0, 1] to (lo, hi), NaN where a slot has none.
+    ``face_plan`` rows: (size, first face, face count, first row subset, row count)."""
+    nv, npts, d, k = cols.shape
+    per = 1 if npts == 2 else 3
+    out = np.full((nv, nq * per), np.nan)
+    vals = np.empty((npts, nq))
+    aug = np.empty((d, k + 1))
+    width = k + 1
+    for r in range(2, d + 1):
+        width = max(width, mstarts[r - 1] - mstarts[r - 2])
+    level = np.empty(width)
+    nxt = np.empty(width)
+    buf = np.empty((d + 1, d + 1))
+    sub = np.empty((3, 3))
+    coef = np.empty(npts)
+    roots = np.empty(3)
+    for v in range(nv):
+        for p in range(npts):
+            q0 = 0
+            if k >= d:
+                for i in range(d):
+                    for c in range(k):
+                        aug[i, c] = cols[v, p, i, c]
+                    aug[i, k] = b[v, i]
+                _minors_into(aug, mcols, mrests, mstarts, level, nxt)
+                nsub = mstarts[d - 1] - mstarts[d - 2] if d >= 2 else 0
+                for q in range(nsub):
+                    vals[p, q0 + q] = level[q]
+                q0 += nsub
+            for f in range(face_plan.shape[0]):
+                size = face_plan[f, 0]
+                fs, fn = face_plan[f, 1], face_plan[f, 2]
+                rs, rn = face_plan[f, 3], face_plan[f, 4]
+                m = buf[: size + 1, : size + 1]
+                for s in range(fn):
+                    for rr in range(rn):
+                        for a in range(size + 1):
+                            row = face_rows[rs + rr, a]
+                            for c in range(size):
+                                m[a, c] = cols[v, p, row, faces[fs + s, c]]
+                            m[a, size] = b[v, row]
+                        vals[p, q0] = _det(m, sub)
+                        q0 += 1
+        for q in range(nq):
+            scale = abs(vals[0, q])
+            for p in range(1, npts):
+                scale = max(scale, abs(vals[p, q]))
+            scale = max(scale, 1e-300)
+            for i in range(npts):
+                acc = vinv[i, 0] * vals[0, q]
+                for j in range(1, npts):
+                    acc = acc + vinv[i, j] * vals[j, q]
+                coef[i] = 0.0 if abs(acc) < 1e-12 * scale else acc
+            span = hi[v] - lo[v]
+            if npts == 2:
+                a1, a0 = coef[0], coef[1]
+                root = -a0 / a1 if a1 != 0 else np.nan
+                z = lo[v] + root * span
+                if z > lo[v] and z < hi[v]:
+                    out[v, q] = z
+            else:
+                a2, a1, a0 = coef[0], coef[1], coef[2]
+                roots[:] = np.nan
+                if a2 == 0 and a1 != 0:
+                    roots[0] = -a0 / a1
+                if a2 != 0:
+                    disc = a1 * a1 - 4 * a2 * a0
+                    if disc >= 0:
+                        sq = np.sqrt(disc)
+                        roots[1] = (-a1 + sq) / (2 * a2)
+                        roots[2] = (-a1 - sq) / (2 * a2)
+                for t in range(3):
+                    z = lo[v] + roots[t] * span
+                    if z > lo[v] and z < hi[v]:
+                        out[v, 3 * q + t] = z
+    return out
+
+
+def critical_roots(
+    cols: NDArray[np.float64],
+    b: NDArray[np.float64],
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+    plan: tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]],
+    face_plan: tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]],
+    vinv: NDArray[np.float64],
+    nq: int,
+) -> NDArray[np.float64]:
+    """:func:`_critical_rows` on (V, P, d, k) sampled columns, (V, d) loads and (V,)
+    parameter ranges, with the minor plan of the (d, k + 1) augmented matrices, the packed
+    face plan (faces, their row subsets, one row per face size) and the inverse
+    Vandermonde matrix of the P sample points; ``nq`` determinants in all."""
+    mcols, mrests, mstarts = plan
+    faces, face_rows, rows_plan = face_plan
+    return _critical_rows(
+        np.ascontiguousarray(cols, dtype=np.float64),
+        np.ascontiguousarray(b, dtype=np.float64),
+        np.ascontiguousarray(lo, dtype=np.float64),
+        np.ascontiguousarray(hi, dtype=np.float64),
+        mcols,
+        mrests,
+        mstarts,
+        faces,
+        face_rows,
+        rows_plan,
+        np.ascontiguousarray(vinv, dtype=np.float64),
+        int(nq),
+    )
+
+
+def cramer_in_cone(
+    b: NDArray[np.float64],
+    g: NDArray[np.float64],
+    plan: tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]],
+    cramer: tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.float64]],
+    tol: float,
+    det_tol: float,
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """:func:`_cramer_rows` on (B, d) loads ``b`` and (B, d, k) columns ``g`` (not yet
+    normalised), with the minor plan of the augmented (d, k + 1) matrices (``plan``:
+    packed columns, positions in the level below and each level's first row) and the
+    Cramer plan (``cramer``: the subsets' places, their numerators' places and signs)."""
+    cols, rests, starts = plan
+    base, repl, sign = cramer
+    return _cramer_rows(
+        np.ascontiguousarray(b, dtype=np.float64),
+        np.ascontiguousarray(g, dtype=np.float64),
+        cols,
+        rests,
+        starts,
+        base,
+        repl,
+        sign,
+        float(tol),
+        float(det_tol),
+    )
+
+
+def warm() -> None:
+    """Compile (or load from the cache) every kernel, so that no request pays for it."""
+    if not ENABLED:
+        return
+    from jawopt.mechanics.cones import critical_values, in_cone
+
+    rng = np.random.default_rng(0)
+    for d, k in ((3, 4), (4, 6), (3, 2)):
+        in_cone(rng.standard_normal((2, d)), rng.standard_normal((2, d, k)))
+    for npts in (2, 3):
+        cols = rng.standard_normal((2, npts, 3, 4))
+        critical_values(cols, rng.standard_normal((2, 3)), np.zeros(2), np.ones(2))
