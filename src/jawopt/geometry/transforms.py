@@ -61,4 +61,7 @@ def rotate_many(points: ArrayLike, thetas: ArrayLike) -> NDArray[np.float64]:
     lift = th.shape + (1,) * (p.ndim - 1)  # one angle per leading index, broadcast over points
     c, s = np.cos(th).reshape(lift), np.sin(th).reshape(lift)
     x, z = p[..., 0], p[..., 1]
-    return np.stack([c * x - s * z, s * x + c * z], axis=-1)
+    out = np.empty((*np.broadcast_shapes(c.shape, x.shape), 2))
+    np.subtract(c * x, s * z, out=out[..., 0])
+    np.add(s * x, c * z, out=out[..., 1])
+    return out

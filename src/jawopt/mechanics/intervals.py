@@ -38,6 +38,8 @@ class Intervals:
     def from_spans(cls, spans: Iterable[tuple[float, float]], gap: float = 0.0) -> Intervals:
         """Normalise: drop empty spans, sort, merge overlapping (or closer than ``gap``)."""
         items = sorted((float(a), float(b)) for a, b in spans if b >= a)
+        if len(items) <= 1:  # nothing to merge (the commonest case)
+            return cls(tuple(items))
         merged: list[list[float]] = []
         for a, b in items:
             if merged and a <= merged[-1][1] + gap:
