@@ -17,7 +17,9 @@ import jawopt
 from jawopt.generate import random_instance
 from jawopt.mechanics import cones, kernels
 
-pytestmark = pytest.mark.skipif(not kernels.ENABLED, reason="numba kernels are switched off")
+pytestmark = pytest.mark.skipif(
+    not kernels.activate(), reason="numba kernels are switched off (JAWOPT_KERNELS=numpy)"
+)
 
 
 def _systems(rng: np.random.Generator, d: int, k: int, kind: int, rows: int):
@@ -79,7 +81,9 @@ def test_in_cone_kernel_on_an_empty_batch_and_known_cases():
 def test_designs_are_the_same_with_and_without_the_kernels(monkeypatch, seed):
     inst = random_instance(8, seed=seed)
     with_kernels = jawopt.design_jaws(inst)
-    monkeypatch.setattr(kernels, "ENABLED", False)
+    assert kernels.ACTIVE
+    monkeypatch.setattr(kernels, "ACTIVE", False)
+    monkeypatch.setattr(kernels, "MODE", "numpy")  # the references, as JAWOPT_KERNELS=numpy
     reference = jawopt.design_jaws(inst)
     assert with_kernels.found == reference.found
     assert [d.objective for d in with_kernels.designs] == [d.objective for d in reference.designs]
@@ -136,3 +140,33 @@ def test_critical_values_kernel_finds_a_known_root():
     cols = np.stack([np.array([[s, 0.0], [1.0, 1.0], [0.0, 1.0]]) for s in ss])[None]
     roots = cones.critical_values(cols, np.array([[0.25, 1.0, 0.0]]), np.zeros(1), np.ones(1))
     assert np.isclose(np.nanmin(roots), 0.25)
+
+
+def test_a_process_switches_the_kernels_on_at_its_second_design():
+    # a fresh interpreter: one design runs the numpy references (numba not even imported),
+    # the second switches the kernels on; JAWOPT_KERNELS=numpy keeps them off
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, jawopt\n"
+        "from jawopt.mechanics import kernels\n"
+        "inst = jawopt.load_instance('instances/square.json')\n"
+        "jawopt.design_jaws(inst, top=1)\n"
+        "print(kernels.ACTIVE, 'numba' in sys.modules)\n"
+        "jawopt.design_jaws(inst, top=1)\n"
+        "print(kernels.ACTIVE)\n"
+    )
+    from ..conftest import ROOT
+
+    def run(mode: str) -> list[str]:
+        env = {**__import__("os").environ, "JAWOPT_KERNELS": mode}
+        out = subprocess.run(
+            [sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True
+        )
+        assert out.returncode == 0, out.stderr
+        return out.stdout.split()
+
+    assert run("auto") == ["False", "False", "True"]
+    assert run("numpy") == ["False", "False", "False"]
+    assert run("numba") == ["True", "True", "True"]

@@ -44,6 +44,7 @@ from jawopt.design.slices import part_right_extent, rotated_vertices
 from jawopt.errors import InvalidArgumentError, UnknownMethodError
 from jawopt.geometry.transforms import rotate_many
 from jawopt.instance import Instance
+from jawopt.mechanics import kernels
 from jawopt.mechanics.analysis import ToppleReport, analyse_toppling
 from jawopt.mechanics.feasible import mu_t_values
 from jawopt.mechanics.functions import TipPair
@@ -317,6 +318,7 @@ def design_jaws(
     (3, 1)
     """
     _check_arguments(instance, top, closure, options)
+    kernels.note_design()  # repeated work switches the compiled kernels on
     resolved = options.resolve(instance.part.scale)
     given = instance
     if resolved.min_clearance > instance.epsilon:  # tips and faces off every vertex

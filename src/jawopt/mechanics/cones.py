@@ -340,7 +340,7 @@ def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDAr
     """
     b = np.asarray(b, dtype=float)
     g = np.asarray(columns, dtype=float)
-    if kernels.ENABLED and g.shape[0] > 0:
+    if kernels.ACTIVE and g.shape[0] > 0:
         _, d, k = g.shape
         plan = _packed_minor_plan(k + 1, d)
         cramer = _cramer_plan(k, d) if k >= d else _NO_CRAMER
@@ -463,7 +463,7 @@ def critical_values(
     nv, npts, d, k = cols.shape
     # k = 1 has one block of minors, which numpy's einsum below sums in another order
     # (the block is not contiguous); the engine's systems have k >= 2
-    if kernels.ENABLED and nv > 0 and npts in (2, 3) and d <= 4 and k >= 2:
+    if kernels.ACTIVE and nv > 0 and npts in (2, 3) and d <= 4 and k >= 2:
         nq = (math.comb(k + 1, d) if k >= d else 0) + sum(
             math.comb(k, size) * math.comb(d, size + 1) for size in range(min(d - 1, k), 0, -1)
         )

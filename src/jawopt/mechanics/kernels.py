@@ -6,40 +6,78 @@ times per 10-gon design, most calls with fewer than 50 rows of 3 × 4 systems, e
 paying ~0.25 ms of array set-up for a few microseconds of arithmetic.  A kernel here does
 the same arithmetic in the same order on one row at a time, so its answers are those of
 the reference bit for bit (``tests/mechanics/test_kernels.py`` compares them on random
-and degenerate systems); the reference stays the specification, and the kernel is used
-when numba is importable and ``JAWOPT_KERNELS`` is not ``numpy``.
+and degenerate systems and on whole designs); the reference stays the specification.
+
+**When they are used.**  Importing numba and loading the compiled code costs a process
+about half a second, ten designs' worth of what the kernels save, so a process that
+designs once (``jawopt solve``) runs the numpy references and never imports numba.  The
+kernels are switched on (:func:`activate`) by work that repeats: a process's second
+:func:`jawopt.design_jaws` call, a rotation map, the web tool's solver warm-up.  The
+answers are the same either way, so when they come on does not matter to a result.
+``JAWOPT_KERNELS`` overrides it: ``numpy`` never, ``numba`` from the first design,
+``auto`` (the default) as above.
 
 The compiled code is cached on disk (``cache=True``: numba's ``__pycache__`` beside this
-file, or ``NUMBA_CACHE_DIR``), so only a process's first call compiles it;
-:func:`warm` compiles every kernel up front (the web tool's solver processes call it
-when they start).
+file, or a user-wide cache where that is not writable), so only the first process ever
+compiles it (about 4 s of CPU); :func:`warm` activates and compiles every kernel up front.
 """
 
 from __future__ import annotations
 
 import os
+import threading
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["ENABLED", "cramer_in_cone", "critical_roots", "warm"]
+__all__ = ["ACTIVE", "MODE", "activate", "cramer_in_cone", "critical_roots", "note_design", "warm"]
 
-numba: Any
-try:  # pragma: no cover - numba is a dependency; the fallback is for a broken install
-    import numba
-except ImportError:  # pragma: no cover
-    numba = None
+MODE: str = os.environ.get("JAWOPT_KERNELS", "auto").strip().lower() or "auto"
+"""``JAWOPT_KERNELS``: ``auto`` (default), ``numba`` or ``numpy`` (see the module text)."""
 
-ENABLED: bool = numba is not None and os.environ.get("JAWOPT_KERNELS", "numba") != "numpy"
-"""Whether the compiled kernels are used (numba importable, ``JAWOPT_KERNELS`` not
-``numpy``); otherwise every caller runs its numpy reference."""
+ACTIVE: bool = False
+"""Whether the compiled kernels are in use now; every caller tests it and otherwise runs
+its numpy reference."""
+
+_KERNELS = ("_det3", "_det", "_minors_into", "_cramer_rows", "_critical_rows")
+_lock = threading.Lock()
+_designs = 0
+_compiled = False
+
+
+def activate() -> bool:
+    """Compile (or load from the cache) the kernels and use them from now on, unless
+    ``JAWOPT_KERNELS=numpy`` or numba cannot be imported; returns whether they are on."""
+    global ACTIVE, _compiled
+    if ACTIVE or MODE == "numpy":
+        return ACTIVE
+    with _lock:
+        if not _compiled:
+            try:
+                import numba
+            except ImportError:  # pragma: no cover - numba is a dependency of the engine
+                return False
+            space = globals()
+            for name in _KERNELS:  # callees first: a kernel calls the compiled ones
+                space[name] = numba.njit(cache=True, nogil=True)(space[name])
+            _compiled = True
+        ACTIVE = True
+    return True
+
+
+def note_design() -> None:
+    """Count a design call: the second one in a process switches the kernels on
+    (``auto``); with ``JAWOPT_KERNELS=numba`` the first does."""
+    global _designs
+    _designs += 1
+    if not ACTIVE and (MODE == "numba" or (MODE == "auto" and _designs >= 2)):
+        activate()
 
 
 def _njit(fn: Any) -> Any:
-    if numba is None:  # pragma: no cover
-        return fn
-    return numba.njit(cache=True, nogil=True)(fn)
+    """Marks a kernel (compiled by :func:`activate`, listed in ``_KERNELS``)."""
+    return fn
 
 
 @_njit
@@ -347,8 +385,9 @@ def cramer_in_cone(
 
 
 def warm() -> None:
-    """Compile (or load from the cache) every kernel, so that no request pays for it."""
-    if not ENABLED:
+    """Switch the kernels on and compile (or load from the cache) every one of them now,
+    so that no request pays for it."""
+    if not activate():
         return
     from jawopt.mechanics.cones import critical_values, in_cone
 
