@@ -170,3 +170,22 @@ def test_a_process_switches_the_kernels_on_at_its_second_design():
     assert run("auto") == ["False", "False", "True"]
     assert run("numpy") == ["False", "False", "False"]
     assert run("numba") == ["True", "True", "True"]
+
+
+@pytest.mark.parametrize("seed", [1, 4])
+def test_wrench_columns_kernel_equals_the_reference_on_a_design(monkeypatch, seed):
+    # every column set a design builds, compared byte for byte (−0.0 and 0.0 apart)
+    from jawopt.mechanics import functions
+
+    compared = []
+    kernel = functions._columns
+
+    def both(pair, f, v, z, sig_p, sig_a, sig_ap, *, table=True):
+        got = kernel(pair, f, v, z, sig_p, sig_a, sig_ap, table=table)
+        want = functions._columns_reference(pair, f, v, z, sig_p, sig_a, sig_ap, table=table)
+        compared.append(got.shape == want.shape and got.tobytes() == want.tobytes())
+        return got
+
+    monkeypatch.setattr(functions, "_columns", both)
+    jawopt.design_jaws(random_instance(9, seed=seed))
+    assert compared and all(compared), f"{compared.count(False)} of {len(compared)} differ"

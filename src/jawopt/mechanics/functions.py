@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from jawopt.errors import InvalidArgumentError
+from jawopt.mechanics import kernels
 from jawopt.mechanics._checks import angle, edge_index, finite_array, friction, height, non_negative
 from jawopt.mechanics.cones import (
     SEPARATION_ROOM,
@@ -326,6 +327,23 @@ def _columns(
 ) -> NDArray[np.float64]:
     """(N, 3, 6) wrench columns (P, A′, A, two each) at frames v and heights z; without the
     table, (N, 3, 4)."""
+    if kernels.ACTIVE and len(v):
+        return kernels.columns(f, v, z, sig_p, sig_a, sig_ap, pair.scale, table)
+    return _columns_reference(pair, f, v, z, sig_p, sig_a, sig_ap, table=table)
+
+
+def _columns_reference(
+    pair: TipPair,
+    f: _Frames,
+    v: NDArray[np.intp],
+    z: NDArray[np.float64],
+    sig_p: NDArray[np.float64],
+    sig_a: NDArray[np.float64],
+    sig_ap: NDArray[np.float64],
+    *,
+    table: bool = True,
+) -> NDArray[np.float64]:
+    """:func:`_columns` in numpy: the reference its kernel is tested against."""
     sc = pair.scale
     p_a = f.p0[v] + z[:, None] * f.u[v]
     n_up = np.broadcast_to(_NORMAL_UP, (len(v), 2))

@@ -31,7 +31,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["ACTIVE", "MODE", "activate", "cramer_in_cone", "critical_roots", "note_design", "warm"]
+__all__ = [
+    "ACTIVE",
+    "MODE",
+    "activate",
+    "columns",
+    "cramer_in_cone",
+    "critical_roots",
+    "note_design",
+    "warm",
+]
 
 MODE: str = os.environ.get("JAWOPT_KERNELS", "auto").strip().lower() or "auto"
 """``JAWOPT_KERNELS``: ``auto`` (default), ``numba`` or ``numpy`` (see the module text)."""
@@ -40,7 +49,7 @@ ACTIVE: bool = False
 """Whether the compiled kernels are in use now; every caller tests it and otherwise runs
 its numpy reference."""
 
-_KERNELS = ("_det3", "_det", "_minors_into", "_cramer_rows", "_critical_rows")
+_KERNELS = ("_det3", "_det", "_minors_into", "_cramer_rows", "_critical_rows", "_columns_rows")
 _lock = threading.Lock()
 _designs = 0
 _compiled = False
@@ -353,6 +362,88 @@ def critical_roots(
         rows_plan,
         np.ascontiguousarray(vinv, dtype=np.float64),
         int(nq),
+    )
+
+
+@_njit
+def _columns_rows(
+    p0: NDArray[np.float64],
+    u: NDArray[np.float64],
+    p_ap: NDArray[np.float64],
+    n_i: NDArray[np.float64],
+    n_j: NDArray[np.float64],
+    mu_s: NDArray[np.float64],
+    mu_t: NDArray[np.float64],
+    v: NDArray[np.intp],
+    z: NDArray[np.float64],
+    sig_p: NDArray[np.float64],
+    sig_a: NDArray[np.float64],
+    sig_ap: NDArray[np.float64],
+    scale: float,
+    table: bool,
+) -> NDArray[np.float64]:  # pragma: no cover
+    """:func:`jawopt.mechanics.functions._columns` row by row, in its order: per contact
+    (P on the table when ``table``, A′, A at p0 + z u) its two cone generators
+    n − (μ s) t (s = ±1 for the two edges when sticking, σ twice when sliding; t = n
+    turned +90°) and their wrenches (f_x, f_z, (r_x f_z − r_z f_x) / scale)."""
+    rows = v.shape[0]
+    first = 1 if table else 0
+    out = np.empty((rows, 3, 2 * (first + 2)))
+    for q in range(rows):
+        f = v[q]
+        pax = p0[f, 0] + z[q] * u[f, 0]
+        paz = p0[f, 1] + z[q] * u[f, 1]
+        for c in range(first + 2):
+            if c == 0 and table:
+                nx, nz, mu, sg, rx, rz = 0.0, 1.0, mu_s[f], sig_p[q], 0.0, 0.0
+            elif c == first:
+                nx, nz, mu, sg = n_i[f, 0], n_i[f, 1], mu_t[f], sig_ap[q]
+                rx, rz = p_ap[f, 0], p_ap[f, 1]
+            else:
+                nx, nz, mu, sg, rx, rz = n_j[f, 0], n_j[f, 1], mu_t[f], sig_a[q], pax, paz
+            tx, tz = -nz, nx
+            for e in range(2):
+                s = (1.0 if e == 0 else -1.0) if sg == 0 else sg
+                ms = mu * s
+                gx = nx - ms * tx
+                gz = nz - ms * tz
+                col = 2 * c + e
+                out[q, 0, col] = gx
+                out[q, 1, col] = gz
+                out[q, 2, col] = (rx * gz - rz * gx) / scale
+    return out
+
+
+def columns(
+    f: Any,
+    v: NDArray[np.intp],
+    z: NDArray[np.float64],
+    sig_p: NDArray[np.float64],
+    sig_a: NDArray[np.float64],
+    sig_ap: NDArray[np.float64],
+    scale: float,
+    table: bool,
+) -> NDArray[np.float64]:
+    """:func:`_columns_rows` on a toppling frame set ``f`` (``functions._Frames``)."""
+
+    def c(x: Any, dtype: Any = np.float64) -> Any:
+        return np.ascontiguousarray(x, dtype=dtype)
+
+    return _columns_rows(
+        c(f.p0),
+        c(f.u),
+        c(f.p_ap),
+        c(f.n_i),
+        c(f.n_j),
+        c(f.mu_s),
+        c(f.mu_t),
+        c(v, np.intp),
+        c(z),
+        c(np.broadcast_to(sig_p, v.shape)),
+        c(np.broadcast_to(sig_a, v.shape)),
+        c(np.broadcast_to(sig_ap, v.shape)),
+        float(scale),
+        bool(table),
     )
 
 
