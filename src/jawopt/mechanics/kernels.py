@@ -138,23 +138,7 @@ def _cramer_rows(
         if k < d:
             ok[row] = zb
             continue
-        for c in range(kk):
-            level[c] = aug[d - 1, c]
-        for r in range(2, d + 1):
-            lo, hi = starts[r - 2], starts[r - 1]
-            top = aug[d - r]
-            for q in range(hi - lo):
-                even = top[cols[lo + q, 0]] * level[rests[lo + q, 0]]
-                odd = top[cols[lo + q, 1]] * level[rests[lo + q, 1]]
-                for p in range(2, r):
-                    t = top[cols[lo + q, p]] * level[rests[lo + q, p]]
-                    if p % 2 == 0:
-                        even = even + t
-                    else:
-                        odd = odd + t
-                nxt[q] = even - odd
-            for q in range(hi - lo):
-                level[q] = nxt[q]
+        _minors_into(aug, cols, rests, starts, level, nxt)
         found = zb
         any_good = False
         for q in range(nsub):
