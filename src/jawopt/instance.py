@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -346,19 +347,22 @@ def _validated_part(vertices: _Exact, com: _Exact | None, tol: Tolerances) -> Pa
     ones dropped, with a warning) is not remembered, so that every instance made from it
     warns again."""
     key = (vertices, com, tol)
-    if key in _PARTS:
-        return _PARTS[key]
+    known = _PARTS.get(key)
+    if known is not None:
+        return known
     v = np.frombuffer(vertices[0], dtype=float).reshape(vertices[1])
     c = None if com is None else np.frombuffer(com[0], dtype=float).reshape(com[1])
     part = Part.from_vertices(v, c, tol=tol)
     if part.n == part.n_input:
-        if len(_PARTS) >= 256:
-            _PARTS.pop(next(iter(_PARTS)), None)
-        _PARTS[key] = part
+        with _PARTS_LOCK:  # the web server validates instances on several threads
+            while len(_PARTS) >= 256:
+                _PARTS.pop(next(iter(_PARTS)))
+            _PARTS[key] = part
     return part
 
 
 _PARTS: dict[tuple[_Exact, _Exact | None, Tolerances], Part] = {}
+_PARTS_LOCK = threading.Lock()
 
 
 def _placed(part: Part, support_edge: int, tol: Tolerances) -> Part:

@@ -170,6 +170,42 @@ def test_a_process_switches_the_kernels_on_at_its_second_design():
     assert run("auto") == ["False", "False", "True"]
     assert run("numpy") == ["False", "False", "False"]
     assert run("numba") == ["True", "True", "True"]
+    # a value it does not know: said so (a warning naming the three), and taken as auto
+    env = {**__import__("os").environ, "JAWOPT_KERNELS": "off"}
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True
+    )
+    assert out.returncode == 0 and out.stdout.split() == ["False", "False", "True"]
+    assert "JAWOPT_KERNELS: expected one of auto, numba, numpy, got 'off'" in out.stderr
+
+
+def test_without_a_way_to_cache_them_the_kernels_stay_off_and_designs_go_on():
+    # numba that cannot compile and cache (no writable cache directory, a full disk): the
+    # numpy references run, with the same answers
+    import subprocess
+    import sys
+
+    from ..conftest import ROOT
+
+    code = (
+        "import numba\n"
+        "def broken(*a, **k):\n"
+        "    raise RuntimeError('cannot cache function: no locator available')\n"
+        "numba.njit = broken\n"
+        "import jawopt\n"
+        "from jawopt.mechanics import kernels\n"
+        "inst = jawopt.load_instance('instances/hexagon-regular.json')\n"
+        "a = jawopt.design_jaws(inst, top=2)\n"
+        "b = jawopt.design_jaws(inst, top=2)\n"
+        "print(kernels.ACTIVE, kernels.activate(), a.found, "
+        "[d.objective for d in a.designs] == [d.objective for d in b.designs])\n"
+    )
+    env = {**__import__("os").environ, "JAWOPT_KERNELS": "auto"}
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["False", "False", "True", "True"]
 
 
 @pytest.mark.parametrize("seed", [1, 4])

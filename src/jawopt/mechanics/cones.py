@@ -340,7 +340,7 @@ def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDAr
     """
     b = np.asarray(b, dtype=float)
     g = np.asarray(columns, dtype=float)
-    if kernels.ACTIVE and g.shape[0] > 0:
+    if kernels.ACTIVE and g.ndim == 3 and g.shape[0] > 0 and b.shape == g.shape[:2]:
         _, d, k = g.shape
         plan = _packed_minor_plan(k + 1, d)
         cramer = _cramer_plan(k, d) if k >= d else _NO_CRAMER
@@ -463,10 +463,15 @@ def critical_values(
     nv, npts, d, k = cols.shape
     # k = 1 has one block of minors, which numpy's einsum below sums in another order
     # (the block is not contiguous); the engine's systems have k >= 2
-    if kernels.ACTIVE and nv > 0 and npts in (2, 3) and d <= 4 and k >= 2:
-        nq = (math.comb(k + 1, d) if k >= d else 0) + sum(
-            math.comb(k, size) * math.comb(d, size + 1) for size in range(min(d - 1, k), 0, -1)
-        )
+    if (
+        kernels.ACTIVE
+        and nv > 0
+        and npts in (2, 3)
+        and 2 <= d <= 4
+        and k >= 2
+        and b.shape == (nv, d)
+        and np.shape(lo) == np.shape(hi) == (nv,)
+    ):
         return kernels.critical_roots(
             cols,
             b,
@@ -475,9 +480,17 @@ def critical_values(
             _packed_minor_plan(k + 1, d),
             _packed_face_plan(k, d),
             _inverse_vandermonde(npts),
-            nq,
+            critical_value_count(k, d),
         )
     return critical_values_reference(cols, b, lo, hi)
+
+
+def critical_value_count(k: int, d: int) -> int:
+    """How many determinants :func:`critical_values` takes the roots of, for k columns in
+    d rows: every Cramer determinant (when k >= d) and every face minor."""
+    return (math.comb(k + 1, d) if k >= d else 0) + sum(
+        math.comb(k, size) * math.comb(d, size + 1) for size in range(min(d - 1, k), 0, -1)
+    )
 
 
 @functools.cache

@@ -19,13 +19,14 @@ answers are the same either way, so when they come on does not matter to a resul
 
 The compiled code is cached on disk (``cache=True``: numba's ``__pycache__`` beside this
 file, or a user-wide cache where that is not writable), so only the first process ever
-compiles it (about 4 s of CPU); :func:`warm` activates and compiles every kernel up front.
+compiles it (5–8 s of CPU); :func:`activate` compiles (or loads) every kernel at once.
 """
 
 from __future__ import annotations
 
 import os
 import threading
+import warnings
 from typing import Any
 
 import numpy as np
@@ -42,8 +43,17 @@ __all__ = [
     "warm",
 ]
 
+_MODES = ("auto", "numba", "numpy")
 MODE: str = os.environ.get("JAWOPT_KERNELS", "auto").strip().lower() or "auto"
 """``JAWOPT_KERNELS``: ``auto`` (default), ``numba`` or ``numpy`` (see the module text)."""
+if MODE not in _MODES:
+    warnings.warn(
+        f"JAWOPT_KERNELS: expected one of {', '.join(_MODES)}, got {MODE!r}; using 'auto' "
+        "(set it to 'numpy' to keep the compiled kernels off)",
+        RuntimeWarning,
+        stacklevel=1,
+    )
+    MODE = "auto"
 
 ACTIVE: bool = False
 """Whether the compiled kernels are in use now; every caller tests it and otherwise runs
@@ -52,26 +62,40 @@ its numpy reference."""
 _KERNELS = ("_det3", "_det", "_minors_into", "_cramer_rows", "_critical_rows", "_columns_rows")
 _lock = threading.Lock()
 _designs = 0
-_compiled = False
+_state = "new"  # "new", "compiled" or "unavailable" (numba missing, or it could not compile)
 
 
 def activate() -> bool:
-    """Compile (or load from the cache) the kernels and use them from now on, unless
-    ``JAWOPT_KERNELS=numpy`` or numba cannot be imported; returns whether they are on."""
-    global ACTIVE, _compiled
+    """Compile (or load from the cache) every kernel and use them from now on, unless
+    ``JAWOPT_KERNELS=numpy``; returns whether they are on.
+
+    Every kernel is compiled here, for the one argument type each is ever called with (the
+    wrappers pass writable C arrays), so no later call compiles or touches numba's cache.
+    If numba cannot be imported or cannot compile and cache them (no writable cache
+    directory, a full disk), the kernels stay off and the numpy references run: the same
+    answers, only slower."""
+    global ACTIVE, _state
     if ACTIVE or MODE == "numpy":
         return ACTIVE
     with _lock:
-        if not _compiled:
-            try:
-                import numba
-            except ImportError:  # pragma: no cover - numba is a dependency of the engine
-                return False
-            space = globals()
-            for name in _KERNELS:  # callees first: a kernel calls the compiled ones
-                space[name] = numba.njit(cache=True, nogil=True)(space[name])
-            _compiled = True
-        ACTIVE = True
+        if _state == "new":
+            _state = "compiled" if _compile() else "unavailable"
+        ACTIVE = _state == "compiled"
+    return ACTIVE
+
+
+def _compile() -> bool:
+    space = globals()
+    plain = {name: space[name] for name in _KERNELS}
+    try:
+        import numba
+
+        for name in _KERNELS:  # callees first: a kernel calls the compiled ones
+            space[name] = numba.njit(cache=True, nogil=True)(plain[name])
+        _exercise()
+    except Exception:  # any failure leaves the references in charge
+        space.update(plain)
+        return False
     return True
 
 
@@ -87,6 +111,12 @@ def note_design() -> None:
 def _njit(fn: Any) -> Any:
     """Marks a kernel (compiled by :func:`activate`, listed in ``_KERNELS``)."""
     return fn
+
+
+def _c(x: Any, dtype: Any = np.float64) -> Any:
+    """``x`` as the one array type a kernel is compiled for: C-ordered and writable (a
+    read-only view, such as a broadcast, is copied), of ``dtype``."""
+    return np.require(x, dtype=dtype, requirements=["C", "W"])
 
 
 @_njit
@@ -334,17 +364,17 @@ def critical_roots(
     mcols, mrests, mstarts = plan
     faces, face_rows, rows_plan = face_plan
     return _critical_rows(
-        np.ascontiguousarray(cols, dtype=np.float64),
-        np.ascontiguousarray(b, dtype=np.float64),
-        np.ascontiguousarray(lo, dtype=np.float64),
-        np.ascontiguousarray(hi, dtype=np.float64),
-        mcols,
-        mrests,
-        mstarts,
-        faces,
-        face_rows,
-        rows_plan,
-        np.ascontiguousarray(vinv, dtype=np.float64),
+        _c(cols),
+        _c(b),
+        _c(lo),
+        _c(hi),
+        _c(mcols, np.intp),
+        _c(mrests, np.intp),
+        _c(mstarts, np.intp),
+        _c(faces, np.intp),
+        _c(face_rows, np.intp),
+        _c(rows_plan, np.intp),
+        _c(vinv),
         int(nq),
     )
 
@@ -409,23 +439,19 @@ def columns(
     table: bool,
 ) -> NDArray[np.float64]:
     """:func:`_columns_rows` on a toppling frame set ``f`` (``functions._Frames``)."""
-
-    def c(x: Any, dtype: Any = np.float64) -> Any:
-        return np.ascontiguousarray(x, dtype=dtype)
-
     return _columns_rows(
-        c(f.p0),
-        c(f.u),
-        c(f.p_ap),
-        c(f.n_i),
-        c(f.n_j),
-        c(f.mu_s),
-        c(f.mu_t),
-        c(v, np.intp),
-        c(z),
-        c(np.broadcast_to(sig_p, v.shape)),
-        c(np.broadcast_to(sig_a, v.shape)),
-        c(np.broadcast_to(sig_ap, v.shape)),
+        _c(f.p0),
+        _c(f.u),
+        _c(f.p_ap),
+        _c(f.n_i),
+        _c(f.n_j),
+        _c(f.mu_s),
+        _c(f.mu_t),
+        _c(v, np.intp),
+        _c(z),
+        _c(np.broadcast_to(sig_p, v.shape)),
+        _c(np.broadcast_to(sig_a, v.shape)),
+        _c(np.broadcast_to(sig_ap, v.shape)),
         float(scale),
         bool(table),
     )
@@ -446,29 +472,57 @@ def cramer_in_cone(
     cols, rests, starts = plan
     base, repl, sign = cramer
     return _cramer_rows(
-        np.ascontiguousarray(b, dtype=np.float64),
-        np.ascontiguousarray(g, dtype=np.float64),
-        cols,
-        rests,
-        starts,
-        base,
-        repl,
-        sign,
+        _c(b),
+        _c(g),
+        _c(cols, np.intp),
+        _c(rests, np.intp),
+        _c(starts, np.intp),
+        _c(base, np.intp),
+        _c(repl, np.intp),
+        _c(sign),
         float(tol),
         float(det_tol),
     )
 
 
 def warm() -> None:
-    """Switch the kernels on and compile (or load from the cache) every one of them now,
-    so that no request pays for it."""
-    if not activate():
-        return
-    from jawopt.mechanics.cones import critical_values, in_cone
+    """Switch the kernels on now (compiled, or loaded from the cache), so that no request
+    pays for it."""
+    activate()
+
+
+def _exercise() -> None:
+    """Call every kernel once, through its wrapper, so that each is compiled (or loaded
+    from the cache) now, for the argument types the engine passes."""
+    from jawopt.mechanics import cones
 
     rng = np.random.default_rng(0)
     for d, k in ((3, 4), (4, 6), (3, 2)):
-        in_cone(rng.standard_normal((2, d)), rng.standard_normal((2, d, k)))
+        cramer = cones._cramer_plan(k, d) if k >= d else cones._NO_CRAMER
+        cramer_in_cone(
+            rng.standard_normal((2, d)),
+            rng.standard_normal((2, d, k)),
+            cones._packed_minor_plan(k + 1, d),
+            cramer,
+            1e-10,
+            1e-12,
+        )
     for npts in (2, 3):
-        cols = rng.standard_normal((2, npts, 3, 4))
-        critical_values(cols, rng.standard_normal((2, 3)), np.zeros(2), np.ones(2))
+        critical_roots(
+            rng.standard_normal((2, npts, 3, 4)),
+            rng.standard_normal((2, 3)),
+            np.zeros(2),
+            np.ones(2),
+            cones._packed_minor_plan(5, 3),
+            cones._packed_face_plan(4, 3),
+            cones._inverse_vandermonde(npts),
+            cones.critical_value_count(4, 3),
+        )
+
+    class _Frame:
+        p0, u, p_ap, n_i, n_j = (rng.standard_normal((2, 2)) for _ in range(5))
+        mu_s = mu_t = np.full(2, 0.2)
+
+    v = np.arange(2, dtype=np.intp)
+    for table in (True, False):
+        columns(_Frame, v, np.ones(2), np.zeros(2), np.ones(2), -np.ones(2), 1.0, table)

@@ -27,7 +27,6 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from jawopt.errors import InstanceFormatError, JawoptError
 from jawopt.io import load_instance_text
-from jawopt.mechanics.kernels import warm as warm_kernels
 from jawopt.web.cache import CachedResult, ResultCache, instance_key, request_key
 from jawopt.web.solver import (
     ClientGone,
@@ -490,13 +489,8 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
 
     @contextlib.asynccontextmanager
     async def lifespan(_app):
-        # the fork server (and its warm-up) starts before the first request is accepted;
-        # so do the compiled kernels this process runs itself (the part endpoint's
-        # analysis): loading them from numba's cache probes the cache directory with a
-        # temporary file, which must not happen in a request
-        loop = asyncio.get_running_loop()
-        await loop.run_in_executor(None, solver.start)
-        await loop.run_in_executor(None, warm_kernels)
+        # the fork server (and its warm-up) starts before the first request is accepted
+        await asyncio.get_running_loop().run_in_executor(None, solver.start)
         yield
         solver.close()  # the solver processes end with the server
 

@@ -1464,14 +1464,19 @@ function convertFriction(toDeg) {
 }
 
 // ---------- files ----------
+// each file opened or dropped gets a number: a file still loading when the next one comes
+// (its text or its part still on the way) does not write over what the next one says
+let fileSeq = 0;
 async function loadFile(file) {
+  const mine = ++fileSeq;
   clearErrors();
   if (!file) return;
   if (file.size > 64 * 1024) { showError("file", `${file.name}: expected an instance file of at most 64 KiB, got ${Math.round(file.size / 1024)} KiB; choose a jawopt instance (.json)`); return; }
   const text = await file.text();
+  if (mine !== fileSeq) return;
   let doc;
   try { doc = JSON.parse(text); } catch (e) { showError("file", `${file.name}: expected a JSON instance document, got text that is not JSON (${e.message}); choose a jawopt instance (.json)`); return; }
-  if (await loadDoc(doc, { source: file.name })) note("file", `loaded ${file.name}`);
+  if (await loadDoc(doc, { source: file.name }) && mine === fileSeq) note("file", `loaded ${file.name}`);
 }
 
 // ---------- wiring ----------
