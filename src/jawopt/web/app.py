@@ -695,9 +695,10 @@ def create_app(config: ServerConfig = ServerConfig()) -> FastAPI:
             headers={"Content-Disposition": f'attachment; filename="{name}"'},
         )
 
-    from jawopt.web import rotations  # here: it imports this module's request helpers
+    from jawopt.web import rotations, suggest  # here: they import this module's helpers
 
     app.include_router(rotations.router(config, solve))
+    app.include_router(suggest.router(config, solve))
     return app
 
 

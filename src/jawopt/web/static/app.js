@@ -1217,6 +1217,47 @@ function diagnosisView(r) {
   for (const p of pairs.slice(0, 30)) { const li = document.createElement("li"); li.textContent = cut(`e${p.pushing_edge}/e${p.toppling_edge}: ${p.reason}`, 400); li.dataset.role = "pair-reason"; list.appendChild(li); }
   if (pairs.length > 30) { const li = document.createElement("li"); li.textContent = `… and ${pairs.length - 30} more (all of them are in the design JSON)`; list.appendChild(li); }
   $("diag-details").open = false;
+  $("suggest-msg").textContent = ""; clear("suggest-list").hidden = true;
+}
+// ---------- what would give a design (a part without one) ----------
+async function suggestChanges() {
+  // the engine asked again with one friction changed at a time (POST /api/suggest); the
+  // nearest θ_d with a design is the map's to offer (the ranges on the drag arc)
+  let req;
+  try { req = designRequest(); } catch (e) { showError(e.field, e.message); return; }
+  const btn = $("suggest"), msg = $("suggest-msg"), list = clear("suggest-list");
+  list.hidden = true; btn.disabled = true;
+  msg.textContent = "asking the engine with more table friction and with other jaw friction…";
+  try {
+    const data = await api("/api/suggest", { instance: req.instance, closure: req.closure, options: req.options });
+    if (data.found) { msg.textContent = "this part has a design as it is now: press Design jaws"; return; }
+    const closest = data.closest ? `The closest tip pair, e${data.closest.pushing_edge}/e${data.closest.toppling_edge}, got as far as the ${data.closest.phase} phase: ${data.closest.words}. ` : "";
+    if (data.inside_thales) { msg.textContent = "The apex of this triangle lies inside the Thales circle over its base: no rotation and no friction lets jaws topple it."; return; }
+    if (!data.suggestions.length) { msg.textContent = `${closest}No change of the friction alone gives a design; another θ_d may (the green ranges on the drag arc), or another pose.`; return; }
+    msg.textContent = `${closest}With one change, the engine finds a design:`;
+    for (const sgn of data.suggestions) {
+      const li = document.createElement("li"); li.dataset.role = "suggestion"; li.dataset.what = sgn.what;
+      const text = document.createElement("span"); text.textContent = sgn.words + " ";
+      const use = document.createElement("button"); use.type = "button"; use.textContent = "Use this friction";
+      use.title = "set the friction fields to it and design";
+      use.addEventListener("click", () => useFriction(sgn.friction_deg));
+      li.append(text, use); list.appendChild(li);
+    }
+    list.hidden = false;
+  } catch (e) {
+    msg.textContent = "";
+    showApiError(e, "design");
+  } finally {
+    btn.disabled = false;
+  }
+}
+function useFriction(deg) {
+  // the suggested friction, in the units the page shows, then a design at the same θ_d
+  const inDeg = unitsDeg(), show = (d) => fmt(inDeg ? d : Math.tan((d * Math.PI) / 180), 6);
+  $("mu-s-min").value = show(deg.table_min); $("mu-s").value = show(deg.table_max);
+  $("mu-t-min").value = show(deg.jaw_min); $("mu-t-max").value = show(deg.jaw_max);
+  state.converted = null;
+  design({ force: true });  // the engine has just found a design at this θ_d with it
 }
 function showResult() {
   const r = state.result;
@@ -1536,6 +1577,7 @@ function wire() {
   $("offer-anyway").addEventListener("click", () => { hideOffer(); design({ force: true }); });
   $("edit-part").addEventListener("click", leaveDesign);
   $("edit-part-2").addEventListener("click", leaveDesign);
+  $("suggest").addEventListener("click", suggestChanges);
   $("prev").addEventListener("click", () => { if (state.designIndex > 0) { state.designIndex--; showResult(); updatePermalink(); } });
   $("next").addEventListener("click", () => { if (state.result && state.designIndex < state.shown.length - 1) { state.designIndex++; showResult(); updatePermalink(); } });
   $("show-all").addEventListener("change", () => {
