@@ -23,11 +23,11 @@ motion and in the grasp), no final push, no form closure.  The parts are those o
 
     .venv/bin/python scripts/flat_face_potential.py [--parts 30] [--workers 2] [--json OUT]
 
-Measured (2026-12-22, parts 0–29, 90 (part, θ_d), 5 min on 2 processes): 48 with a
-design; of the 42 without, 39 reach the toppling phase, and the flat face rolls **12** of
-them (4 parts, at all three θ_d each) to θ_end; the others fail with the rightmost vertex
-on the table at θ = 0 (17: a tip must start the turn and hand over to the face, K2) or
-with no rolling (10).
+Measured (2026-12-22): on parts 0–159 (480 (part, θ_d), 30 min on 2 processes) 190 have a
+design; of the 290 without, 266 reach the toppling phase, and the flat face rolls **54**
+of them to θ_end; the others fail with the rightmost vertex on the table at θ = 0 (125: a
+tip must start the turn and hand over to the face, K2) or with no rolling (87).  On parts
+0–29 alone (5 min): 12 of 39 (4 parts, at all three θ_d each), 17 and 10.
 """
 
 from __future__ import annotations
