@@ -227,3 +227,17 @@ def test_an_empty_or_inverted_table_range_from_the_api_is_named():
     with pytest.raises(InvalidFrictionError, match="must be ≥ 0") as info:
         Friction.from_coefficients(0.2, 0.1, 0.1, table_min=-0.1)
     assert info.value.field == "friction.table_min"
+
+
+def test_instances_of_one_outline_share_one_validated_part_and_tell_every_float_apart():
+    # a rotation map makes dozens of instances of one part: they share its validated Part
+    # (and its placement), keyed by the exact floats — −0.0 is not 0.0
+    from jawopt.instance import Instance
+
+    square = ((0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0))
+    a = Instance(vertices=square, initial_edge=0, rotation_deg=30.0)
+    b = a.replace(rotation_deg=40.0)
+    assert a.part is b.part and a.placed is b.placed
+    c = Instance(vertices=((-0.0, 0.0), *square[1:]), initial_edge=0, rotation_deg=30.0)
+    assert c.part is not a.part
+    assert str(c.part.vertices.tolist()) != str(a.part.vertices.tolist())  # −0.0 kept
