@@ -8,6 +8,8 @@ ties), and on whole designs.
 
 from __future__ import annotations
 
+import importlib.util
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -18,8 +20,16 @@ from jawopt.generate import random_instance
 from jawopt.mechanics import cones, kernels
 
 pytestmark = pytest.mark.skipif(
-    not kernels.activate(), reason="numba kernels are switched off (JAWOPT_KERNELS=numpy)"
+    importlib.util.find_spec("numba") is None or kernels.MODE == "numpy",
+    reason="numba kernels are switched off (JAWOPT_KERNELS=numpy) or numba is missing",
 )
+
+
+@pytest.fixture(autouse=True)
+def _kernels_on():
+    # on here (elsewhere the suite runs as a process does: the references until the
+    # process's second design)
+    assert kernels.activate()
 
 
 def _systems(rng: np.random.Generator, d: int, k: int, kind: int, rows: int):
