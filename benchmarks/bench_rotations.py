@@ -7,7 +7,9 @@ Target (issue 20, on the reference machine): the whole map (``jawopt.feasible_ro
 default sampling) of the bundled 10-gon ≤ 1 s.  Measured in the same run, alternating:
 the map (one AnalysisMemo across its θ_d, as it runs), and ``--calls`` independent
 ``design_jaws`` calls at θ_d spread evenly over (0, θ_max] (a fresh memo each, default
-``top``) — what a user probing angle after angle pays.  ``--profile`` prints where the
+``top``) — what a user probing angle after angle pays.  The compiled kernels are switched
+on before the rounds (their loading, ~0.5 s once per process, is not timed; an engine
+without them has nothing to switch on).  ``--profile`` prints where the
 map's time goes (cProfile, cumulative, the top entries).
 
 ``--against FILE`` times another version of ``src/jawopt/rotations.py`` side by side (its
@@ -57,6 +59,14 @@ def main() -> None:
     other = load_rotations(args.against) if args.against is not None else None
     inst = jawopt.load_instance(args.instance)
     jawopt.design_jaws(inst)  # imports and first-use caches out of the way
+    try:  # and the compiled kernels (an engine without them has nothing to switch on)
+        from jawopt.mechanics.kernels import warm as warm_kernels
+    except ImportError:
+        pass
+    else:
+        c0 = time.process_time()
+        warm_kernels()
+        print(f"compiled kernels switched on ({time.process_time() - c0:.2f} s CPU, not timed)")
     theta_max = inst.canonical.exterior_angle(0)
     thetas = [theta_max * (k + 1) / args.calls for k in range(args.calls)]
     maps, calls, cpu_maps, cpu_calls, cpu_other = [], [], [], [], []
