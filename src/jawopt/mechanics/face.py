@@ -77,17 +77,14 @@ def face_conditions(pair: TipPair, thetas: ArrayLike, z_ap: float) -> FaceCondit
     k, point = rightmost_vertex(pair.part, th)
     j = (pair.i + 1) % pair.part.n if pair.j == pair.i else pair.j  # any other edge
     base = TipPair.trusted(pair.part, pair.i, j, pair.mu_s, pair.mu_t)
-    st = fn._setups([base] * len(th), len(th))
-    assert st is not None or len(th) == 0
     count = len(th)
     rolling = np.zeros(count, dtype=bool)
     wedge = np.zeros(count, dtype=bool)
     pinch = np.zeros(count, dtype=bool)
     vertex = np.full(count, -1, dtype=np.intp)
-    if st is None:
-        return FaceConditions(vertex, point, rolling, wedge, pinch)
-    f = fn._frames(st, th, z_ap)
-    if f.count == 0:
+    st = fn._setups([base] * count, count)
+    f = None if st is None else fn._frames(st, th, z_ap)
+    if f is None or f.count == 0:  # no angle, or A′ off e_i at every one
         return FaceConditions(vertex, point, rolling, wedge, pinch)
     where = f.where
     p = point[where]
@@ -100,26 +97,13 @@ def face_conditions(pair: TipPair, thetas: ArrayLike, z_ap: float) -> FaceCondit
         hi=p[:, 1].copy(),
     )
     v = np.arange(f.count, dtype=np.intp)
-    z = np.zeros(f.count)
-    omega_pos, sig_p, sig_a = fn._rolling_signs(base, f, v, z)
-    cols = fn._columns(base, f, v, z, sig_p, sig_a, f.sigma_ap[v])
-    b = fn._gravity_b(base, f, v)
-    sliding = (sig_p != 0) & (sig_a != 0)
-    ok = np.zeros(f.count, dtype=bool)
-    if sliding.any():
-        ok[sliding] = in_cone(b[sliding], cols[sliding][:, :, fn._SLIDING])
-    if (~sliding).any():
-        ok[~sliding] = in_cone(b[~sliding], cols[~sliding])
-    zero = np.zeros(f.count)
-    full = fn._columns(base, f, v, z, zero, zero, zero, table=True)
-    marker = np.zeros((f.count, 1, full.shape[2]))
-    marker[:, 0, -2:] = 1.0  # F's normal weight (each cone edge has n-component 1)
-    b4 = np.zeros((f.count, 4))
-    b4[:, 3] = 1.0
-    tips = fn._columns(base, f, v, z, zero, zero, zero, table=False)
-    rolling[where] = omega_pos & ok
-    wedge[where] = in_cone(b4, np.concatenate([full, marker], axis=1))
-    pinch[where] = in_cone(b, tips)
+    z = np.zeros(f.count)  # any height: the contact line has no length (u = 0)
+    rolling[where] = fn.rolls_at(base, f, v, z)
+    for flag, is_wedge in ((wedge, True), (pinch, False)):
+        flag[where] = in_cone(
+            fn.full_cone_rhs(base, f, v, wedge=is_wedge),
+            fn.full_cone_columns(base, f, v, z, wedge=is_wedge),
+        )
     vertex[where] = k[where]
     return FaceConditions(vertex, point, rolling, wedge, pinch)
 

@@ -494,20 +494,29 @@ def rolling_sets_rows(
         np.tile(f.hi, len(signs)),
     ).reshape(len(signs), count, -1)
     cuts = [_breakpoints(pair, f), *roots]
+    return _assemble(
+        len(thetas),
+        f,
+        np.concatenate(cuts, axis=1),
+        lambda v, z: rolls_at(pair, f, v, z),
+    )
 
-    def predicate(v: NDArray[np.intp], z: NDArray[np.float64]) -> NDArray[np.bool_]:
-        omega_pos, sig_p, sig_a = _rolling_signs(pair, f, v, z)
-        cols = _columns(pair, f, v, z, sig_p, sig_a, f.sigma_ap[v])
-        b = _gravity_b(pair, f, v)
-        ok = np.zeros(len(v), dtype=bool)
-        sliding = (sig_p != 0) & (sig_a != 0)  # sticking happens at isolated heights only
-        if sliding.any():
-            ok[sliding] = in_cone(b[sliding], cols[sliding][:, :, _SLIDING])
-        if (~sliding).any():
-            ok[~sliding] = in_cone(b[~sliding], cols[~sliding])
-        return omega_pos & ok
 
-    return _assemble(len(thetas), f, np.concatenate(cuts, axis=1), predicate)
+def rolls_at(
+    pair: TipPair, f: _Frames, v: NDArray[np.intp], z: NDArray[np.float64]
+) -> NDArray[np.bool_]:
+    """Whether the rolling mode is possible at frames v, heights z: ω > 0 (K2) and gravity
+    balanced by the contacts' cones, each sliding one on its K1 edge."""
+    omega_pos, sig_p, sig_a = _rolling_signs(pair, f, v, z)
+    cols = _columns(pair, f, v, z, sig_p, sig_a, f.sigma_ap[v])
+    b = _gravity_b(pair, f, v)
+    ok = np.zeros(len(v), dtype=bool)
+    sliding = (sig_p != 0) & (sig_a != 0)  # sticking happens at isolated heights only
+    if sliding.any():
+        ok[sliding] = in_cone(b[sliding], cols[sliding][:, :, _SLIDING])
+    if (~sliding).any():
+        ok[~sliding] = in_cone(b[~sliding], cols[~sliding])
+    return omega_pos & ok
 
 
 def _within(f: _Frames, within: tuple[ArrayLike, ArrayLike]) -> _Frames:
@@ -588,25 +597,45 @@ def _full_cone_sets(
         return [Intervals() for _ in thetas]
 
     def build(v: NDArray[np.intp], z: NDArray[np.float64]) -> NDArray[np.float64]:
-        zero = np.zeros(len(v))
-        cols = _columns(pair, f, v, z, zero, zero, zero, table=wedge)
-        if not wedge:
-            return cols
-        marker = np.zeros((len(v), 1, cols.shape[2]))
-        marker[:, 0, -2:] = 1.0  # A's normal weight (each cone edge has n-component 1)
-        return np.concatenate([cols, marker], axis=1)
+        return full_cone_columns(pair, f, v, z, wedge=wedge)
 
     every = np.arange(f.count)
+    cuts = critical_values(
+        _sample_columns(f, 2, build), full_cone_rhs(pair, f, every, wedge=wedge), f.lo, f.hi
+    )
+    return _assemble(
+        len(thetas),
+        f,
+        cuts,
+        lambda v, z: in_cone(full_cone_rhs(pair, f, v, wedge=wedge), build(v, z)),
+    )
 
-    def rhs(v: NDArray[np.intp]) -> NDArray[np.float64]:
-        if wedge:
-            b4 = np.zeros((len(v), 4))
-            b4[:, 3] = 1.0
-            return b4
-        return _gravity_b(pair, f, v)
 
-    cuts = critical_values(_sample_columns(f, 2, build), rhs(every), f.lo, f.hi)
-    return _assemble(len(thetas), f, cuts, lambda v, z: in_cone(rhs(v), build(v, z)))
+def full_cone_columns(
+    pair: TipPair, f: _Frames, v: NDArray[np.intp], z: NDArray[np.float64], *, wedge: bool
+) -> NDArray[np.float64]:
+    """The columns of the wedge test (full cones at P, A′ and A, and a row fixing A's
+    normal weight) or of the pinch test (full cones at the tips alone) at frames v,
+    heights z."""
+    zero = np.zeros(len(v))
+    cols = _columns(pair, f, v, z, zero, zero, zero, table=wedge)
+    if not wedge:
+        return cols
+    marker = np.zeros((len(v), 1, cols.shape[2]))
+    marker[:, 0, -2:] = 1.0  # A's normal weight (each cone edge has n-component 1)
+    return np.concatenate([cols, marker], axis=1)
+
+
+def full_cone_rhs(
+    pair: TipPair, f: _Frames, v: NDArray[np.intp], *, wedge: bool
+) -> NDArray[np.float64]:
+    """What :func:`full_cone_columns` must reach: (0, 0, 0, 1) for the wedge (no gravity,
+    A's normal weight 1), minus the gravity wrench for the pinch."""
+    if wedge:
+        b4 = np.zeros((len(v), 4))
+        b4[:, 3] = 1.0
+        return b4
+    return _gravity_b(pair, f, v)
 
 
 def wedge_sets(
