@@ -23,11 +23,11 @@ motion and in the grasp), no final push, no form closure.  The parts are those o
 
     .venv/bin/python scripts/flat_face_potential.py [--parts 30] [--workers 2] [--json OUT]
 
-Measured (2026-12-22): on parts 0–159 (480 (part, θ_d), 30 min on 2 processes) 190 have a
+Measured (2026-12-22): on parts 0–159 (480 (part, θ_d), 1 min on 2 processes) 190 have a
 design; of the 290 without, 266 reach the toppling phase, and the flat face rolls **54**
 of them to θ_end; the others fail with the rightmost vertex on the table at θ = 0 (125: a
 tip must start the turn and hand over to the face, K2) or with no rolling (87).  On parts
-0–29 alone (5 min): 12 of 39 (4 parts, at all three θ_d each), 17 and 10.
+0–29 alone: 12 of 39 (4 parts, at all three θ_d each), 17 and 10.
 """
 
 from __future__ import annotations
@@ -45,9 +45,8 @@ def _face_rolls(job: tuple[int, int, float]) -> dict[str, Any]:
 
     import jawopt
     from jawopt.generate import random_instance
-    from jawopt.geometry.transforms import rotate_many
-    from jawopt.mechanics.contacts import edge_at
-    from jawopt.mechanics.modes import _STATES, Contact, mode_possible, pinch_mode, wedge_mode
+    from jawopt.mechanics.face import face_conditions_lp, rightmost_vertex
+    from jawopt.mechanics.functions import TipPair
     from jawopt.mechanics.reasons import Phase
 
     n, seed, fraction = job
@@ -66,35 +65,21 @@ def _face_rolls(job: tuple[int, int, float]) -> dict[str, Any]:
                 heights.setdefault((pair.i, round(sample.z_ap, 9)), (sample.z_ap, sample.theta_end))
     row["heights"], row["why"], row["rolls"] = len(heights), {}, False
 
-    def contacts(th: float, i: int, z_ap: float, mu_t: float) -> tuple[list[Contact], Any]:
-        v = rotate_many(part.vertices, [th])[0]
-        k = int(np.argmax(v[:, 0]))
-        if v[k, 0] <= 1e-9 * scale or v[k, 1] < 0.01 * scale:
-            return [], None
-        e = edge_at(part, i, th)
-        c, s = math.cos(th), math.sin(th)
-        com = (c * part.com[0] - s * part.com[1], s * part.com[0] + c * part.com[1])
-        return [
-            Contact("P", (0.0, 0.0), (0.0, 1.0), friction.mu_s_max),
-            Contact("A'", tuple(e.point_at_height(z_ap)), tuple(e.normal), mu_t, (1.0, 0.0)),
-            Contact("A", (float(v[k, 0]), float(v[k, 1])), (-1.0, 0.0), mu_t, (-1.0, 0.0)),
-        ], com
-
     for (i, _), (z_ap, theta_end) in sorted(heights.items()):
         grid = [*np.arange(0.0, theta_end, math.radians(2.0)), theta_end - 1e-6]
         fail = None
         for th in grid:
-            for mu_t in mus:
-                cs, com = contacts(float(th), i, z_ap, mu_t)
-                if not cs:
-                    fail = "vertex on the table"
-                elif not mode_possible(
-                    "rolling", cs, [_STATES] * 3, com=com, omega_sign=1, scale=scale
-                ).possible:
+            _, point = rightmost_vertex(part, [th])
+            if point[0, 0] <= 1e-9 * scale or point[0, 1] < 0.01 * scale:
+                fail = "vertex on the table"
+            for mu_t in [] if fail else mus:
+                pair = TipPair(part, i, (i + 1) % part.n, friction.mu_s_max, mu_t)
+                rolling, wedge, pinch = face_conditions_lp(pair, float(th), z_ap)
+                if not rolling:
                     fail = "no rolling"
-                elif mu_t == mus[-1] and wedge_mode(cs, scale).possible:
+                elif mu_t == mus[-1] and wedge:
                     fail = "wedge"
-                elif mu_t == mus[-1] and pinch_mode(cs, com, scale).possible:
+                elif mu_t == mus[-1] and pinch:
                     fail = "pinch"
                 if fail:
                     break
