@@ -345,13 +345,7 @@ def in_cone(b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL) -> NDAr
         plan = _packed_minor_plan(k + 1, d)
         cramer = _cramer_plan(k, d) if k >= d else _NO_CRAMER
         ok, solid = kernels.cramer_in_cone(b, g, plan, cramer, tol, _DET_TOL)
-        flat = ~ok & ~solid
-        if flat.any():
-            rows = np.flatnonzero(flat)
-            gn, bn = _normalised(g[rows], b[rows])
-            for size in range(min(d - 1, k), 0, -1):
-                ok[rows] |= _in_face_cone(gn, bn, size, tol)
-        return ok
+        return _on_faces(ok, solid, g, b, tol, normalised=False)
     return in_cone_reference(b, g, tol=tol)
 
 
@@ -360,25 +354,45 @@ _NO_CRAMER = (np.zeros(0, dtype=np.intp), np.zeros((0, 1), dtype=np.intp), np.ze
 
 def _normalised(
     g: NDArray[np.float64], b: NDArray[np.float64]
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The columns and b of :func:`in_cone_reference`, each scaled to unit length (a zero
-    b stays zero)."""
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+    """The columns and b each scaled to unit length, and which b are zero (they stay
+    zero)."""
     nb = np.linalg.norm(b, axis=1)
-    b = b / np.where(nb <= 1e-300, 1.0, nb)[:, None]
+    zero_b = nb <= 1e-300
+    b = b / np.where(zero_b, 1.0, nb)[:, None]
     g = g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-300)
-    return g, b
+    return g, b, zero_b
+
+
+def _on_faces(
+    ok: NDArray[np.bool_],
+    solid: NDArray[np.bool_],
+    g: NDArray[np.float64],
+    b: NDArray[np.float64],
+    tol: float,
+    *,
+    normalised: bool,
+) -> NDArray[np.bool_]:
+    """``ok`` with the rows whose generators span fewer than d dimensions (no d-subset
+    nonsingular, not yet in the cone) decided on every smaller face; ``g`` and ``b`` are
+    scaled to unit length here unless ``normalised``."""
+    flat = ~ok & ~solid
+    if flat.any():
+        rows = np.flatnonzero(flat)
+        gr, br = g[rows], b[rows]
+        if not normalised:
+            gr, br, _ = _normalised(gr, br)
+        _, d, k = g.shape
+        for size in range(min(d - 1, k), 0, -1):
+            ok[rows] |= _in_face_cone(gr, br, size, tol)
+    return ok
 
 
 def in_cone_reference(
     b: ArrayLike, columns: ArrayLike, *, tol: float = _COEF_TOL
 ) -> NDArray[np.bool_]:
     """:func:`in_cone` in numpy: the reference the compiled kernel is tested against."""
-    b = np.asarray(b, dtype=float)
-    g = np.asarray(columns, dtype=float)
-    nb = np.linalg.norm(b, axis=1)
-    zero_b = nb <= 1e-300
-    b = b / np.where(zero_b, 1.0, nb)[:, None]
-    g = g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-300)
+    g, b, zero_b = _normalised(np.asarray(columns, dtype=float), np.asarray(b, dtype=float))
     bsz, d, k = g.shape
     ok = zero_b.copy()
     if k >= d:
@@ -391,12 +405,7 @@ def in_cone_reference(
         solid = np.any(good, axis=1)
     else:
         solid = np.zeros(bsz, dtype=bool)
-    flat = ~ok & ~solid
-    if flat.any():  # lower-dimensional generator sets: try every smaller face
-        rows = np.flatnonzero(flat)
-        for size in range(min(d - 1, k), 0, -1):
-            ok[rows] |= _in_face_cone(g[rows], b[rows], size, tol)
-    return ok
+    return _on_faces(ok, solid, g, b, tol, normalised=True)
 
 
 def _in_face_cone(
