@@ -59,7 +59,7 @@ ACTIVE: bool = False
 """Whether the compiled kernels are in use now; every caller tests it and otherwise runs
 its numpy reference."""
 
-_KERNELS = ("_det3", "_det", "_minors_into", "_cramer_rows", "_critical_rows", "_columns_rows")
+_KERNELS: list[str] = []  # the functions marked @_njit, compiled by activate()
 _lock = threading.Lock()
 _designs = 0
 _state = "new"  # "new", "compiled" or "unavailable" (numba missing, or it could not compile)
@@ -90,7 +90,9 @@ def _compile() -> bool:
     try:
         import numba
 
-        for name in _KERNELS:  # callees first: a kernel calls the compiled ones
+        # every one replaced before any is compiled (at its first call, in _exercise), so a
+        # kernel calling another finds the compiled one
+        for name in _KERNELS:
             space[name] = numba.njit(cache=True, nogil=True)(plain[name])
         _exercise()
     except Exception:  # any failure leaves the references in charge
@@ -109,7 +111,8 @@ def note_design() -> None:
 
 
 def _njit(fn: Any) -> Any:
-    """Marks a kernel (compiled by :func:`activate`, listed in ``_KERNELS``)."""
+    """Marks a kernel: :func:`activate` compiles it (``_KERNELS`` lists them)."""
+    _KERNELS.append(fn.__name__)
     return fn
 
 
@@ -144,11 +147,7 @@ def _cramer_rows(
     ok = np.zeros(nrows, dtype=np.bool_)
     solid = np.zeros(nrows, dtype=np.bool_)
     aug = np.empty((d, kk))
-    width = 0
-    for r in range(2, d + 1):
-        width = max(width, starts[r - 1] - starts[r - 2])
-    level = np.empty(max(width, kk))
-    nxt = np.empty(max(width, kk))
+    level, nxt = _level_buffers(starts, d, kk)
     for row in range(nrows):
         s = b[row, 0] * b[row, 0]
         for i in range(1, d):
@@ -188,6 +187,18 @@ def _cramer_rows(
         ok[row] = found
         solid[row] = any_good
     return ok, solid
+
+
+@_njit
+def _level_buffers(
+    starts: NDArray[np.intp], d: int, m: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:  # pragma: no cover
+    """Scratch for :func:`_minors_into` on a (d, m) matrix: two arrays as long as the
+    plan's widest level (its first level has m entries)."""
+    width = m
+    for r in range(2, d + 1):
+        width = max(width, starts[r - 1] - starts[r - 2])
+    return np.empty(width), np.empty(width)
 
 
 @_njit
@@ -276,11 +287,7 @@ def _critical_rows(
     out = np.full((nv, nq * per), np.nan)
     vals = np.empty((npts, nq))
     aug = np.empty((d, k + 1))
-    width = k + 1
-    for r in range(2, d + 1):
-        width = max(width, mstarts[r - 1] - mstarts[r - 2])
-    level = np.empty(width)
-    nxt = np.empty(width)
+    level, nxt = _level_buffers(mstarts, d, k + 1)
     buf = np.empty((d + 1, d + 1))
     sub = np.empty((3, 3))
     coef = np.empty(npts)
