@@ -37,10 +37,10 @@ def warm() -> None:
         if result.designs:
             design_scene(result, 0)
             _warm_exports(result)
-    _warm_cone_plans()
     from jawopt.mechanics.kernels import warm as warm_kernels
 
     warm_kernels()  # compiled, or loaded from numba's cache, once for every solver process
+    _warm_cone_plans()  # after: with the kernels on, their packed plans are built too
 
 
 def _warm_cone_plans() -> None:
@@ -49,7 +49,8 @@ def _warm_cone_plans() -> None:
     edges at both ends of each face) beside P's, 2 + 4F columns in 4 rows (jamming) and
     1 + 4F in 3 (sliding).  Built in a request they cost it up to ~10 ms (26 columns;
     each request's process starts from the fork server's memory, so nothing built there
-    outlives it); built here they are shared by every solver process (about 4 MB)."""
+    outlives it); built here they are shared by every solver process (about 4 MB), with
+    the kernels on in their packed form too."""
     import numpy as np
 
     from jawopt.design import DesignOptions
