@@ -410,13 +410,19 @@ class Setup:
                 st.candidates = why
 
     @staticmethod
+    def _landing(pb: AnalysisProblem, i: int) -> tuple[bool, bool]:
+        """Whether e_i is the edge the part lands on at θ_d = θ_max, and whether its tip
+        slides off it (the landing mode on): a tip on the landing edge slides off it before
+        θ_max (docs/model.md §3.5), so it must stay on the edge through θ_t, past which the
+        Fall phase follows it."""
+        on_landing_edge = is_landing(pb.part, pb.theta_d) and i == landing_edge(pb.part)
+        return on_landing_edge, on_landing_edge and pb.options.landing
+
+    @staticmethod
     def _left_facing(pb: AnalysisProblem, i: int) -> Reason | None:
         """Why e_i cannot push: it does not face the left jaw at θ = 0 or at θ_d."""
         part, theta_d = pb.part, pb.theta_d
-        # a tip on the landing edge slides off it before θ_max (docs/model.md §3.5): it
-        # must stay on the edge through θ_t, past which the Fall phase follows it
-        on_landing_edge = is_landing(part, theta_d) and i == landing_edge(part)
-        slides_off = on_landing_edge and pb.options.landing
+        on_landing_edge, slides_off = Setup._landing(pb, i)
         if not _facing(part, i, 0.0, +1):
             words = " does not face the left jaw at θ = 0"
             return Reason.of_edge(Phase.SETUP, "not-facing", i, words, theta=0.0)
@@ -437,8 +443,7 @@ class Setup:
     def _on_edge(pb: AnalysisProblem, i: int) -> Reason | Intervals:
         """The heights that stay on e_i, ε from its vertices, while the part turns."""
         part, theta_d = pb.part, pb.theta_d
-        on_landing_edge = is_landing(part, theta_d) and i == landing_edge(part)
-        slides_off = on_landing_edge and pb.options.landing
+        _, slides_off = Setup._landing(pb, i)
         up_to = min(pb.theta_t, theta_d) if slides_off else theta_d
         n_theta = max(2, math.ceil(up_to / (pb.options.theta_step / 4)) + 1)
         on_edge = _edge_height_range(part, i, np.linspace(0.0, up_to, n_theta), pb.epsilon)
