@@ -22,6 +22,7 @@ The LP reference in :mod:`jawopt.mechanics.modes` must agree (tested on random p
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -119,17 +120,9 @@ class TipPair:
         analysis builds one per tip pair and jaw friction for every rotation it looks at.
         """
         pair = object.__new__(cls)
-        for name, value in (
-            ("part", part),
-            ("i", i),
-            ("j", j),
-            ("mu_s", mu_s),
-            ("mu_t", mu_t),
-            ("v_l", 1.0),
-            ("v_r", 1.0),
-            ("rear_share", 0.0),
-        ):
-            object.__setattr__(pair, name, value)
+        given = {"part": part, "i": i, "j": j, "mu_s": mu_s, "mu_t": mu_t}
+        for f in dataclasses.fields(cls):  # the rest at their defaults
+            object.__setattr__(pair, f.name, given.get(f.name, f.default))
         return pair
 
     @property
