@@ -14,7 +14,6 @@ solve)``).
 from __future__ import annotations
 
 import json
-import math
 from typing import Any
 
 from fastapi import APIRouter, Request
@@ -36,17 +35,13 @@ class SuggestRequest(BaseModel):
     )
 
 
-def _degrees(mu: float) -> float:
-    return math.degrees(math.atan(mu))
-
-
 def _suggest(doc: dict[str, Any], closure: str, options: dict[str, Any]) -> dict[str, Any]:
     """Runs in a solver process: the asked instance's answer, the pair that got furthest
     and the friction changes that give a design."""
     from jawopt.design import design_jaws
     from jawopt.io import load_instance_text
     from jawopt.mechanics.analysis import inside_thales
-    from jawopt.suggest import furthest, suggest_changes
+    from jawopt.suggest import _friction_deg, furthest, suggest_changes
     from jawopt.web.app import _design_options, _process_memo
 
     inst = load_instance_text(json.dumps(doc), source="instance")
@@ -72,7 +67,7 @@ def _suggest(doc: dict[str, Any], closure: str, options: dict[str, Any]) -> dict
             "words": closest.words,
         }
     for s in suggest_changes(inst, closure=closure, options=opts, rotations=False):
-        f = s.instance.friction
+        table_max, jaw_min, jaw_max, table_min = _friction_deg(s.instance.friction)
         out["suggestions"].append(
             {
                 "what": s.what,
@@ -80,10 +75,10 @@ def _suggest(doc: dict[str, Any], closure: str, options: dict[str, Any]) -> dict
                 "objective": s.objective,
                 "certified": s.certified,
                 "friction_deg": {
-                    "table_min": _degrees(f.mu_s_min),
-                    "table_max": _degrees(f.mu_s_max),
-                    "jaw_min": _degrees(f.mu_t_min),
-                    "jaw_max": _degrees(f.mu_t_max),
+                    "table_min": table_min,
+                    "table_max": table_max,
+                    "jaw_min": jaw_min,
+                    "jaw_max": jaw_max,
                 },
             }
         )
