@@ -494,6 +494,7 @@ def critical_values(
     return critical_values_reference(cols, b, lo, hi)
 
 
+@functools.cache
 def critical_value_count(k: int, d: int) -> int:
     """How many determinants :func:`critical_values` takes the roots of, for k columns in
     d rows: every Cramer determinant (when k >= d) and every face minor."""
